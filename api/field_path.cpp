@@ -1,0 +1,77 @@
+#include "api/field_path.hpp"
+
+#include <set>
+#include <stdexcept>
+
+#include "api/run_request_json.hpp"
+
+namespace eelab::api {
+
+namespace {
+const std::set<std::string> kSections = {"robot", "snake", "gait", "rov", "thrust", "initial", "stop", "solver", "output"};
+}
+
+nlohmann::json::json_pointer field_pointer(const std::string& path) {
+  if (path.empty()) throw std::invalid_argument("empty field path");
+  std::string ptr;
+  std::size_t i = 0;
+  bool first = true;
+  while (i < path.size()) {
+    std::size_t j = path.find_first_of(".[", i);
+    const std::string name = path.substr(i, j == std::string::npos ? std::string::npos : j - i);
+    if (name.empty()) throw std::invalid_argument("malformed field path \"" + path + "\"");
+    if (first && !kSections.count(name)) ptr += "/snake";  // "links" → snake.links
+    first = false;
+    ptr += "/" + name;
+    i = j == std::string::npos ? path.size() : j;
+    while (i < path.size() && path[i] == '[') {
+      const std::size_t k = path.find(']', i);
+      if (k == std::string::npos || k == i + 1) throw std::invalid_argument("malformed index in \"" + path + "\"");
+      const std::string idx = path.substr(i + 1, k - i - 1);
+      if (idx.find_first_not_of("0123456789") != std::string::npos)
+        throw std::invalid_argument("index must be a non-negative integer in \"" + path + "\"");
+      ptr += "/" + idx;
+      i = k + 1;
+    }
+    if (i < path.size()) {
+      if (path[i] != '.') throw std::invalid_argument("malformed field path \"" + path + "\"");
+      ++i;
+      if (i == path.size()) throw std::invalid_argument("malformed field path \"" + path + "\"");
+    }
+  }
+  return nlohmann::json::json_pointer(ptr);
+}
+
+void set_field(nlohmann::json& request, const std::string& path, const nlohmann::json& value,
+               const nlohmann::json& defaults) {
+  const auto ptr = field_pointer(path);
+  // Walk the pointer; before an array index, make sure the array exists (from the defaults).
+  nlohmann::json::json_pointer prefix;
+  const std::string text = ptr.to_string();
+  std::size_t i = 1;
+  while (i < text.size()) {
+    const std::size_t j = text.find('/', i);
+    const std::string token = text.substr(i, j == std::string::npos ? std::string::npos : j - i);
+    const bool index = token.find_first_not_of("0123456789") == std::string::npos;
+    if (index && !request.contains(prefix) && defaults.contains(prefix)) request[prefix] = defaults[prefix];
+    prefix /= token;
+    if (j == std::string::npos) break;
+    i = j + 1;
+  }
+  request[ptr] = value;
+}
+
+nlohmann::json default_request_for(const nlohmann::json& request) {
+  const bool rov = request.is_object() && request.value("robot", nlohmann::json("snake")) == "rov";
+  return normalized_request(parse_run_request(nlohmann::json{{"robot", rov ? "rov" : "snake"}}));
+}
+
+nlohmann::json parse_value(const std::string& text) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    return text;
+  }
+}
+
+}  // namespace eelab::api

@@ -1,0 +1,24 @@
+#pragma once
+// The run request, version 1 (JSON, unit-suffixed names, SI except angles in degrees):
+// parse and validate it into a RunSpec, write a RunSpec back as the complete request with every
+// default filled in, and hash that normalized form.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "api/problem.hpp"
+#include "sim/run_spec.hpp"
+
+namespace eelab::api {
+
+// Throws ProblemError (422) listing every invalid or unknown field.
+RunSpec parse_run_request(const nlohmann::json& request);
+// As above, from text; malformed JSON is a ProblemError with status 400.
+RunSpec parse_run_request_text(const std::string& text);
+
+// The complete request for `spec` (every field present, defaults filled in).
+nlohmann::json normalized_request(const RunSpec& spec);
+// Stable 64-bit FNV-1a hash of the normalized request, as 16 hex digits.
+std::string request_hash(const RunSpec& spec);
+
+}  // namespace eelab::api

@@ -1,0 +1,75 @@
+#include "api/run_result_json.hpp"
+
+#include <cstdio>
+
+#include "api/run_request_json.hpp"
+#include "api/version.hpp"
+
+namespace eelab::api {
+
+using nlohmann::json;
+
+namespace {
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+}  // namespace
+
+json result_json(const RunSpec& spec, const RunResult& r) {
+  json j;
+  j["status"] = to_string(r.status);
+  j["reached"] = r.reached;
+  j["message"] = r.message;
+  j["time_s"] = r.time_s;
+  j["distance_m"] = r.distance_m;
+  j["energy_j"] = r.energy_j;
+  j["energy_abs_j"] = r.energy_abs_j;
+  j["energy_positive_j"] = r.energy_positive_j;
+  j["mass_kg"] = r.mass_kg;
+  j["cot"] = optional_number(r.cot);
+  j["mean_power_w"] = r.mean_power_w;
+  j["mean_speed_m_s"] = r.mean_speed_m_s;
+  j["max_speed_m_s"] = r.max_speed_m_s;
+  j["energy_balance_residual"] = r.audit.residual;
+  j["energy_balance"] = {{"actuator_work_j", r.audit.actuator_work_j},
+                         {"kinetic_rigid_change_j", r.audit.kinetic_rigid_change_j},
+                         {"kinetic_added_change_j", r.audit.kinetic_added_change_j},
+                         {"potential_change_j", r.audit.potential_change_j},
+                         {"dissipated_j", r.audit.dissipated_j}};
+  j["solver"] = {{"method", to_string(r.solver.method)}, {"rtol", r.solver.rtol},
+                 {"atol", r.solver.atol},               {"steps", r.stats.steps},
+                 {"rhs_evals", r.stats.rhs_evals},      {"jacobian_evals", r.stats.jacobian_evals},
+                 {"failed_steps", r.stats.failed_steps}};
+  const Sample& f = r.final_sample;
+  if (spec.robot == RobotKind::snake) {
+    j["final"] = {{"x_m", f.x_m}, {"y_m", f.y_m}, {"heading_deg", f.yaw_rad * kRadToDeg}};
+    j["cycle_energy_j"] = optional_number(r.cycle_energy_j);
+    j["cycle_power_w"] = optional_number(r.cycle_power_w);
+    j["max_forward_speed_m_s"] = r.max_forward_speed_m_s;
+    j["per_joint_energy_j"] = r.breakdown_energy_j;
+  } else {
+    j["final"] = {{"x_m", f.x_m},
+                  {"y_m", f.y_m},
+                  {"z_m", f.z_m},
+                  {"roll_deg", f.roll_rad * kRadToDeg},
+                  {"pitch_deg", f.pitch_rad * kRadToDeg},
+                  {"yaw_deg", f.yaw_rad * kRadToDeg}};
+    j["max_surge_m_s"] = r.max_forward_speed_m_s;
+    j["per_dof_energy_j"] = r.breakdown_energy_j;
+  }
+  j["version"] = version_json();
+  j["request_hash"] = request_hash(spec);
+  return j;
+}
+
+void write_samples_csv(std::ostream& out, const std::vector<Sample>& samples) {
+  out << "t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,speed_m_s,power_w,energy_j,distance_m\n";
+  char line[512];
+  for (const auto& s : samples) {
+    std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.8g,%.8g,%.8g,%.10g,%.10g,%.12g,%.10g\n", s.t_s, s.x_m,
+                  s.y_m, s.z_m, s.roll_rad * kRadToDeg, s.pitch_rad * kRadToDeg, s.yaw_rad * kRadToDeg, s.speed_m_s,
+                  s.power_w, s.energy_j, s.distance_m);
+    out << line;
+  }
+}
+
+}  // namespace eelab::api

@@ -1,0 +1,18 @@
+#pragma once
+// The run result, version 1, as JSON; and the sampled time series as CSV.
+
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "sim/run_result.hpp"
+#include "sim/run_spec.hpp"
+
+namespace eelab::api {
+
+// Everything but the wall time, so that the same request gives the same document.
+nlohmann::json result_json(const RunSpec& spec, const RunResult& result);
+
+// Header: t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,speed_m_s,power_w,energy_j,distance_m
+void write_samples_csv(std::ostream& out, const std::vector<Sample>& samples);
+
+}  // namespace eelab::api

@@ -1,0 +1,9 @@
+#pragma once
+// The eelab subcommands. Each takes its arguments (after the subcommand name) and returns the
+// process exit code: 0 success, 2 bad input (a problem document on stderr), 3 a run diverged.
+#include <string>
+#include <vector>
+
+namespace eelab::cli {
+int simulate_command(const std::vector<std::string>& args);
+}

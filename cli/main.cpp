@@ -1,0 +1,37 @@
+// eelab: energy efficiency of underwater robots. See README.md and `eelab --help`.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "api/version.hpp"
+#include "cli/commands.hpp"
+
+namespace {
+const char* kHelp = R"(eelab — energy efficiency of underwater robots (snake robot and ROV)
+
+Usage:
+  eelab simulate [FILE|-] [options]   run one simulation, print its result as JSON
+  eelab --version                     print the version (release+commit)
+  eelab --help                        this text
+
+Run `eelab simulate --help` for the request fields, their units and limits.
+Exit codes: 0 ok, 2 invalid input (RFC 9457 problem document on stderr), 3 the run diverged.
+)";
+}
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kHelp;
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version" || args[0] == "version") {
+    std::cout << "eelab " << eelab::api::version_string() << "\n";
+    return 0;
+  }
+  const std::string cmd = args[0];
+  args.erase(args.begin());
+  if (cmd == "simulate") return eelab::cli::simulate_command(args);
+  std::cerr << "eelab: unknown command \"" << cmd << "\"\n" << kHelp;
+  return 2;
+}

@@ -1,0 +1,174 @@
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+
+#include "api/field_path.hpp"
+#include "api/presets.hpp"
+#include "api/problem.hpp"
+#include "api/run_request_json.hpp"
+#include "api/run_result_json.hpp"
+#include "cli/commands.hpp"
+#include "sim/simulate.hpp"
+
+namespace eelab::cli {
+
+namespace {
+
+const char* kSimulateHelp = R"(Usage: eelab simulate [FILE|-] [options]
+
+Reads one run request (JSON; FILE, or stdin for "-"), runs it and prints one result document.
+Omitted fields take the paper's defaults; unknown fields are errors.
+
+Options:
+  --preset snake|rov     start from the paper's snake or ROV set-up (instead of FILE)
+  --set PATH=VALUE       override one field, e.g. --set gait.alpha_deg=40 --set thrust.tau[0]=3000
+                         (VALUE is JSON if it parses as JSON, else a string; "links=5" means snake.links)
+  --samples FILE.csv     also write the sampled time series (output.rate_hz) as CSV
+  --pretty               indent the result
+  --print-request        print the normalized request (every default filled in) instead of running
+  --help                 this text
+
+Request fields (units in the names; angles in degrees):
+  robot                  "snake" (default) | "rov"
+ snake robot
+  snake.links            2..200 links (10)
+  snake.link_length_m    link length 2l (0.28)         snake.link_mass_kg  m (0.6597)
+  snake.ct, snake.cn     drag coefficients (0.2639, 8.4)
+  snake.mu_n             added mass (0.3958)           snake.lambda1..3    fluid torque coefficients
+  snake.kp, snake.kd     joint PD gains (200, 5)       snake.current_m_s   [Vx, Vy] (0, 0), |V| <= 10
+  gait.pattern           "lateral" | "eel" | "custom"  gait.profile        g(i,n), n-1 values (custom only)
+  gait.alpha_deg         amplitude, |alpha| <= 180 (30)
+  gait.omega_deg_s       frequency, 0 < omega <= 3600 (120)
+  gait.delta_deg         phase shift, |delta| <= 360 (40)   gait.gamma_deg  offset, |gamma| <= 180 (0)
+ ROV
+  rov.mass_kg (3184), rov.weight_n, rov.buoyancy_n (m*9.81), rov.rg_m, rov.rb_m [m] (the paper's)
+  rov.M, rov.D           6x6 inertia (symmetric positive definite) and damping (the paper's)
+  rov.coriolis           "full" (m2c of M) | "rigid_body"
+  thrust.tau             [N, N, N, N m, N m, N m] body frame ([2000, 0, 0, 0, 0, 0])
+  initial.pose           [x, y, z m, roll, pitch, yaw deg] (zeros)
+  initial.velocity       [u, v, w m/s, p, q, r deg/s] ([0, 0, -2, 0, 0, 0])
+ both
+  stop.distance_m        distance to cover, > 0 (4)
+  stop.metric            "euclidean" | "x" | "horizontal" | "path" | "rise" (ROV only)
+                         (default: euclidean for the snake, rise for the ROV)
+  stop.max_time_s        time limit, > 0 (1000 snake, 600 ROV)
+  solver.method          "bdf" (CVODES, stiff) | "adams" (CVODES) | "rk45" (Dormand-Prince, Boost.Odeint)
+  solver.rtol, solver.atol   tolerances (1e-8, 1e-8); 1e-14 <= rtol < 1
+  solver.max_step_s      0 = no limit            solver.max_steps  (20000000)
+  output.rate_hz         sample rate of the time series, 0..1000 (50; 0 = none)
+
+Result: status (completed | time_limit | diverged), time_s, distance_m, energy_j (signed, J),
+energy_abs_j, energy_positive_j, cot = energy_j / (m g d), mean_power_w, mean_speed_m_s,
+max_speed_m_s, energy_balance_residual, energy_balance {...}, solver {...}, final {...},
+snake: cycle_energy_j, cycle_power_w, per_joint_energy_j; ROV: max_surge_m_s, per_dof_energy_j.
+)";
+
+int fail(const api::Problem& p) {
+  std::cerr << p.to_json().dump(2) << "\n";
+  return 2;
+}
+
+api::Problem usage(const std::string& detail) {
+  api::Problem p;
+  p.type = "/problems/usage";
+  p.title = "Invalid command line";
+  p.status = 400;
+  p.detail = detail + " (see eelab simulate --help)";
+  return p;
+}
+
+}  // namespace
+
+int simulate_command(const std::vector<std::string>& args) {
+  std::string file, preset, samples_path;
+  std::vector<std::pair<std::string, std::string>> sets;
+  bool pretty = false, print_request = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](const char* name) -> const std::string* {
+      if (i + 1 >= args.size()) return nullptr;
+      (void)name;
+      return &args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kSimulateHelp;
+      return 0;
+    } else if (a == "--pretty") {
+      pretty = true;
+    } else if (a == "--print-request") {
+      print_request = true;
+    } else if (a == "--preset" || a == "--samples" || a == "--set") {
+      const std::string* v = value(a.c_str());
+      if (!v) return fail(usage(a + " needs a value"));
+      if (a == "--preset") preset = *v;
+      else if (a == "--samples") samples_path = *v;
+      else {
+        const auto eq = v->find('=');
+        if (eq == std::string::npos || eq == 0) return fail(usage("--set needs PATH=VALUE, got \"" + *v + "\""));
+        sets.emplace_back(v->substr(0, eq), v->substr(eq + 1));
+      }
+    } else if (a.size() > 1 && a[0] == '-' ) {
+      return fail(usage("unknown option \"" + a + "\""));
+    } else if (file.empty()) {
+      file = a;
+    } else {
+      return fail(usage("more than one request file given"));
+    }
+  }
+  if (!file.empty() && !preset.empty()) return fail(usage("give either FILE or --preset, not both"));
+  if (file.empty() && preset.empty()) return fail(usage("no request: give FILE, - for stdin, or --preset"));
+
+  try {
+    nlohmann::json request;
+    if (!preset.empty()) {
+      if (preset == "snake") request = api::preset_snake();
+      else if (preset == "rov") request = api::preset_rov();
+      else return fail(usage("unknown preset \"" + preset + "\" (snake, rov)"));
+    } else {
+      std::string text;
+      if (file == "-") {
+        text.assign(std::istreambuf_iterator<char>(std::cin), {});
+      } else {
+        std::ifstream in(file, std::ios::binary);
+        if (!in) return fail(usage("cannot read \"" + file + "\""));
+        text.assign(std::istreambuf_iterator<char>(in), {});
+      }
+      try {
+        request = nlohmann::json::parse(text);
+      } catch (const nlohmann::json::parse_error& e) {
+        return fail(api::malformed_json(e.what()));
+      }
+    }
+    if (!sets.empty()) {
+      const nlohmann::json defaults = api::default_request_for(request);
+      for (const auto& [path, text] : sets) {
+        try {
+          api::set_field(request, path, api::parse_value(text), defaults);
+        } catch (const std::exception& e) {
+          return fail(usage(std::string("--set ") + path + ": " + e.what()));
+        }
+      }
+    }
+    const RunSpec spec = api::parse_run_request(request);
+    if (print_request) {
+      std::cout << api::normalized_request(spec).dump(pretty ? 2 : -1) << "\n";
+      return 0;
+    }
+    RunHooks hooks;
+    hooks.keep_samples = !samples_path.empty();
+    const RunResult result = simulate(spec, hooks);
+    if (!samples_path.empty()) {
+      std::ofstream out(samples_path);
+      if (!out) return fail(usage("cannot write \"" + samples_path + "\""));
+      api::write_samples_csv(out, result.samples);
+    }
+    std::cout << api::result_json(spec, result).dump(pretty ? 2 : -1) << "\n";
+    return result.status == RunStatus::diverged ? 3 : 0;
+  } catch (const api::ProblemError& e) {
+    return fail(e.problem());
+  }
+}
+
+}  // namespace eelab::cli

@@ -1,0 +1,38 @@
+#include "sim/run_spec.hpp"
+
+namespace eelab {
+
+const char* to_string(RobotKind robot) { return robot == RobotKind::snake ? "snake" : "rov"; }
+
+const char* to_string(DistanceMetric metric) {
+  switch (metric) {
+    case DistanceMetric::euclidean: return "euclidean";
+    case DistanceMetric::x: return "x";
+    case DistanceMetric::rise: return "rise";
+    case DistanceMetric::horizontal: return "horizontal";
+    case DistanceMetric::path: return "path";
+  }
+  return "?";
+}
+
+namespace {
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+}
+
+GaitParams GaitSpec::to_params() const {
+  return {pattern, alpha_deg * kDeg, omega_deg_s * kDeg, delta_deg * kDeg, gamma_deg * kDeg, profile};
+}
+
+Vector6d RovSpec::pose_si() const {
+  Vector6d v = initial_pose;
+  v.tail<3>() *= kDeg;
+  return v;
+}
+
+Vector6d RovSpec::velocity_si() const {
+  Vector6d v = initial_velocity;
+  v.tail<3>() *= kDeg;
+  return v;
+}
+
+}  // namespace eelab

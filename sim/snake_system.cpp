@@ -1,0 +1,113 @@
+#include "sim/snake_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace eelab {
+
+SnakeSystem::SnakeSystem(const SnakeSpec& spec)
+    : model_(spec.params), gait_(spec.gait.to_params(), spec.params.links), kp_(spec.kp), kd_(spec.kd), ws_(spec.params.links) {
+  const int j = spec.params.links - 1;
+  phi_ref_.resize(j);
+  phid_ref_.resize(j);
+  phidd_ref_.resize(j);
+  phi_.resize(j);
+  phid_.resize(j);
+  u_.resize(j);
+  acc_.resize(spec.params.links + 2);
+  xcache_.resize(model_.state_size());
+}
+
+const Eigen::VectorXd& SnakeSystem::control(double t, const double* x) {
+  const Eigen::Map<const Eigen::VectorXd> xs(x, model_.state_size());
+  gait_.reference(t, phi_ref_, phid_ref_, phidd_ref_);
+  model_.joints(xs, phi_, phid_);
+  u_ = phidd_ref_ + kp_ * (phi_ref_ - phi_) + kd_ * (phid_ref_ - phid_);
+  return u_;
+}
+
+bool SnakeSystem::rhs(double t, const double* x, double* xdot) {
+  const int ns = model_.state_size(), n = model_.links();
+  const Eigen::Map<const Eigen::VectorXd> xs(x, ns);
+  Eigen::Map<Eigen::VectorXd> dx(xdot, ns);
+  control(t, x);
+  model_.derivative(xs, u_, ws_, dx);
+  // Keep the accelerations for the quadrature at the same (t, x).
+  acc_ = dx.segment(n + 2, n + 2);
+  xcache_ = xs;
+  tcache_ = t;
+  cache_valid_ = true;
+  return dx.allFinite();
+}
+
+bool SnakeSystem::quadrature_rhs(double t, const double* x, double* qdot) {
+  const int ns = model_.state_size(), n = model_.links();
+  const Eigen::Map<const Eigen::VectorXd> xs(x, ns);
+  control(t, x);
+  if (!(cache_valid_ && t == tcache_ && xs == xcache_)) model_.accelerations(xs, u_, ws_, acc_);
+  double p = 0.0;
+  for (int i = 0; i < n - 1; ++i) {
+    const double pi = u_[i] * phid_[i];
+    qdot[kBreakdown + i] = pi;
+    p += pi;
+  }
+  qdot[kEnergy] = p;
+  qdot[kEnergyAbs] = std::abs(p);
+  qdot[kEnergyPos] = std::max(p, 0.0);
+  qdot[kFluid] = model_.fluid_power(xs, acc_, ws_);
+  qdot[kPath] = std::hypot(x[2 * n + 2], x[2 * n + 3]);
+  for (int i = 0; i < quadrature_size(); ++i)
+    if (!std::isfinite(qdot[i])) return false;
+  return true;
+}
+
+void SnakeSystem::initial_state(double* x) const {
+  // φ(0) = φ*(0), φ̇(0) = φ̇*(0), heading 0 and at rest, CM at the origin (model-notes §1).
+  const int j = model_.links() - 1;
+  Eigen::VectorXd phi(j), phid(j), phidd(j);
+  gait_.reference(0.0, phi, phid, phidd);
+  const Eigen::VectorXd x0 =
+      model_.state_from_joints(phi, phid, 0.0, 0.0, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero());
+  std::copy(x0.data(), x0.data() + x0.size(), x);
+}
+
+Eigen::Vector3d SnakeSystem::position(const double* x) const {
+  const int n = model_.links();
+  return {x[n], x[n + 1], 0.0};
+}
+
+Eigen::Vector3d SnakeSystem::attitude(const double* x) const {
+  const Eigen::Map<const Eigen::VectorXd> xs(x, model_.state_size());
+  return {0.0, 0.0, model_.heading(xs)};
+}
+
+double SnakeSystem::speed(const double* x) const {
+  const int n = model_.links();
+  return std::hypot(x[2 * n + 2], x[2 * n + 3]);
+}
+
+double SnakeSystem::forward_speed(const double* x) const {
+  const Eigen::Map<const Eigen::VectorXd> xs(x, model_.state_size());
+  return model_.forward_velocity(xs);
+}
+
+double SnakeSystem::power(double t, const double* x) {
+  control(t, x);
+  return u_.dot(phid_);
+}
+
+EnergyAudit SnakeSystem::audit(const double* x0, const double* x1, const double* q1) {
+  const Eigen::Map<const Eigen::VectorXd> a(x0, model_.state_size()), b(x1, model_.state_size());
+  EnergyAudit r;
+  r.actuator_work_j = q1[kEnergy];
+  r.kinetic_rigid_change_j = model_.kinetic_energy_rigid(b, ws_) - model_.kinetic_energy_rigid(a, ws_);
+  r.kinetic_added_change_j = model_.kinetic_energy_added(b, ws_) - model_.kinetic_energy_added(a, ws_);
+  r.potential_change_j = 0.0;
+  // Power to the fluid = d/dt KE_added + dissipation.
+  r.dissipated_j = q1[kFluid] - r.kinetic_added_change_j;
+  const double balance = r.kinetic_rigid_change_j + r.kinetic_added_change_j + r.dissipated_j;
+  r.residual = std::abs(r.actuator_work_j - balance) / std::max(q1[kEnergyAbs], 1e-300);
+  return r;
+}
+
+}  // namespace eelab

@@ -1,0 +1,52 @@
+#pragma once
+// The snake robot driven by its gait through the joint PD controller (paper eq. 20),
+//   u_i = φ̈*_i + kp (φ*_i − φ_i) + kd (φ̇*_i − φ̇_i),
+// with the energy integrals of model-notes §1 as quadratures:
+//   P = Σ u_i φ̇_i (eq. 24 integrand), kFluid = ∫ −(Σ f·v + Σ τ θ̇) dt (power to the fluid).
+
+#include <Eigen/Dense>
+
+#include "models/gait.hpp"
+#include "models/snake_model.hpp"
+#include "sim/robot_system.hpp"
+#include "sim/run_spec.hpp"
+
+namespace eelab {
+
+class SnakeSystem final : public RobotSystem {
+ public:
+  explicit SnakeSystem(const SnakeSpec& spec);
+
+  const SnakeModel& model() const { return model_; }
+  const Gait& gait() const { return gait_; }
+
+  int state_size() const override { return model_.state_size(); }
+  int quadrature_size() const override { return kBreakdown + model_.links() - 1; }
+  bool rhs(double t, const double* x, double* xdot) override;
+  bool quadrature_rhs(double t, const double* x, double* qdot) override;
+
+  void initial_state(double* x) const override;
+  double mass_kg() const override { return model_.params().total_mass(); }
+  int breakdown_size() const override { return model_.links() - 1; }
+  Eigen::Vector3d position(const double* x) const override;
+  Eigen::Vector3d attitude(const double* x) const override;
+  double speed(const double* x) const override;
+  double forward_speed(const double* x) const override;
+  double power(double t, const double* x) override;
+  double cycle_period_s() const override { return gait_.period_s(); }
+  EnergyAudit audit(const double* x0, const double* x1, const double* q1) override;
+
+  // Joint torques u(t, x) (size n−1), written into the system's buffer.
+  const Eigen::VectorXd& control(double t, const double* x);
+
+ private:
+  SnakeModel model_;
+  Gait gait_;
+  double kp_, kd_;
+  SnakeWorkspace ws_;
+  Eigen::VectorXd phi_ref_, phid_ref_, phidd_ref_, phi_, phid_, u_, acc_, xcache_;
+  double tcache_ = -1.0;
+  bool cache_valid_ = false;
+};
+
+}  // namespace eelab
