@@ -1,0 +1,43 @@
+// The result document (api/run_result_json.hpp).
+#include "api/run_result_json.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "api/run_request_json.hpp"
+#include "sim/simulate.hpp"
+
+using namespace eelab;
+using namespace eelab::api;
+
+TEST(RunResultJson, SnakeDocumentHasEveryField) {
+  RunSpec spec = parse_run_request({{"snake", {{"links", 3}}}, {"stop", {{"distance_m", 0.2}}}, {"solver", {{"rtol", 1e-6}}}});
+  const RunResult r = simulate(spec);
+  const auto j = result_json(spec, r);
+  for (const char* k : {"status", "reached", "message", "time_s", "distance_m", "energy_j", "energy_abs_j",
+                        "energy_positive_j", "cot", "mean_power_w", "mean_speed_m_s", "max_speed_m_s",
+                        "energy_balance_residual", "solver", "final", "version", "cycle_energy_j", "cycle_power_w",
+                        "per_joint_energy_j", "request_hash"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["per_joint_energy_j"].size(), 2u);
+  // COT = E / (n m g d), paper eq. (28)
+  EXPECT_NEAR(j["cot"].get<double>(), r.energy_j / (3 * 0.6597 * 9.81 * r.distance_m), 1e-15);
+  // Same request, same document (no wall time in it).
+  EXPECT_EQ(result_json(spec, simulate(spec)).dump(), j.dump());
+}
+
+TEST(RunResultJson, RovDocumentAndCsv) {
+  RunSpec spec = parse_run_request({{"robot", "rov"}, {"stop", {{"distance_m", 0.5}}}, {"output", {{"rate_hz", 10}}}});
+  const RunResult r = simulate(spec);
+  const auto j = result_json(spec, r);
+  EXPECT_TRUE(j.contains("max_surge_m_s"));
+  EXPECT_EQ(j["per_dof_energy_j"].size(), 6u);
+  EXPECT_TRUE(j["final"].contains("pitch_deg"));
+  std::ostringstream csv;
+  write_samples_csv(csv, r.samples);
+  const std::string text = csv.str();
+  EXPECT_EQ(text.substr(0, text.find('\n')), "t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,speed_m_s,power_w,energy_j,distance_m");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), r.samples.size() + 1);
+}

@@ -1,0 +1,109 @@
+// `eelab simulate` as a process: exit codes, stdout/stderr documents (cli/simulate_command.cpp).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Runs eelab with `args`, feeding `input` on stdin.
+Outcome run(const std::string& args, const std::string& input = "") {
+  const fs::path dir = fs::temp_directory_path() / ("eelab-cli-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "in") << input;
+  const std::string cmd = std::string(EELAB_BINARY) + " " + args + " <" + (dir / "in").string() + " >" +
+                          (dir / "out").string() + " 2>" + (dir / "err").string();
+  const int status = std::system(cmd.c_str());
+  Outcome o{WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir / "out"), slurp(dir / "err")};
+  fs::remove_all(dir);
+  return o;
+}
+
+void expect_problem(const Outcome& o, int http_status, const std::string& field = "") {
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_TRUE(o.out.empty());
+  json p;
+  ASSERT_NO_THROW(p = json::parse(o.err)) << o.err;
+  EXPECT_EQ(p["status"], http_status);
+  EXPECT_TRUE(p.contains("type") && p.contains("title"));
+  if (!field.empty()) {
+    bool found = false;
+    for (const auto& e : p["errors"]) found |= e["field"] == field;
+    EXPECT_TRUE(found) << field << " not in " << o.err;
+  }
+}
+
+}  // namespace
+
+TEST(CliSimulate, RunsFromStdinAndPrintsOneResult) {
+  const auto o = run("simulate -", R"({"snake": {"links": 3}, "stop": {"distance_m": 0.1}})");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const json r = json::parse(o.out);
+  EXPECT_EQ(r["status"], "completed");
+  EXPECT_NEAR(r["distance_m"].get<double>(), 0.1, 1e-9);  // the stop event is located exactly
+}
+
+TEST(CliSimulate, SetOverridesAndSamplesCsv) {
+  const fs::path csv = fs::temp_directory_path() / ("eelab-cli-samples-" + std::to_string(::getpid()) + ".csv");
+  const auto o = run("simulate --preset rov --set thrust.tau[0]=4000 --set stop.distance_m=0.5 --samples " + csv.string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  const json r = json::parse(o.out);
+  EXPECT_GT(r["per_dof_energy_j"][0].get<double>(), 0.0);
+  const std::string text = slurp(csv);
+  fs::remove(csv);
+  EXPECT_EQ(text.rfind("t_s,", 0), 0u);
+  EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 2);
+}
+
+TEST(CliSimulate, PrintRequestShowsDefaults) {
+  const auto o = run("simulate --preset snake --set gait.pattern=eel --print-request");
+  ASSERT_EQ(o.code, 0) << o.err;
+  const json r = json::parse(o.out);
+  EXPECT_EQ(r["gait"]["pattern"], "eel");
+  EXPECT_EQ(r["snake"]["links"], 10);
+}
+
+TEST(CliSimulate, EachClassOfBadInputExitsTwoWithAProblem) {
+  expect_problem(run("simulate -", "{\"robot\": "), 400);                                   // malformed JSON
+  expect_problem(run("simulate -", R"({"gait": {"alpha_deg": 500}})"), 422, "gait.alpha_deg");  // range
+  expect_problem(run("simulate -", R"({"snake": {"links": "ten"}})"), 422, "snake.links");     // type
+  expect_problem(run("simulate -", R"({"gait": {"alpah_deg": 30}})"), 422, "gait.alpah_deg");   // unknown field
+  expect_problem(run("simulate -", R"({"robot": "rov", "gait": {}})"), 422, "gait");           // other robot's section
+  expect_problem(run("simulate -", R"({"solver": {"rtol": 0}})"), 422, "solver.rtol");
+  expect_problem(run("simulate -", R"({"stop": {"distance_m": -1}})"), 422, "stop.distance_m");
+  expect_problem(run("simulate --preset snake --set gait.omega_deg_s=0"), 422, "gait.omega_deg_s");
+  expect_problem(run("simulate /nonexistent/request.json"), 400);
+  expect_problem(run("simulate --bogus"), 400);
+  expect_problem(run("simulate"), 400);
+  expect_problem(run("simulate --set novalue"), 400);
+  expect_problem(run("simulate --preset snake --set thrust.tau[x]=1"), 400);
+}
+
+TEST(CliSimulate, VersionAndHelp) {
+  auto o = run("--version");
+  EXPECT_EQ(o.code, 0);
+  EXPECT_EQ(o.out.rfind("eelab ", 0), 0u);
+  o = run("simulate --help");
+  EXPECT_EQ(o.code, 0);
+  for (const char* f : {"gait.alpha_deg", "thrust.tau", "stop.metric", "solver.method", "output.rate_hz"})
+    EXPECT_NE(o.out.find(f), std::string::npos) << f;
+}
