@@ -17,6 +17,7 @@ find_package(SUNDIALS 6 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # Version: release from project(), commit from git at configure time ("unknown" outside a checkout).
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -46,12 +47,17 @@ add_library(eelab_sim
   sim/rov_system.cpp
   sim/run_spec.cpp
   sim/run_result.cpp
+  sim/run_driver.cpp
   sim/simulate.cpp)
 target_link_libraries(eelab_sim PUBLIC eelab_models Boost::headers SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
                                        SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
                                        SUNDIALS::sunnonlinsolfixedpoint_shared)
 
-# api/: JSON <-> plain structs, validation, problem documents.
+# api/: JSON <-> plain structs, validation, problem documents, the OpenAPI contract.
+# api/openapi.yaml is embedded in the binary (regenerated when the YAML changes).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/api/openapi.yaml)
+file(READ ${CMAKE_SOURCE_DIR}/api/openapi.yaml EELAB_OPENAPI_YAML)
+configure_file(cmake/openapi_yaml.cpp.in ${CMAKE_BINARY_DIR}/generated/openapi_yaml.cpp @ONLY)
 add_library(eelab_api
   api/problem.cpp
   api/field_reader.cpp
@@ -59,12 +65,50 @@ add_library(eelab_api
   api/run_result_json.cpp
   api/version.cpp
   api/presets.cpp
-  api/field_path.cpp)
+  api/field_path.cpp
+  api/openapi_document.cpp
+  ${CMAKE_BINARY_DIR}/generated/openapi_yaml.cpp)
 target_include_directories(eelab_api PUBLIC ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(eelab_api PUBLIC eelab_sim nlohmann_json::nlohmann_json)
+target_link_libraries(eelab_api PUBLIC eelab_sim nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
 
-add_executable(eelab cli/main.cpp cli/simulate_command.cpp)
-target_link_libraries(eelab PRIVATE eelab_api)
+# server/: Boost.Beast HTTP server, router, worker pool, REST handlers.
+add_library(eelab_server
+  server/http_message.cpp
+  server/router.cpp
+  server/static_files.cpp
+  server/server_config.cpp
+  server/auth.cpp
+  server/http_session.cpp
+  server/http_server.cpp
+  server/run_manager.cpp
+  server/meta_handlers.cpp
+  server/run_service.cpp
+  server/live_session.cpp
+  server/ws_session.cpp
+  server/stream_service.cpp)
+target_link_libraries(eelab_server PUBLIC eelab_api eelab_db Boost::headers Threads::Threads)
+
+# db/: the SQLite run store (sqlite3.h stays private to db/).
+find_package(SQLite3 REQUIRED)
+add_library(eelab_db
+  db/errors.cpp
+  db/records.cpp
+  db/summary.cpp
+  db/run_query.cpp
+  db/run_store.cpp
+  db/internal/sqlite.cpp
+  db/internal/codec.cpp
+  db/internal/query_plan.cpp
+  db/internal/schema.cpp)
+target_include_directories(eelab_db PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(eelab_db PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE SQLite::SQLite3)
+add_executable(eelab_db_seed db/tools/seed_runs.cpp)
+target_link_libraries(eelab_db_seed PRIVATE eelab_db SQLite::SQLite3)
+
+
+add_executable(eelab cli/main.cpp cli/simulate_command.cpp cli/serve_command.cpp)
+target_link_libraries(eelab PRIVATE eelab_api eelab_server)
+target_compile_definitions(eelab PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 if(EELAB_BUILD_TESTS)
   enable_testing()

@@ -84,23 +84,66 @@ void read_snake(FieldReader& top, SnakeSpec& s, std::vector<FieldError>& errors)
   r.finish();
 }
 
-void read_gait(FieldReader& top, SnakeSpec& s, std::vector<FieldError>& errors) {
-  FieldReader r(top.object("gait"), "gait", errors);
-  GaitSpec& g = s.gait;
+// Reads a gait object at `path` over the values in `g` (defaults, or the gait before an event).
+void read_gait_object(const json* obj, const std::string& path, int links, GaitSpec& g, std::vector<FieldError>& errors) {
+  FieldReader r(obj, path, errors);
   g.pattern = pattern_from(r.choice("pattern", pattern_name(g.pattern), {"lateral", "eel", "custom"}));
   g.alpha_deg = r.number("alpha_deg", g.alpha_deg, {-180, 180});
   g.omega_deg_s = r.number("omega_deg_s", g.omega_deg_s, {0, 3600, true});
   g.delta_deg = r.number("delta_deg", g.delta_deg, {-360, 360});
   g.gamma_deg = r.number("gamma_deg", g.gamma_deg, {-180, 180});
-  const std::size_t joints = static_cast<std::size_t>(s.params.links - 1);
+  const std::size_t joints = static_cast<std::size_t>(links - 1);
   if (g.pattern == GaitPattern::custom) {
-    if (!r.has("profile"))
+    if (!r.has("profile") && g.profile.size() != joints)
       r.fail("profile", nullptr, "required for pattern \"custom\": " + std::to_string(joints) + " numbers g(i,n)");
-    g.profile = r.numbers("profile", std::vector<double>(joints, 1.0), joints, {-10, 10});
-  } else if (const auto* v = r.raw("profile")) {
-    r.fail("profile", *v, "only for pattern \"custom\"");
+    g.profile = r.numbers("profile", g.profile.size() == joints ? g.profile : std::vector<double>(joints, 1.0), joints,
+                          {-10, 10});
+  } else {
+    if (const auto* v = r.raw("profile")) r.fail("profile", *v, "only for pattern \"custom\"");
+    g.profile.clear();
   }
   r.finish();
+}
+
+void read_gait(FieldReader& top, SnakeSpec& s, std::vector<FieldError>& errors) {
+  read_gait_object(top.object("gait"), "gait", s.params.links, s.gait, errors);
+}
+
+// "events": [{"t_s": 2.0, "gait": {...}, "blend_s": 0.5}] (snake) or [{"t_s": 2.0, "thrust": {"tau": [...]}}] (ROV),
+// in non-decreasing t_s; a gait event changes only the fields it gives.
+void read_events(FieldReader& top, RunSpec& spec, std::vector<FieldError>& errors) {
+  const json* ev = top.raw("events");
+  if (!ev) return;
+  if (!ev->is_array() || ev->size() > 1000) {
+    top.fail("events", *ev, "an array of at most 1000 input events");
+    return;
+  }
+  const bool snake = spec.robot == RobotKind::snake;
+  GaitSpec gait = spec.snake.gait;
+  Vector6d tau = spec.rov.tau;
+  double last_t = 0.0;
+  for (std::size_t i = 0; i < ev->size(); ++i) {
+    const std::string path = "events[" + std::to_string(i) + "]";
+    FieldReader r(&(*ev)[i], path, errors);
+    InputEvent e;
+    e.t_s = r.number("t_s", -1.0, {last_t, 1e6});
+    last_t = std::max(last_t, e.t_s);
+    if (snake) {
+      e.blend_s = r.number("blend_s", 0.5, {0, 1000});
+      const json* g = r.object("gait");
+      if (!g) r.fail("gait", nullptr, "required: the gait values that change");
+      read_gait_object(g, path + ".gait", spec.snake.params.links, gait, errors);
+      e.gait = gait;
+    } else {
+      FieldReader t(r.object("thrust"), path + ".thrust", errors);
+      if (!t.has("tau")) t.fail("tau", nullptr, "required: the new thrust [N, N, N, N m, N m, N m]");
+      tau = to_eigen<6>(t.numbers("tau", to_vec(tau), 6, {-1e7, 1e7}));
+      t.finish();
+      e.tau = tau;
+    }
+    r.finish();
+    spec.events.push_back(e);
+  }
 }
 
 void read_rov(FieldReader& top, RovSpec& s, std::vector<FieldError>& errors) {
@@ -147,6 +190,13 @@ void read_rov(FieldReader& top, RovSpec& s, std::vector<FieldError>& errors) {
 
 }  // namespace
 
+json gait_json(const GaitSpec& g) {
+  json j = {{"pattern", pattern_name(g.pattern)}, {"alpha_deg", g.alpha_deg}, {"omega_deg_s", g.omega_deg_s},
+            {"delta_deg", g.delta_deg}, {"gamma_deg", g.gamma_deg}};
+  if (g.pattern == GaitPattern::custom) j["profile"] = g.profile;
+  return j;
+}
+
 RunSpec parse_run_request(const json& request) {
   std::vector<FieldError> errors;
   RunSpec spec;
@@ -189,9 +239,35 @@ RunSpec parse_run_request(const json& request) {
     spec.output.rate_hz = r.number("rate_hz", 50.0, {0, 1000});
     r.finish();
   }
+  if (top.has("realtime_factor")) spec.realtime_factor = top.number("realtime_factor", 1.0, {0, 1000, true});
+  read_events(top, spec, errors);
   top.finish();
   if (!errors.empty()) throw ProblemError(invalid_fields(std::move(errors)));
   return spec;
+}
+
+InputEvent parse_input_change(const json& body, const RunSpec& spec, const GaitSpec& current_gait,
+                              const Vector6d& current_tau) {
+  std::vector<FieldError> errors;
+  if (!body.is_object()) throw ProblemError(invalid_fields({{"", body, "the body must be a JSON object"}}));
+  FieldReader r(&body, "", errors);
+  InputEvent e;
+  if (spec.robot == RobotKind::snake) {
+    e.blend_s = r.number("blend_s", 0.5, {0, 1000});
+    const json* g = r.object("gait");
+    if (!g) r.fail("gait", nullptr, "required: the gait values to change (alpha_deg, omega_deg_s, delta_deg, gamma_deg, pattern)");
+    GaitSpec gait = current_gait;
+    read_gait_object(g, "gait", spec.snake.params.links, gait, errors);
+    e.gait = gait;
+  } else {
+    FieldReader t(r.object("thrust"), "thrust", errors);
+    if (!t.has("tau")) t.fail("tau", nullptr, "required: the new thrust [N, N, N, N m, N m, N m]");
+    e.tau = to_eigen<6>(t.numbers("tau", to_vec(current_tau), 6, {-1e7, 1e7}));
+    t.finish();
+  }
+  r.finish();
+  if (!errors.empty()) throw ProblemError(invalid_fields(std::move(errors)));
+  return e;
 }
 
 RunSpec parse_run_request_text(const std::string& text) {
@@ -214,10 +290,7 @@ json normalized_request(const RunSpec& spec) {
                   {"ct", p.ct},             {"cn", p.cn},                       {"mu_n", p.mu_n},
                   {"lambda1", p.lambda1},   {"lambda2", p.lambda2},             {"lambda3", p.lambda3},
                   {"kp", s.kp},             {"kd", s.kd},                       {"current_m_s", {p.current_m_s[0], p.current_m_s[1]}}};
-    j["gait"] = {{"pattern", pattern_name(s.gait.pattern)}, {"alpha_deg", s.gait.alpha_deg},
-                 {"omega_deg_s", s.gait.omega_deg_s},       {"delta_deg", s.gait.delta_deg},
-                 {"gamma_deg", s.gait.gamma_deg}};
-    if (s.gait.pattern == GaitPattern::custom) j["gait"]["profile"] = s.gait.profile;
+    j["gait"] = gait_json(s.gait);
   } else {
     const auto& r = spec.rov;
     const auto& p = r.params;
@@ -237,6 +310,20 @@ json normalized_request(const RunSpec& spec) {
   j["solver"] = {{"method", to_string(spec.solver.method)}, {"rtol", spec.solver.rtol}, {"atol", spec.solver.atol},
                  {"max_step_s", spec.solver.max_step_s}, {"max_steps", spec.solver.max_steps}};
   j["output"] = {{"rate_hz", spec.output.rate_hz}};
+  if (spec.realtime_factor) j["realtime_factor"] = *spec.realtime_factor;
+  if (!spec.events.empty()) {
+    json evs = json::array();
+    for (const auto& e : spec.events) {
+      json ej = {{"t_s", e.t_s}};
+      if (e.gait) {
+        ej["blend_s"] = e.blend_s;
+        ej["gait"] = gait_json(*e.gait);
+      }
+      if (e.tau) ej["thrust"] = {{"tau", to_vec(*e.tau)}};
+      evs.push_back(ej);
+    }
+    j["events"] = evs;
+  }
   return j;
 }
 

@@ -18,6 +18,12 @@ RunSpec parse_run_request_text(const std::string& text);
 
 // The complete request for `spec` (every field present, defaults filled in).
 nlohmann::json normalized_request(const RunSpec& spec);
+// A gait as its JSON object (the "gait" section).
+nlohmann::json gait_json(const GaitSpec& gait);
+// Reads the input changes of a live session ({"gait": {...}, "blend_s": s} for the snake,
+// {"thrust": {"tau": [...]}} for the ROV) over the current drive; throws ProblemError (422).
+InputEvent parse_input_change(const nlohmann::json& body, const RunSpec& spec, const GaitSpec& current_gait,
+                              const Vector6d& current_tau);
 // Stable 64-bit FNV-1a hash of the normalized request, as 16 hex digits.
 std::string request_hash(const RunSpec& spec);
 

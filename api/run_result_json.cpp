@@ -58,18 +58,49 @@ json result_json(const RunSpec& spec, const RunResult& r) {
   }
   j["version"] = version_json();
   j["request_hash"] = request_hash(spec);
+  // A live session's input changes, in request form: POST the request with these "events" to replay it.
+  if (!spec.events.empty()) j["input_events"] = normalized_request(spec)["events"];
   return j;
 }
 
-void write_samples_csv(std::ostream& out, const std::vector<Sample>& samples) {
-  out << "t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,speed_m_s,power_w,energy_j,distance_m\n";
-  char line[512];
-  for (const auto& s : samples) {
-    std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.8g,%.8g,%.8g,%.10g,%.10g,%.12g,%.10g\n", s.t_s, s.x_m,
-                  s.y_m, s.z_m, s.roll_rad * kRadToDeg, s.pitch_rad * kRadToDeg, s.yaw_rad * kRadToDeg, s.speed_m_s,
-                  s.power_w, s.energy_j, s.distance_m);
-    out << line;
+const std::vector<std::string>& sample_columns() {
+  static const std::vector<std::string> cols = {"t_s",       "x_m",     "y_m",      "z_m",      "roll_deg", "pitch_deg",
+                                                "yaw_deg",   "speed_m_s", "power_w", "energy_j", "distance_m"};
+  return cols;
+}
+
+std::vector<double> sample_values(const std::vector<Sample>& samples) {
+  std::vector<double> v;
+  v.reserve(samples.size() * sample_columns().size());
+  for (const auto& s : samples)
+    for (double x : {s.t_s, s.x_m, s.y_m, s.z_m, s.roll_rad * kRadToDeg, s.pitch_rad * kRadToDeg, s.yaw_rad * kRadToDeg,
+                     s.speed_m_s, s.power_w, s.energy_j, s.distance_m})
+      v.push_back(x);
+  return v;
+}
+
+void write_table_csv(std::ostream& out, const std::vector<std::string>& columns, const std::vector<double>& values,
+                     std::size_t every) {
+  const std::size_t nc = columns.size();
+  for (std::size_t c = 0; c < nc; ++c) out << (c ? "," : "") << columns[c];
+  out << "\n";
+  if (nc == 0) return;
+  const std::size_t rows = values.size() / nc;
+  if (every == 0) every = 1;
+  char num[32];
+  for (std::size_t r = 0; r < rows; ++r) {
+    if (r % every != 0 && r + 1 != rows) continue;
+    for (std::size_t c = 0; c < nc; ++c) {
+      std::snprintf(num, sizeof num, "%.17g", values[r * nc + c]);
+      if (c) out << ',';
+      out << num;
+    }
+    out << '\n';
   }
+}
+
+void write_samples_csv(std::ostream& out, const std::vector<Sample>& samples) {
+  write_table_csv(out, sample_columns(), sample_values(samples));
 }
 
 }  // namespace eelab::api

@@ -12,7 +12,13 @@ namespace eelab::api {
 // Everything but the wall time, so that the same request gives the same document.
 nlohmann::json result_json(const RunSpec& spec, const RunResult& result);
 
-// Header: t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,speed_m_s,power_w,energy_j,distance_m
+// The time series as a table: columns t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,speed_m_s,
+// power_w,energy_j,distance_m and the values row-major (angles converted to degrees).
+const std::vector<std::string>& sample_columns();
+std::vector<double> sample_values(const std::vector<Sample>& samples);
+// CSV with one header row; `every` keeps every N-th row and always the last one.
+void write_table_csv(std::ostream& out, const std::vector<std::string>& columns, const std::vector<double>& values,
+                     std::size_t every = 1);
 void write_samples_csv(std::ostream& out, const std::vector<Sample>& samples);
 
 }  // namespace eelab::api

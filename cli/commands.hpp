@@ -6,4 +6,5 @@
 
 namespace eelab::cli {
 int simulate_command(const std::vector<std::string>& args);
+int serve_command(const std::vector<std::string>& args);
 }

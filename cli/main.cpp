@@ -11,6 +11,7 @@ const char* kHelp = R"(eelab — energy efficiency of underwater robots (snake r
 
 Usage:
   eelab simulate [FILE|-] [options]   run one simulation, print its result as JSON
+  eelab serve [options]               the REST server on an SQLite run store (eelab serve --help)
   eelab --version                     print the version (release+commit)
   eelab --help                        this text
 
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   const std::string cmd = args[0];
   args.erase(args.begin());
   if (cmd == "simulate") return eelab::cli::simulate_command(args);
+  if (cmd == "serve") return eelab::cli::serve_command(args);
   std::cerr << "eelab: unknown command \"" << cmd << "\"\n" << kHelp;
   return 2;
 }

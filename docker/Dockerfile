@@ -6,9 +6,9 @@
 FROM debian:bookworm AS build
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
-RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN EELAB_DEPS=native scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN scripts/build.sh && ctest --test-dir build --output-on-failure -j2
+RUN scripts/build.sh && ctest --test-dir build -L unit --output-on-failure -j2
 
 FROM debian:bookworm-slim AS runtime
 COPY scripts/install-deps.sh /tmp/install-deps.sh
@@ -17,5 +17,8 @@ COPY --from=build /src/build/eelab /usr/local/bin/eelab
 RUN useradd --system --create-home eelab
 USER eelab
 WORKDIR /home/eelab
+COPY --from=build /src/web /usr/local/share/eelab/web
+EXPOSE 8080
 ENTRYPOINT ["/usr/local/bin/eelab"]
-CMD ["--help"]
+# In a container the server must listen beyond loopback: give it a token (or --insecure).
+CMD ["serve", "--host", "0.0.0.0", "--port", "8080", "--db", "/home/eelab/eelab.db", "--web-root", "/usr/local/share/eelab/web", "--auth-token-file", "/run/secrets/eelab-token"]

@@ -24,19 +24,28 @@ struct GaitParams {
 Eigen::VectorXd gait_profile(const GaitParams& gait, int links);
 
 // φ*, φ̇*, φ̈* at time t; the outputs must be sized n−1 (no allocation).
+//
+// change(t_c, new, T) switches to new parameters from t_c, blended over T seconds with the
+// quintic s(u) = 10u³ − 15u⁴ + 6u⁵ (u = (t − t_c)/T), so φ*, φ̇* and φ̈* stay continuous:
+//   A_i(t) = A_i⁰ + s (A_i¹ − A_i⁰)   (A_i = α g(i,n)),   δ(t), γ(t) likewise,
+//   ω(t) = ω⁰ + s (ω¹ − ω⁰),  Θ(t) = Θ(t_c) + ∫ ω dt   (the phase never jumps),
+//   φ*_i = A_i sin(Θ + (i−1) δ) + γ, differentiated exactly (product and chain rules).
+// Without a change, Θ = ω t and this is eq. (19). Valid for t ≥ the last change time.
 class Gait {
  public:
   Gait(const GaitParams& params, int links);
   void reference(double t, Eigen::Ref<Eigen::VectorXd> phi, Eigen::Ref<Eigen::VectorXd> phi_dot,
                  Eigen::Ref<Eigen::VectorXd> phi_ddot) const;
-  const GaitParams& params() const { return params_; }
-  double period_s() const;  // 2π/ω
+  void change(double t_change, const GaitParams& params, double blend_s);
+  const GaitParams& params() const { return params_; }  // the target parameters
+  double period_s() const;  // 2π/ω of the target parameters
   int joints() const { return static_cast<int>(amplitude_.size()); }
 
  private:
-  GaitParams params_;
-  Eigen::VectorXd amplitude_;  // α g(i,n)
-  Eigen::VectorXd phase_;      // (i−1) δ
+  GaitParams params_, from_;
+  int links_;
+  Eigen::VectorXd amplitude_, amplitude_from_;  // α g(i,n), target and before the change
+  double t0_ = 0.0, blend_ = 0.0, theta0_ = 0.0;  // change time, blend duration, Θ(t0)
 };
 
 }  // namespace eelab

@@ -118,7 +118,9 @@ double RovModel::kinetic_energy_rigid(const Vector6d& nu) const { return 0.5 * n
 double RovModel::potential_energy(const Eigen::Ref<const Vector13d>& x) const {
   const Eigen::Matrix3d R = rotation_from_quaternion(x.segment<4>(3));
   const double zg = x[2] + (R * params_.rg_m)[2], zb = x[2] + (R * params_.rb_m)[2];
-  return -params_.weight_n * zg + params_.buoyancy_n * zb;
+  // Referred to z = 0, level attitude, as documented in the header (the plain −W z_g + B z_b is
+  // −W r_g,z + B r_b,z ≈ 6.8 kJ there). Only differences of U are used, so results do not change.
+  return -params_.weight_n * (zg - params_.rg_m.z()) + params_.buoyancy_n * (zb - params_.rb_m.z());
 }
 
 Vector13d RovModel::state_from_pose(const Vector6d& eta, const Vector6d& nu) {

@@ -10,7 +10,8 @@
 // C(ν): Fossen's m2c of the symmetrised M (or of the rigid-body part only).
 // g(η): weight W at r_g and buoyancy B at r_b, expressed in the body frame.
 // Power delivered by the thrusters P = τ·ν [W]; mechanical energy ½νᵀMν + U(η) [J] with
-// U = −W z_g + B z_b (NED z of the two centres), so d/dt(½νᵀMν + U) = τ·ν − νᵀDν.
+// U = −W z_g + B z_b + const (NED z of the two centres; U = 0 at z = 0, level attitude), so
+// d/dt(½νᵀMν + U) = τ·ν − νᵀDν.
 
 #include <Eigen/Dense>
 

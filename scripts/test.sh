@@ -5,3 +5,5 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j2
+# Live sessions and the WebSocket stream against the real server (Node's test runner).
+EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/

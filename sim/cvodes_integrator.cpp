@@ -71,6 +71,15 @@ class CvodesIntegrator final : public Integrator {
 
   bool step(double t_stop) override {
     if (t_stop <= t_) return false;
+    // CVodeSetMaxNumSteps only limits the steps taken within one CVode call, and every call here
+    // takes a single step (CV_ONE_STEP), so the run's step budget is enforced here (before this
+    // check, max_steps had no effect on bdf/adams runs).
+    long steps_taken = 0;
+    CVodeGetNumSteps(mem_, &steps_taken);
+    if (steps_taken >= settings_.max_steps) {
+      error_ = "CVODES: maximum number of steps reached";
+      return false;
+    }
     if (t_stop != t_stop_) {
       CVodeSetStopTime(mem_, t_stop);
       t_stop_ = t_stop;
@@ -79,6 +88,14 @@ class CvodesIntegrator final : public Integrator {
     const int flag = CVode(mem_, t_stop, y_, &tret, CV_ONE_STEP);
     if (flag < 0) {
       if (error_.empty()) error_ = std::string("CVODES failed: ") + CVodeGetReturnFlagName(flag);
+      return false;
+    }
+    if (!(tret > t_)) {
+      // The step made no progress (t + h = t). This happens when the right-hand side keeps failing
+      // beyond some t: CVODES retries with smaller steps, creeps towards that t and then takes
+      // zero-length steps forever (only max_steps ended it, after 20 million steps).
+      error_ = "CVODES: no progress at t = " + std::to_string(t_) +
+               " s (step size below the resolution of t; the right-hand side keeps failing?)";
       return false;
     }
     double h = 0.0;
@@ -93,6 +110,16 @@ class CvodesIntegrator final : public Integrator {
 
   void interpolate(double t, double* x, double* q) override {
     t = std::clamp(t, t_prev_, t_);
+    // Before the first step CVODES has no step size yet (h = 0), and CVodeGetDky returns NaN
+    // (it scales by (t − tn)/h); the first output sample at t0 was NaN. The only admissible t is
+    // t0, whose values are still in y_ and q_ (CVode has not written to them yet).
+    long steps_taken = 0;
+    CVodeGetNumSteps(mem_, &steps_taken);
+    if (steps_taken == 0) {
+      std::copy(N_VGetArrayPointer(y_), N_VGetArrayPointer(y_) + n_, x);
+      if (nq_ > 0) std::copy(N_VGetArrayPointer(q_), N_VGetArrayPointer(q_) + nq_, q);
+      return;
+    }
     CVodeGetDky(mem_, t, 0, dky_);
     std::copy(N_VGetArrayPointer(dky_), N_VGetArrayPointer(dky_) + n_, x);
     if (nq_ > 0) {

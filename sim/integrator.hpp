@@ -33,7 +33,10 @@ class Integrator {
   virtual ~Integrator() = default;
   // Start at t0 from x0 (size state_size) and q0 (size quadrature_size).
   virtual void reset(double t0, const double* x0, const double* q0) = 0;
-  // One internal step, never past t_stop. Returns false on failure (see error()).
+  // One internal step. CVODES (bdf, adams) never steps past t_stop and ends exactly on it; rk45
+  // (odeint's dense-output stepper) ignores t_stop, so its last step may end past t_stop — the
+  // interpolant then covers t_stop, and callers must not use states beyond it.
+  // Returns false on failure (see error()).
   virtual bool step(double t_stop) = 0;
   virtual double t() const = 0;
   virtual double t_prev() const = 0;

@@ -60,6 +60,14 @@ class OdeintIntegrator final : public Integrator {
 
   void interpolate(double t, double* x, double* q) override {
     t = std::clamp(t, t_prev_, t_);
+    // Before the first step since reset() the stepper has no interpolant yet (its old-state
+    // buffers are empty, or stale from a previous run): the only admissible t is t0, whose
+    // state is the initial one still held in x_. (Calling calc_state here crashed.)
+    if (stats_.steps == 0) {
+      std::copy(x_.begin(), x_.begin() + n_, x);
+      std::copy(x_.begin() + n_, x_.end(), q);
+      return;
+    }
     stepper_.calc_state(t, tmp_);
     std::copy(tmp_.begin(), tmp_.begin() + n_, x);
     std::copy(tmp_.begin() + n_, tmp_.end(), q);

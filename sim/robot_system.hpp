@@ -6,6 +6,7 @@
 
 #include "sim/ode_system.hpp"
 #include "sim/run_result.hpp"
+#include "sim/run_spec.hpp"
 
 namespace eelab {
 
@@ -30,6 +31,8 @@ class RobotSystem : public OdeSystem {
   virtual double forward_speed(const double* x) const = 0;      // snake v̄_t, ROV surge u [m/s]
   virtual double power(double t, const double* x) = 0;          // actuator power [W]
   virtual double cycle_period_s() const { return 0.0; }         // 0: no gait cycle
+  // Changes the drive from sim time t (see InputEvent); the driver then restarts the integrator.
+  virtual void apply(double t, const InputEvent& event) = 0;
   // Energy balance between states x0 and x1 with quadratures q1 (q0 = 0).
   virtual EnergyAudit audit(const double* x0, const double* x1, const double* q1) = 0;
 };

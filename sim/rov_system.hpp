@@ -29,6 +29,9 @@ class RovSystem final : public RobotSystem {
   double forward_speed(const double* x) const override { return x[7]; }
   double power(double t, const double* x) override;
   EnergyAudit audit(const double* x0, const double* x1, const double* q1) override;
+  void apply(double, const InputEvent& event) override {
+    if (event.tau) tau_ = *event.tau;
+  }
 
  private:
   RovModel model_;

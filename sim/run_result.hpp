@@ -14,7 +14,7 @@ enum class RunStatus { completed, time_limit, diverged, cancelled };
 const char* to_string(RunStatus status);
 
 // Energy balance of a run (all in J): actuator work = ΔKE_rigid + ΔKE_added + ΔU + dissipated.
-// residual = |work − (ΔKE_rigid + ΔKE_added + ΔU + dissipated)| / ∫|P| dt.
+// residual = |work − (ΔKE_rigid + ΔKE_added + ΔU + dissipated)| / max(∫|P| dt, |ΔKE| + |ΔU| + |dissipated|).
 struct EnergyAudit {
   double actuator_work_j = 0, kinetic_rigid_change_j = 0, kinetic_added_change_j = 0, potential_change_j = 0,
          dissipated_j = 0, residual = 0;

@@ -2,6 +2,9 @@
 // A run as plain values: which robot, its parameters, its drive (gait or thrust), when to stop,
 // how to integrate and how often to sample. api/ fills it from JSON and validates it.
 
+#include <optional>
+#include <vector>
+
 #include "models/gait.hpp"
 #include "models/rov_model.hpp"
 #include "models/snake_params.hpp"
@@ -47,6 +50,15 @@ struct RovSpec {
   Vector6d velocity_si() const;  // rates in rad/s
 };
 
+// A change of the drive at sim time t_s (a live session's input change, or a scheduled one):
+// new gait values for the snake, blended over blend_s, or a new thrust for the ROV (a step).
+struct InputEvent {
+  double t_s = 0.0;
+  std::optional<GaitSpec> gait;
+  std::optional<Vector6d> tau;
+  double blend_s = 0.5;
+};
+
 struct RunSpec {
   RobotKind robot = RobotKind::snake;
   SnakeSpec snake;
@@ -54,6 +66,8 @@ struct RunSpec {
   StopSpec stop;
   SolverSettings solver;
   OutputSpec output;
+  std::vector<InputEvent> events;          // in increasing t_s
+  std::optional<double> realtime_factor;   // server sessions: sim seconds per wall second
 };
 
 const char* to_string(RobotKind robot);

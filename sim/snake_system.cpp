@@ -44,7 +44,14 @@ bool SnakeSystem::quadrature_rhs(double t, const double* x, double* qdot) {
   const int ns = model_.state_size(), n = model_.links();
   const Eigen::Map<const Eigen::VectorXd> xs(x, ns);
   control(t, x);
-  if (!(cache_valid_ && t == tcache_ && xs == xcache_)) model_.accelerations(xs, u_, ws_, acc_);
+  if (!(cache_valid_ && t == tcache_ && xs == xcache_)) {
+    model_.accelerations(xs, u_, ws_, acc_);
+    // acc_ now belongs to (t, x): update the key too (without this, a later call at the previous
+    // rhs() point reused these accelerations of another state).
+    xcache_ = xs;
+    tcache_ = t;
+    cache_valid_ = true;
+  }
   double p = 0.0;
   for (int i = 0; i < n - 1; ++i) {
     const double pi = u_[i] * phid_[i];
@@ -106,8 +113,14 @@ EnergyAudit SnakeSystem::audit(const double* x0, const double* x1, const double*
   // Power to the fluid = d/dt KE_added + dissipation.
   r.dissipated_j = q1[kFluid] - r.kinetic_added_change_j;
   const double balance = r.kinetic_rigid_change_j + r.kinetic_added_change_j + r.dissipated_j;
-  r.residual = std::abs(r.actuator_work_j - balance) / std::max(q1[kEnergyAbs], 1e-300);
+  // Relative to the larger of ∫|P| dt and the energy moved between the terms, so that a run
+  // without actuation (τ = 0: the balance is between ΔKE, ΔU and dissipation) is judged too.
+  r.residual = std::abs(r.actuator_work_j - balance) / std::max({q1[kEnergyAbs], std::abs(r.kinetic_rigid_change_j) + std::abs(r.kinetic_added_change_j) + std::abs(r.dissipated_j), 1e-300});
   return r;
+}
+
+void SnakeSystem::apply(double t, const InputEvent& event) {
+  if (event.gait) gait_.change(t, event.gait->to_params(), event.blend_s);
 }
 
 }  // namespace eelab

@@ -35,6 +35,7 @@ class SnakeSystem final : public RobotSystem {
   double power(double t, const double* x) override;
   double cycle_period_s() const override { return gait_.period_s(); }
   EnergyAudit audit(const double* x0, const double* x1, const double* q1) override;
+  void apply(double t, const InputEvent& event) override;
 
   // Joint torques u(t, x) (size n−1), written into the system's buffer.
   const Eigen::VectorXd& control(double t, const double* x);

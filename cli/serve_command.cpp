@@ -1,0 +1,131 @@
+// `eelab serve`: the REST server on an embedded SQLite run store.
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include "api/problem.hpp"
+#include "cli/commands.hpp"
+#include "db/run_store.hpp"
+#include "server/auth.hpp"
+#include "server/http_server.hpp"
+#include "server/meta_handlers.hpp"
+#include "server/router.hpp"
+#include "server/run_manager.hpp"
+#include "server/run_service.hpp"
+#include "server/server_config.hpp"
+#include "server/static_files.hpp"
+#include "server/stream_service.hpp"
+
+namespace eelab::cli {
+
+namespace {
+
+int usage_error(const std::string& detail) {
+  api::Problem p;
+  p.type = "/problems/usage";
+  p.title = "Invalid server configuration";
+  p.status = 400;
+  p.detail = detail;
+  std::cerr << p.to_json().dump(2) << "\n";
+  return 2;
+}
+
+std::string default_web_root() {
+  namespace fs = std::filesystem;
+  for (const fs::path p : {fs::path("web"), fs::path(EELAB_SOURCE_DIR) / "web"})
+    if (fs::exists(p / "index.html")) return p.string();
+  return "";
+}
+
+}  // namespace
+
+int serve_command(const std::vector<std::string>& args) {
+  for (const auto& a : args)
+    if (a == "--help" || a == "-h") {
+      std::cout << server::kServeHelp;
+      return 0;
+    }
+  server::ServerConfig config;
+  try {
+    config = server::parse_server_config(args);
+    server::finalize_server_config(config);
+  } catch (const std::invalid_argument& e) {
+    return usage_error(e.what());
+  }
+  if (config.web_root.empty()) config.web_root = default_web_root();
+
+  // Block the stop signals in every thread; the main thread waits for them with sigwait.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  std::optional<db::RunStore> store;
+  try {
+    store.emplace(db::RunStore::open(config.db_path));
+  } catch (const db::OpenError& e) {
+    std::cerr << "eelab serve: cannot use the database \"" << config.db_path << "\": " << e.what() << "\n";
+    return 1;
+  }
+  const auto cancelled = store->mark_unfinished_as_cancelled();
+  if (cancelled.runs > 0)
+    std::cerr << "eelab serve: " << cancelled.runs << " run(s) left unfinished by the last shutdown marked cancelled\n";
+
+  server::RunService runs(*store, config);
+  server::SessionLimits limits;
+  limits.max_paced_lifetime = std::chrono::seconds(config.max_paced_lifetime_s);
+  limits.max_paused = std::chrono::seconds(config.max_paused_s);
+  server::RunManager manager(config.workers, config.max_queued, runs.callbacks(), limits, config.max_sessions);
+  runs.attach(manager);
+  server::WsLimits ws_limits;
+  ws_limits.stall_timeout = std::chrono::seconds(config.stall_timeout_s);
+  ws_limits.ping_interval = std::chrono::seconds(std::max(1, config.stall_timeout_s / 3));
+  server::StreamService streams(*store, manager, config, ws_limits);
+
+  server::Router router;
+  server::add_meta_routes(router, [&] {
+    return server::HealthInfo{manager.queued(), manager.running(), config.workers};
+  });
+  runs.add_routes(router);
+  server::StaticFiles statics(config.web_root);
+  router.fallback([&](server::HttpRequest& req) {
+    if (req.path.rfind("/api/", 0) == 0)
+      return server::problem_response(404, "Not found", "no resource at " + req.path);
+    return statics.serve(req);
+  });
+
+  server::HttpServer http(config, [&](server::HttpRequest& req) {
+    if (auto denied = server::check_auth(config, req)) return *denied;
+    try {
+      return router.dispatch(req);
+    } catch (...) {
+      return server::problem_for_current_exception();
+    }
+  }, [&](boost::beast::tcp_stream& stream, boost::beast::http::request<boost::beast::http::string_body>& req,
+         server::HttpRequest& parsed) { return streams.upgrade(stream, req, parsed); });
+  unsigned short port = 0;
+  try {
+    port = http.listen();
+  } catch (const std::exception& e) {
+    std::cerr << "eelab serve: cannot listen on " << config.host << ":" << config.port << ": " << e.what() << "\n";
+    return 1;
+  }
+  http.start();
+  std::cout << "eelab serve: listening on http://" << config.host << ":" << port << " (db " << config.db_path
+            << ", " << config.workers << " workers)" << std::endl;
+
+  int sig = 0;
+  sigwait(&stop_signals, &sig);
+  std::cerr << "eelab serve: " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << ", stopping\n";
+  http.stop();
+  http.join();
+  manager.shutdown(config.finish_on_stop);
+  store->flush();
+  store.reset();
+  std::cerr << "eelab serve: stopped\n";
+  return 0;
+}
+
+}  // namespace eelab::cli

@@ -1,0 +1,46 @@
+#include "db/errors.hpp"
+
+#include <sqlite3.h>
+
+#include "db/records.hpp"
+
+namespace eelab::db {
+
+InputError::InputError(std::string field, std::string value, std::string limit)
+    : StoreError(field + ": " + limit + " (got \"" + value + "\")"),
+      field_(std::move(field)),
+      value_(std::move(value)),
+      limit_(std::move(limit)) {}
+
+NotFoundError::NotFoundError(std::string kind, std::string id)
+    : StoreError("no " + kind + " with id \"" + id + "\""), kind_(std::move(kind)), id_(std::move(id)) {}
+
+IdempotencyConflict::IdempotencyConflict(RunRecord existing)
+    : ConflictError("idempotency key \"" + existing.idempotency_key.value_or("") + "\" is already used by run " +
+                    existing.id),
+      existing_(std::make_shared<const RunRecord>(std::move(existing))) {}
+
+const char* to_string(OpenError::Reason reason) {
+  switch (reason) {
+    case OpenError::Reason::not_found: return "not_found";
+    case OpenError::Reason::not_a_database: return "not_a_database";
+    case OpenError::Reason::corrupt: return "corrupt";
+    case OpenError::Reason::schema_too_new: return "schema_too_new";
+    case OpenError::Reason::foreign_database: return "foreign_database";
+    case OpenError::Reason::io: return "io";
+  }
+  return "unknown";
+}
+
+OpenError::OpenError(Reason reason, std::string path, const std::string& detail)
+    : StoreError("cannot open run store " + path + ": " + detail), reason_(reason), path_(std::move(path)) {}
+
+DatabaseError::DatabaseError(int code, const std::string& message)
+    : StoreError("SQLite error " + std::to_string(code) + ": " + message), code_(code) {}
+
+bool DatabaseError::busy() const {
+  const int primary = code_ & 0xff;
+  return primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
+}
+
+}  // namespace eelab::db

@@ -1,0 +1,199 @@
+#include "db/internal/query_plan.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "db/internal/codec.hpp"
+
+namespace eelab::db::detail {
+
+namespace {
+
+std::string join_names(bool (*pick)(const FieldInfo&)) {
+  std::string out;
+  for (const auto& f : fields())
+    if (pick(f)) out += (out.empty() ? "" : ", ") + std::string(f.name);
+  return out;
+}
+
+void check_length(const std::optional<std::string>& v, const char* field, std::size_t max) {
+  if (v && v->size() > max) throw QueryError(field, *v, "at most " + std::to_string(max) + " bytes");
+}
+
+std::string format_number(double v) {
+  nlohmann::json j = v;
+  return j.dump();
+}
+
+}  // namespace
+
+const std::vector<FieldInfo>& fields() {
+  using T = FieldType;
+  // name, type, nullable, sortable, range. The sortable ones each have an index (field, id).
+  static const std::vector<FieldInfo> kFields = {
+      {"id", T::text, false, true, false},
+      {"created_at", T::text, false, true, false},
+      {"started_at", T::text, true, true, false},
+      {"finished_at", T::text, true, true, false},
+      {"links", T::integer, true, true, true},
+      {"alpha_deg", T::real, true, true, true},
+      {"omega_deg_s", T::real, true, true, true},
+      {"delta_deg", T::real, true, true, true},
+      {"gamma_deg", T::real, true, true, true},
+      {"tau_x_n", T::real, true, true, true},
+      {"rtol", T::real, true, true, true},
+      {"distance_m", T::real, true, true, true},
+      {"time_s", T::real, true, true, true},
+      {"energy_j", T::real, true, true, true},
+      {"cot", T::real, true, true, true},
+      {"mean_power_w", T::real, true, true, true},
+      {"mean_speed_m_s", T::real, true, true, true},
+      {"energy_balance_residual", T::real, true, true, true},
+  };
+  return kFields;
+}
+
+const FieldInfo* find_field(std::string_view name) {
+  for (const auto& f : fields())
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+std::string encode_cursor(const Cursor& c) {
+  nlohmann::json v;
+  switch (c.value.index()) {
+    case 1: v = std::get<std::int64_t>(c.value); break;
+    case 2: v = std::get<double>(c.value); break;
+    case 3: v = std::get<std::string>(c.value); break;
+    default: v = nullptr;
+  }
+  const nlohmann::json j = nlohmann::json::array({c.field, c.desc ? 1 : 0, c.null_phase ? 1 : 0, v, c.id});
+  return base64url_encode(j.dump());
+}
+
+Cursor decode_cursor(const std::string& text, const FieldInfo& sort, bool desc) {
+  const std::string rule = "a next_cursor returned for the same sort";
+  const auto bytes = base64url_decode(text);
+  if (!bytes) throw QueryError("cursor", text, rule + " (not base64url)");
+  const auto j = nlohmann::json::parse(*bytes, nullptr, false);
+  if (!j.is_array() || j.size() != 5 || !j[0].is_string() || !j[1].is_number_integer() ||
+      !j[2].is_number_integer() || !j[4].is_string())
+    throw QueryError("cursor", text, rule + " (malformed)");
+  Cursor c;
+  c.field = j[0].get<std::string>();
+  c.desc = j[1].get<int>() != 0;
+  c.null_phase = j[2].get<int>() != 0;
+  c.id = j[4].get<std::string>();
+  if (c.field != sort.name || c.desc != desc)
+    throw QueryError("cursor", text,
+                     rule + " (it was issued for sort=" + (c.desc ? "-" : "") + c.field + ", not sort=" +
+                         (desc ? "-" : "") + std::string(sort.name) + ")");
+  const auto& v = j[3];
+  if (c.null_phase) {
+    if (!v.is_null() || !sort.nullable) throw QueryError("cursor", text, rule + " (malformed)");
+  } else if (sort.type == FieldType::text && v.is_string()) {
+    c.value = v.get<std::string>();
+  } else if (sort.type == FieldType::integer && v.is_number_integer()) {
+    c.value = v.get<std::int64_t>();
+  } else if (sort.type == FieldType::real && v.is_number()) {
+    c.value = v.get<double>();
+  } else {
+    throw QueryError("cursor", text, rule + " (malformed)");
+  }
+  return c;
+}
+
+std::string like_substring(std::string_view text) {
+  std::string out = "%";
+  for (char ch : text) {
+    if (ch == '%' || ch == '_' || ch == '\\') out += '\\';
+    out += ch;
+  }
+  out += '%';
+  return out;
+}
+
+std::string where_clause(const std::vector<std::string>& conditions, const std::vector<std::string>& extra) {
+  std::string out;
+  for (const auto* list : {&conditions, &extra})
+    for (const auto& c : *list) out += (out.empty() ? " WHERE " : " AND ") + c;
+  return out;
+}
+
+ListPlan plan_list(const RunQuery& q) {
+  ListPlan p;
+  auto add = [&](std::string cond, sql::Value v) {
+    p.conditions.push_back(std::move(cond));
+    p.binds.push_back(std::move(v));
+  };
+
+  if (q.robot) {
+    if (*q.robot != "snake" && *q.robot != "rov") throw QueryError("robot", *q.robot, "one of snake, rov");
+    add("r.robot = ?", *q.robot);
+  }
+  if (q.status) {
+    if (!parse_run_state(*q.status))
+      throw QueryError("status", *q.status, "one of queued, running, completed, time_limit, diverged, cancelled, failed");
+    add("r.status = ?", *q.status);
+  }
+  if (q.links) add("r.links = ?", *q.links);
+  check_length(q.pattern, "pattern", 64);
+  if (q.pattern) add("r.pattern = ?", *q.pattern);
+  check_length(q.solver_method, "solver_method", 64);
+  if (q.solver_method) add("r.solver_method = ?", *q.solver_method);
+  check_length(q.sweep_id, "sweep_id", 64);
+  if (q.sweep_id) add("r.sweep_id = ?", *q.sweep_id);
+  check_length(q.tag, "tag", 64);
+  p.tag = q.tag;  // the store picks how to test it (see RunStore::list_runs)
+  check_length(q.text, "q", 200);
+  if (q.text && !q.text->empty()) {
+    for (char ch : *q.text)
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) throw QueryError("q", *q.text, "no control characters");
+    // run_text holds the note and the tags, one per line; q has no newline, so a match lies
+    // within the note or within one tag. Three characters or more: the trigram index.
+    std::size_t chars = 0;
+    for (char ch : *q.text) chars += (static_cast<unsigned char>(ch) & 0xc0) != 0x80;
+    if (chars >= 3) {
+      std::string phrase = "\"";
+      for (char ch : *q.text) phrase += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+      phrase += '"';
+      add("r.seq IN (SELECT rowid FROM run_text WHERE run_text MATCH ?)", phrase);
+    } else {
+      add("r.seq IN (SELECT rowid FROM run_text WHERE run_text.text LIKE ? ESCAPE '\\')", like_substring(*q.text));
+    }
+  }
+  for (const auto& r : q.ranges) {
+    const FieldInfo* f = find_field(r.field);
+    if (!f || !f->range)
+      throw QueryError("range", r.field, "a numeric summary field: " + join_names([](const FieldInfo& x) { return x.range; }));
+    const std::string name(f->name);
+    if (r.min && !std::isfinite(*r.min)) throw QueryError(name + "_min", format_number(*r.min), "a finite number");
+    if (r.max && !std::isfinite(*r.max)) throw QueryError(name + "_max", format_number(*r.max), "a finite number");
+    if (r.min && r.max && *r.min > *r.max)
+      throw QueryError(name + "_min", format_number(*r.min), "<= " + name + "_max (" + format_number(*r.max) + ")");
+    if (r.min) add("r." + name + " >= ?", *r.min);
+    if (r.max) add("r." + name + " <= ?", *r.max);
+  }
+  for (auto [value, field, op] : {std::tuple{&q.created_after, "created_after", " > ?"},
+                                  std::tuple{&q.created_before, "created_before", " < ?"}}) {
+    if (!*value) continue;
+    const auto t = parse_utc(**value);
+    if (!t) throw QueryError(field, **value, "an ISO 8601 time such as 2024-05-01T12:00:00Z or 2024-05-01");
+    add(std::string("r.created_at") + op, format_utc(*t));
+  }
+
+  std::string_view sort = q.sort;
+  p.desc = !sort.empty() && sort.front() == '-';
+  if (p.desc) sort.remove_prefix(1);
+  p.sort = find_field(sort);
+  if (!p.sort || !p.sort->sortable)
+    throw QueryError("sort", q.sort,
+                     "one of " + join_names([](const FieldInfo& x) { return x.sortable; }) + ", with - for descending");
+  if (q.limit < 1 || q.limit > kMaxListLimit)
+    throw QueryError("limit", std::to_string(q.limit), "1 <= limit <= " + std::to_string(kMaxListLimit));
+  p.limit = q.limit;
+  if (q.cursor) p.cursor = decode_cursor(*q.cursor, *p.sort, p.desc);
+  return p;
+}
+
+}  // namespace eelab::db::detail

@@ -1,0 +1,56 @@
+#pragma once
+// RunQuery -> validated plan: a WHERE clause built only from whitelisted fragments, the values
+// to bind to it, the sort column and the decoded cursor. Throws QueryError on bad input.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "db/internal/sqlite.hpp"
+#include "db/run_query.hpp"
+
+namespace eelab::db::detail {
+
+enum class FieldType { text, integer, real };
+
+struct FieldInfo {
+  std::string_view name;  // as the API spells it; also the column of runs
+  FieldType type;
+  bool nullable;  // may be NULL: sorted last, in a second keyset phase
+  bool sortable;
+  bool range;  // <name>_min / <name>_max
+};
+
+const std::vector<FieldInfo>& fields();
+const FieldInfo* find_field(std::string_view name);
+
+struct Cursor {
+  std::string field;
+  bool desc = false;
+  bool null_phase = false;  // the last row had a NULL sort value
+  sql::Value value;         // the last row's sort value (monostate in the null phase)
+  std::string id;           // the last row's id
+};
+std::string encode_cursor(const Cursor& c);
+// Throws QueryError unless `text` is a cursor issued for this sort field and direction.
+Cursor decode_cursor(const std::string& text, const FieldInfo& sort, bool desc);
+
+struct ListPlan {
+  std::vector<std::string> conditions;  // ANDed; each uses only "?" placeholders
+  std::vector<sql::Value> binds;        // one per "?", in order
+  std::optional<std::string> tag;       // exact tag filter, not yet in `conditions`
+  const FieldInfo* sort = nullptr;
+  bool desc = false;
+  std::optional<Cursor> cursor;
+  std::size_t limit = kDefaultListLimit;
+};
+ListPlan plan_list(const RunQuery& q);
+
+// "WHERE a AND b" (or "") from the plan's conditions plus `extra`.
+std::string where_clause(const std::vector<std::string>& conditions, const std::vector<std::string>& extra = {});
+
+// LIKE pattern matching `text` as a substring, with % _ and \ escaped (ESCAPE '\').
+std::string like_substring(std::string_view text);
+
+}  // namespace eelab::db::detail

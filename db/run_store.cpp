@@ -1,0 +1,953 @@
+#include "db/run_store.hpp"
+
+#include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+#include <type_traits>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "db/internal/codec.hpp"
+#include "db/internal/query_plan.hpp"
+#include "db/internal/schema.hpp"
+#include "db/internal/sqlite.hpp"
+#include "db/summary.hpp"
+
+namespace eelab::db {
+
+namespace {
+
+using nlohmann::json;
+
+// ---------------------------------------------------------------------------------------------
+// Columns of a run as every read selects them; read_run() depends on this order.
+constexpr const char* kRunColumns =
+    "r.id, r.robot, r.status, r.created_at, r.started_at, r.finished_at, r.version, r.request_hash, "
+    "r.idempotency_key, r.sweep_id, r.tags, r.note, r.message, "
+    "r.links, r.pattern, r.alpha_deg, r.omega_deg_s, r.delta_deg, r.gamma_deg, r.tau_x_n, r.solver_method, r.rtol, "
+    "r.distance_m, r.time_s, r.energy_j, r.cot, r.mean_power_w, r.mean_speed_m_s, r.energy_balance_residual, "
+    "(SELECT s.row_count FROM samples s WHERE s.run_id = r.id)";
+constexpr int kDocColumn = 30;  // first column after kRunColumns
+constexpr const char* kDocColumns = ", d.request, d.normalized_request, d.result";
+constexpr const char* kDocJoin = " LEFT JOIN run_documents d ON d.run_id = r.id";
+
+std::vector<std::string> parse_tags(const std::string& text) {
+  std::vector<std::string> tags;
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_array())
+    for (const auto& t : j)
+      if (t.is_string()) tags.push_back(t.get<std::string>());
+  return tags;
+}
+
+RunRecord read_run(const sql::Statement& s, bool docs) {
+  RunRecord r;
+  r.id = s.text(0);
+  r.robot = s.text(1);
+  r.status = parse_run_state(s.text(2)).value_or(RunState::failed);
+  r.created_at = s.text(3);
+  r.started_at = s.opt_text(4);
+  r.finished_at = s.opt_text(5);
+  r.version = s.text(6);
+  r.request_hash = s.text(7);
+  r.idempotency_key = s.opt_text(8);
+  r.sweep_id = s.opt_text(9);
+  r.tags = parse_tags(s.text(10));
+  r.note = s.text(11);
+  r.message = s.text(12);
+  auto& m = r.summary;
+  m.links = s.opt_int64(13);
+  m.pattern = s.opt_text(14);
+  m.alpha_deg = s.opt_real(15);
+  m.omega_deg_s = s.opt_real(16);
+  m.delta_deg = s.opt_real(17);
+  m.gamma_deg = s.opt_real(18);
+  m.tau_x_n = s.opt_real(19);
+  m.solver_method = s.opt_text(20);
+  m.rtol = s.opt_real(21);
+  m.distance_m = s.opt_real(22);
+  m.time_s = s.opt_real(23);
+  m.energy_j = s.opt_real(24);
+  m.cot = s.opt_real(25);
+  m.mean_power_w = s.opt_real(26);
+  m.mean_speed_m_s = s.opt_real(27);
+  m.energy_balance_residual = s.opt_real(28);
+  r.sample_rows = s.opt_int64(29).value_or(0);
+  if (docs) {
+    r.request_json = s.text(kDocColumn);
+    r.normalized_request_json = s.text(kDocColumn + 1);
+    r.result_json = s.opt_text(kDocColumn + 2);
+  }
+  return r;
+}
+
+SweepRecord read_sweep(const sql::Statement& s) {
+  SweepRecord r;
+  r.id = s.text(0);
+  r.created_at = s.text(1);
+  r.updated_at = s.text(2);
+  r.status = parse_sweep_state(s.text(3)).value_or(SweepState::failed);
+  r.spec_json = s.text(4);
+  r.total = s.int64(5);
+  r.done = s.int64(6);
+  r.failed = s.int64(7);
+  return r;
+}
+constexpr const char* kSweepColumns = "id, created_at, updated_at, status, spec, total, done, failed";
+
+// The index of a sortable field: (field, id), created by schema version 2; the primary key's for id.
+std::string index_of(const detail::FieldInfo& f) {
+  return f.name == "id" ? std::string("sqlite_autoindex_runs_1") : "runs_by_" + std::string(f.name);
+}
+
+std::string get_run_sql() {
+  return std::string("SELECT ") + kRunColumns + kDocColumns + " FROM runs r" + kDocJoin + " WHERE r.id = ?";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Validation of writes (in the caller's thread, before anything is queued).
+
+bool valid_utf8(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    for (std::size_t k = 1; k < n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) return false;
+    i += n;
+  }
+  return true;
+}
+
+void check_text(const std::string& field, const std::string& value, std::size_t max, bool allow_empty) {
+  if (!allow_empty && value.empty()) throw ValidationError(field, value, "not empty");
+  if (value.size() > max) throw ValidationError(field, value.substr(0, 80), "at most " + std::to_string(max) + " bytes");
+  if (!valid_utf8(value)) throw ValidationError(field, "", "valid UTF-8");
+}
+
+std::vector<std::string> checked_tags(const std::vector<std::string>& tags) {
+  if (tags.size() > 32) throw ValidationError("tags", std::to_string(tags.size()) + " tags", "at most 32 tags");
+  std::vector<std::string> out;
+  std::unordered_set<std::string> seen;
+  for (std::size_t i = 0; i < tags.size(); ++i) {
+    const std::string field = "tags[" + std::to_string(i) + "]";
+    check_text(field, tags[i], 64, false);
+    for (char ch : tags[i])
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+        throw ValidationError(field, tags[i], "no control characters");
+    if (seen.insert(tags[i]).second) out.push_back(tags[i]);  // duplicates are dropped
+  }
+  return out;
+}
+
+json parse_document(const std::string& field, const std::string& text) {
+  json j = json::parse(text, nullptr, false);
+  if (j.is_discarded()) throw ValidationError(field, text.substr(0, 80), "a JSON document");
+  return j;
+}
+
+void check_samples(const SampleTable& t) {
+  if (t.columns.empty() && !t.values.empty())
+    throw ValidationError("samples.columns", "[]", "at least one column when there are values");
+  if (t.columns.size() > 1000) throw ValidationError("samples.columns", std::to_string(t.columns.size()), "<= 1000 columns");
+  for (std::size_t i = 0; i < t.columns.size(); ++i)
+    check_text("samples.columns[" + std::to_string(i) + "]", t.columns[i], 64, false);
+  if (!t.columns.empty() && t.values.size() % t.columns.size() != 0)
+    throw ValidationError("samples.values", std::to_string(t.values.size()) + " values",
+                          "a multiple of the " + std::to_string(t.columns.size()) + " columns");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Writes queued to the writer thread. A task runs inside its batch's transaction, in its own
+// savepoint; its promise is kept until the batch has committed.
+
+struct Writer;
+
+class Task {
+ public:
+  virtual ~Task() = default;
+  virtual bool execute(Writer& w) = 0;             // false: it failed (error kept), roll it back
+  virtual void deliver(std::exception_ptr batch_error) = 0;  // after COMMIT (or its failure)
+};
+
+template <class R, class F>
+class TaskImpl final : public Task {
+ public:
+  explicit TaskImpl(F fn) : fn_(std::move(fn)) {}
+  std::future<R> future() { return promise_.get_future(); }
+
+  bool execute(Writer& w) override {
+    try {
+      if constexpr (std::is_void_v<R>) fn_(w);
+      else value_.emplace(fn_(w));
+      return true;
+    } catch (...) {
+      error_ = std::current_exception();
+      value_.reset();
+      return false;
+    }
+  }
+  void deliver(std::exception_ptr batch_error) override {
+    if (error_) promise_.set_exception(error_);
+    else if (batch_error) promise_.set_exception(batch_error);
+    else if constexpr (std::is_void_v<R>) promise_.set_value();
+    else promise_.set_value(std::move(*value_));
+  }
+
+ private:
+  struct Empty {};
+  F fn_;
+  std::promise<R> promise_;
+  std::optional<std::conditional_t<std::is_void_v<R>, Empty, R>> value_;
+  std::exception_ptr error_;
+};
+
+// The write connection's prepared statements: only the writer thread touches them.
+struct Writer {
+  sql::Connection& conn;
+  sql::Statement get_run, status_of, by_key, sweep_exists, insert_run, insert_doc, insert_tag, delete_tags,
+      set_tags, set_note, mark_running, finish, finish_doc, put_samples, delete_run, cancel_runs, cancel_sweeps,
+      insert_sweep, update_sweep, get_sweep;
+
+  explicit Writer(sql::Connection& c)
+      : conn(c),
+        get_run(c, get_run_sql()),
+        status_of(c, "SELECT status FROM runs WHERE id = ?"),
+        by_key(c, "SELECT id FROM runs WHERE idempotency_key = ?"),
+        sweep_exists(c, "SELECT 1 FROM sweeps WHERE id = ?"),
+        insert_run(c,
+                   "INSERT INTO runs (id, robot, status, created_at, version, request_hash, idempotency_key, "
+                   "sweep_id, tags, note, links, pattern, alpha_deg, omega_deg_s, delta_deg, gamma_deg, tau_x_n, "
+                   "solver_method, rtol, seq) VALUES (?, ?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                   "(SELECT coalesce(max(seq), 0) + 1 FROM runs))"),
+        insert_doc(c, "INSERT INTO run_documents (run_id, request, normalized_request) VALUES (?, ?, ?)"),
+        insert_tag(c, "INSERT INTO run_tags (run_id, tag) VALUES (?, ?)"),
+        delete_tags(c, "DELETE FROM run_tags WHERE run_id = ?"),
+        set_tags(c, "UPDATE runs SET tags = ? WHERE id = ?"),
+        set_note(c, "UPDATE runs SET note = ? WHERE id = ?"),
+        mark_running(c, "UPDATE runs SET status = 'running', started_at = ? WHERE id = ? AND status = 'queued'"),
+        finish(c,
+               "UPDATE runs SET status = ?, finished_at = ?, message = ?, distance_m = ?, time_s = ?, energy_j = ?, "
+               "cot = ?, mean_power_w = ?, mean_speed_m_s = ?, energy_balance_residual = ? "
+               "WHERE id = ? AND status IN ('queued', 'running')"),
+        finish_doc(c, "UPDATE run_documents SET result = ? WHERE run_id = ?"),
+        put_samples(c, "INSERT OR REPLACE INTO samples (run_id, columns, row_count, data) VALUES (?, ?, ?, ?)"),
+        delete_run(c, "DELETE FROM runs WHERE id = ?"),
+        cancel_runs(c,
+                    "UPDATE runs SET status = 'cancelled', finished_at = ?, "
+                    "message = CASE WHEN message = '' THEN ? ELSE message END "
+                    "WHERE status IN ('queued', 'running')"),
+        cancel_sweeps(c,
+                      "UPDATE sweeps SET status = 'cancelled', updated_at = ? WHERE status IN ('queued', 'running')"),
+        insert_sweep(c,
+                     "INSERT INTO sweeps (id, created_at, updated_at, status, spec, total, done, failed) "
+                     "VALUES (?, ?, ?, ?, ?, ?, 0, 0)"),
+        update_sweep(c,
+                     "UPDATE sweeps SET status = coalesce(?, status), done = coalesce(?, done) + ?, "
+                     "failed = coalesce(?, failed) + ?, updated_at = ? WHERE id = ?"),
+        get_sweep(c, std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = ?") {}
+
+  RunRecord load(const std::string& id) {
+    sql::Reset r(get_run);
+    get_run.bind(1, id);
+    if (!get_run.step()) throw NotFoundError("run", id);
+    return read_run(get_run, true);
+  }
+
+  // For a write that matched no row: NotFoundError, or ConflictError naming the status.
+  [[noreturn]] void refuse(const std::string& id, const char* wanted) {
+    sql::Reset r(status_of);
+    status_of.bind(1, id);
+    if (!status_of.step()) throw NotFoundError("run", id);
+    throw ConflictError("run " + id + " is " + status_of.text(0) + ", not " + wanted);
+  }
+
+  void write_tags(const std::string& id, const std::vector<std::string>& tags) {
+    for (const auto& t : tags) insert_tag.bind(1, id).bind(2, t).run();
+  }
+};
+
+// Reader connections, each with its own statements, handed out one per thread at a time.
+struct Reader {
+  sql::Connection conn;
+  sql::Statement get_run, get_samples, get_sweep, list_sweeps;
+  std::unordered_map<std::string, sql::Statement> cache;  // list queries by SQL text
+
+  Reader(const std::string& path, std::chrono::milliseconds busy)
+      : conn(path, SQLITE_OPEN_READWRITE) {
+    sqlite3_busy_timeout(conn.get(), static_cast<int>(busy.count()));
+    // Readers map the file (shared by all of them through the OS page cache).
+    conn.exec("PRAGMA query_only = ON; PRAGMA cache_size = -16000; PRAGMA mmap_size = 1073741824;");
+    get_run = sql::Statement(conn, get_run_sql());
+    get_samples = sql::Statement(conn, "SELECT columns, row_count, data FROM samples WHERE run_id = ?");
+    get_sweep = sql::Statement(conn, std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = ?");
+    list_sweeps = sql::Statement(
+        conn, std::string("SELECT ") + kSweepColumns + " FROM sweeps ORDER BY created_at DESC, id DESC LIMIT ?");
+  }
+
+  sql::Statement& cached(const std::string& text) {
+    auto it = cache.find(text);
+    if (it != cache.end()) return it->second;
+    if (cache.size() >= 256) cache.clear();  // the whitelist keeps the variety small
+    return cache.emplace(text, sql::Statement(conn, text)).first->second;
+  }
+};
+
+}  // namespace
+
+// -----------------------------------------------------------------------------------------------
+struct RunStore::Impl {
+  std::string path;
+  StoreOptions options;
+  int schema_version = 0;
+  detail::IdGenerator ids;
+
+  sql::Connection write_conn;
+  std::unique_ptr<Writer> writer;
+  std::thread thread;
+
+  std::mutex queue_mutex;
+  std::condition_variable work_ready, space_ready;
+  std::deque<std::unique_ptr<Task>> queue;
+  bool stopping = false;
+  WriterStats stats;  // guarded by queue_mutex
+  std::size_t writes_since_optimize = 0;  // writer thread only
+
+  mutable std::mutex pool_mutex;
+  mutable std::condition_variable pool_ready;
+  mutable std::vector<std::unique_ptr<Reader>> idle;
+  mutable std::size_t readers_open = 0;
+
+  mutable std::mutex progress_mutex;
+  std::unordered_map<std::string, RunProgress> progress;
+
+  ~Impl() { stop(); }
+
+  // --- writer ------------------------------------------------------------------------------
+  template <class R, class F>
+  std::future<R> enqueue(F fn) {
+    auto task = std::make_unique<TaskImpl<R, F>>(std::move(fn));
+    auto fut = task->future();
+    {
+      std::unique_lock lock(queue_mutex);
+      space_ready.wait(lock, [&] { return stopping || queue.size() < options.queue_capacity; });
+      if (stopping) throw StoreError("the run store is closed");
+      queue.push_back(std::move(task));
+    }
+    work_ready.notify_one();
+    return fut;
+  }
+
+  void writer_loop() {
+    std::vector<std::unique_ptr<Task>> batch;
+    for (;;) {
+      {
+        std::unique_lock lock(queue_mutex);
+        work_ready.wait(lock, [&] { return stopping || !queue.empty(); });
+        if (queue.empty()) return;  // stopping, and everything is written
+        while (!queue.empty() && batch.size() < options.max_batch) {
+          batch.push_back(std::move(queue.front()));
+          queue.pop_front();
+        }
+      }
+      space_ready.notify_all();
+      run_batch(batch);
+      writes_since_optimize += batch.size();
+      batch.clear();
+      if (writes_since_optimize >= 10'000) {  // keep the planner's statistics current as the store grows
+        writes_since_optimize = 0;
+        try {
+          write_conn.exec("PRAGMA optimize");
+        } catch (...) {  // statistics only: a failure here loses nothing
+        }
+      }
+    }
+  }
+
+  void run_batch(std::vector<std::unique_ptr<Task>>& batch) {
+    std::exception_ptr batch_error;
+    std::uint64_t failed = 0;
+    try {
+      sql::Transaction tx(write_conn, sql::Transaction::Mode::immediate);
+      for (auto& task : batch) {
+        sql::Savepoint sp(write_conn);
+        if (task->execute(*writer)) {
+          sp.release();
+        } else {
+          ++failed;
+        }
+      }
+      tx.commit();
+    } catch (...) {
+      batch_error = std::current_exception();
+    }
+    {
+      std::lock_guard lock(queue_mutex);
+      stats.writes += batch.size();
+      stats.failed_writes += batch_error ? batch.size() : failed;
+      if (!batch_error) ++stats.batches;
+    }
+    for (auto& task : batch) task->deliver(batch_error);
+  }
+
+  void stop() noexcept {
+    {
+      std::lock_guard lock(queue_mutex);
+      if (stopping && !thread.joinable()) return;
+      stopping = true;
+    }
+    work_ready.notify_all();
+    space_ready.notify_all();
+    if (thread.joinable()) thread.join();
+    {
+      std::lock_guard lock(pool_mutex);
+      idle.clear();  // every lease has been returned: the store is being destroyed
+    }
+    if (writer) {  // only a store that opened fully is written to here
+      try {
+        write_conn.exec("PRAGMA optimize");
+      } catch (...) {
+      }
+      writer.reset();  // finalize the statements before the connection closes
+    }
+    write_conn.close();
+  }
+
+  // --- readers -----------------------------------------------------------------------------
+  class Lease {
+   public:
+    Lease(const Impl& impl, std::unique_ptr<Reader> r) : impl_(impl), r_(std::move(r)) {}
+    ~Lease() {
+      {
+        std::lock_guard lock(impl_.pool_mutex);
+        if (r_) impl_.idle.push_back(std::move(r_));
+      }
+      impl_.pool_ready.notify_one();
+    }
+    Lease(const Lease&) = delete;
+    Lease& operator=(const Lease&) = delete;
+    Reader* operator->() { return r_.get(); }
+    Reader& operator*() { return *r_; }
+
+   private:
+    const Impl& impl_;
+    std::unique_ptr<Reader> r_;
+  };
+
+  Lease reader() const {
+    std::unique_lock lock(pool_mutex);
+    pool_ready.wait(lock, [&] { return !idle.empty() || readers_open < options.max_readers; });
+    if (!idle.empty()) {
+      auto r = std::move(idle.back());
+      idle.pop_back();
+      return Lease(*this, std::move(r));
+    }
+    ++readers_open;
+    lock.unlock();
+    try {
+      return Lease(*this, std::make_unique<Reader>(path, options.busy_timeout));
+    } catch (...) {
+      std::lock_guard relock(pool_mutex);
+      --readers_open;
+      pool_ready.notify_one();
+      throw;
+    }
+  }
+
+  void attach_progress(RunRecord& r) const {
+    if (r.status != RunState::running) return;
+    std::lock_guard lock(progress_mutex);
+    if (auto it = progress.find(r.id); it != progress.end()) r.progress = it->second;
+  }
+  void drop_progress(const std::string& id) {
+    std::lock_guard lock(progress_mutex);
+    progress.erase(id);
+  }
+};
+
+// -----------------------------------------------------------------------------------------------
+RunStore::RunStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+RunStore::RunStore(RunStore&&) noexcept = default;
+RunStore& RunStore::operator=(RunStore&&) noexcept = default;
+RunStore::~RunStore() = default;
+
+int RunStore::latest_schema_version() { return detail::latest_schema_version(); }
+
+RunStore RunStore::open(const std::string& path, StoreOptions options) {
+  using R = OpenError::Reason;
+  std::error_code ec;
+  const bool exists = std::filesystem::exists(path, ec);
+  if (!exists && !options.create) throw OpenError(R::not_found, path, "no such file (and create is off)");
+  if (exists && std::filesystem::is_directory(path, ec)) throw OpenError(R::io, path, "is a directory");
+
+  options.queue_capacity = std::max<std::size_t>(1, options.queue_capacity);
+  options.max_batch = std::max<std::size_t>(1, options.max_batch);
+  options.max_readers = std::max<std::size_t>(1, options.max_readers);
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->options = options;
+  try {
+    impl->write_conn = sql::Connection(path, SQLITE_OPEN_READWRITE | (options.create ? SQLITE_OPEN_CREATE : 0));
+  } catch (const DatabaseError& e) {
+    throw OpenError(R::io, path, e.what());
+  }
+  auto& conn = impl->write_conn;
+  sqlite3_busy_timeout(conn.get(), static_cast<int>(options.busy_timeout.count()));
+
+  // Nothing is written before the file has passed these checks.
+  impl->schema_version = detail::inspect_database(conn, path, options.verify_on_open);
+
+  try {
+    const auto mode = sql::query_value(conn, "PRAGMA journal_mode = WAL");
+    if (mode.index() != 3 || std::get<std::string>(mode) != "wal")
+      throw OpenError(R::io, path, "cannot switch to WAL mode (is the file system local?)");
+    conn.exec(options.durability == Durability::full ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
+    conn.exec("PRAGMA foreign_keys = ON; PRAGMA cache_size = -16000;");
+    detail::migrate(conn, detail::latest_schema_version());
+    impl->schema_version = detail::latest_schema_version();
+    conn.exec("PRAGMA optimize");
+    impl->writer = std::make_unique<Writer>(conn);
+  } catch (const DatabaseError& e) {
+    throw OpenError(R::io, path, e.what());
+  }
+  Impl* raw = impl.get();
+  impl->thread = std::thread([raw] { raw->writer_loop(); });
+  return RunStore(std::move(impl));
+}
+
+// --- runs --------------------------------------------------------------------------------------
+std::future<RunRecord> RunStore::submit_run(NewRun in) {
+  check_text("request_hash", in.request_hash, 128, true);
+  check_text("version", in.version, 128, true);
+  check_text("note", in.note, 10'000, true);
+  if (in.idempotency_key) check_text("idempotency_key", *in.idempotency_key, 200, false);
+  if (in.sweep_id) check_text("sweep_id", *in.sweep_id, 64, false);
+  parse_document("request", in.request_json);
+  const json normalized = parse_document("normalized_request", in.normalized_request_json);
+
+  RunRecord rec;
+  rec.robot = robot_of_request(normalized);
+  summarize_request(normalized, rec.summary);
+  const Timestamp created = in.created_at.value_or(std::chrono::system_clock::now());
+  rec.id = impl_->ids.next(created);
+  rec.status = RunState::queued;
+  rec.created_at = format_utc(created);
+  rec.version = std::move(in.version);
+  rec.request_hash = std::move(in.request_hash);
+  rec.idempotency_key = std::move(in.idempotency_key);
+  rec.sweep_id = std::move(in.sweep_id);
+  rec.tags = checked_tags(in.tags);
+  rec.note = std::move(in.note);
+  rec.request_json = std::move(in.request_json);
+  rec.normalized_request_json = std::move(in.normalized_request_json);
+  const std::string tags_json = json(rec.tags).dump();
+
+  return impl_->enqueue<RunRecord>([rec = std::move(rec), tags_json](Writer& w) mutable {
+    if (rec.idempotency_key) {
+      std::optional<std::string> existing;
+      {
+        sql::Reset r(w.by_key);
+        w.by_key.bind(1, *rec.idempotency_key);
+        if (w.by_key.step()) existing = w.by_key.text(0);
+      }
+      if (existing) throw IdempotencyConflict(w.load(*existing));
+    }
+    if (rec.sweep_id) {
+      sql::Reset r(w.sweep_exists);
+      w.sweep_exists.bind(1, *rec.sweep_id);
+      if (!w.sweep_exists.step()) throw NotFoundError("sweep", *rec.sweep_id);
+    }
+    const auto& m = rec.summary;
+    w.insert_run.bind(1, rec.id)
+        .bind(2, rec.robot)
+        .bind(3, rec.created_at)
+        .bind(4, rec.version)
+        .bind(5, rec.request_hash)
+        .bind(6, rec.idempotency_key)
+        .bind(7, rec.sweep_id)
+        .bind(8, tags_json)
+        .bind(9, rec.note)
+        .bind(10, m.links)
+        .bind(11, m.pattern)
+        .bind(12, m.alpha_deg)
+        .bind(13, m.omega_deg_s)
+        .bind(14, m.delta_deg)
+        .bind(15, m.gamma_deg)
+        .bind(16, m.tau_x_n)
+        .bind(17, m.solver_method)
+        .bind(18, m.rtol)
+        .run();
+    w.insert_doc.bind(1, rec.id).bind(2, rec.request_json).bind(3, rec.normalized_request_json).run();
+    w.write_tags(rec.id, rec.tags);
+    return std::move(rec);
+  });
+}
+
+RunRecord RunStore::create_run(NewRun run) { return submit_run(std::move(run)).get(); }
+
+std::future<void> RunStore::mark_running(const std::string& id, Timestamp started_at) {
+  return impl_->enqueue<void>([id, at = format_utc(started_at)](Writer& w) {
+    w.mark_running.bind(1, at).bind(2, id).run();
+    if (w.conn.changes() == 0) w.refuse(id, "queued");
+  });
+}
+
+std::future<void> RunStore::finish_run(const std::string& id, FinishRun f) {
+  if (!is_terminal(f.status))
+    throw ValidationError("status", to_string(f.status), "a terminal status (completed, time_limit, diverged, cancelled, failed)");
+  check_text("message", f.message, 10'000, true);
+  RunSummary summary;
+  std::optional<std::string> result;
+  if (!f.result_json.empty()) {
+    const json doc = parse_document("result", f.result_json);
+    summarize_result(doc, summary);
+    if (f.message.empty())
+      if (auto it = doc.find("message"); doc.is_object() && it != doc.end() && it->is_string()) f.message = it->get<std::string>();
+    result = std::move(f.result_json);
+  }
+  std::optional<std::pair<std::string, std::vector<unsigned char>>> samples;  // columns JSON, data
+  std::int64_t rows = 0;
+  if (f.samples) {
+    check_samples(*f.samples);
+    rows = static_cast<std::int64_t>(f.samples->rows());
+    samples.emplace(json(f.samples->columns).dump(), detail::pack_doubles(f.samples->values));
+  }
+  Impl* impl = impl_.get();
+  return impl_->enqueue<void>([impl, id, status = std::string(to_string(f.status)),
+                               at = format_utc(f.finished_at.value_or(std::chrono::system_clock::now())),
+                               message = std::move(f.message), summary, result = std::move(result),
+                               samples = std::move(samples), rows](Writer& w) {
+    w.finish.bind(1, status)
+        .bind(2, at)
+        .bind(3, message)
+        .bind(4, summary.distance_m)
+        .bind(5, summary.time_s)
+        .bind(6, summary.energy_j)
+        .bind(7, summary.cot)
+        .bind(8, summary.mean_power_w)
+        .bind(9, summary.mean_speed_m_s)
+        .bind(10, summary.energy_balance_residual)
+        .bind(11, id)
+        .run();
+    if (w.conn.changes() == 0) w.refuse(id, "queued or running");
+    w.finish_doc.bind(1, result).bind(2, id).run();
+    if (samples) {
+      w.put_samples.bind(1, id).bind(2, samples->first).bind(3, rows);
+      w.put_samples.bind_blob(4, samples->second.data(), samples->second.size());
+      w.put_samples.run();
+    }
+    impl->drop_progress(id);
+  });
+}
+
+void RunStore::update_progress(const std::string& id, const RunProgress& progress) {
+  std::lock_guard lock(impl_->progress_mutex);
+  impl_->progress[id] = progress;
+}
+
+std::optional<RunRecord> RunStore::get_run(const std::string& id) const {
+  auto r = impl_->reader();
+  auto& s = r->get_run;
+  sql::Reset reset(s);
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  RunRecord rec = read_run(s, true);
+  impl_->attach_progress(rec);
+  return rec;
+}
+
+RunPage RunStore::list_runs(const RunQuery& query) const {
+  const detail::ListPlan plan = detail::plan_list(query);
+  const std::string col = "r." + std::string(plan.sort->name);
+  const char* dir = plan.desc ? " DESC" : " ASC";
+  const char* after = plan.desc ? " < " : " > ";
+  const std::string select_columns = std::string("SELECT ") + kRunColumns + (query.include_documents ? kDocColumns : "");
+
+  RunPage page;
+  const bool resume_in_null_phase = plan.cursor && plan.cursor->null_phase;
+  std::size_t value_rows = 0;
+  {
+    auto r = impl_->reader();
+    sql::Transaction read(r->conn, sql::Transaction::Mode::deferred);  // one snapshot for count and items
+
+    // The tag filter is read from run_tags (IN) for the count; for the page see `walk` below.
+    std::vector<std::string> conditions = plan.conditions;
+    std::vector<sql::Value> binds = plan.binds;
+    const std::string tag_in = "r.id IN (SELECT t.run_id FROM run_tags t WHERE t.tag = ?)";
+    if (plan.tag) {
+      conditions.push_back(tag_in);
+      binds.push_back(*plan.tag);
+    }
+    if (plan.tag && plan.conditions.empty()) {  // the tag alone: its rows in run_tags are the count
+      auto& n = r->cached("SELECT count(*) FROM run_tags WHERE tag = ?");
+      sql::Reset reset_n(n);
+      n.bind(1, *plan.tag);
+      page.total = n.step() ? n.int64(0) : 0;
+    } else {
+      auto& s = r->cached("SELECT count(*) FROM runs r" + detail::where_clause(conditions));
+      sql::Reset reset(s);
+      int i = 1;
+      for (const auto& v : binds) s.bind(i++, v);
+      if (s.step()) page.total = s.int64(0);
+    }
+    std::int64_t runs = 0;  // ~ the number of runs (max(seq) is one index step, count(*) a scan)
+    {
+      auto& m = r->cached("SELECT coalesce(max(seq), 0) FROM runs");
+      sql::Reset reset_m(m);
+      runs = m.step() ? m.int64(0) : 0;
+    }
+    // Which index answers the page. Walking the sort index and filtering costs about
+    // limit * runs / matches rows; reading the matches through a filter's index and sorting them
+    // costs about `matches`. The count is known, so the cheaper plan is forced when the walk wins
+    // (the planner's estimates are often far off for such combinations); otherwise SQLite picks.
+    // A tag filter follows: probed per row (EXISTS) on a walk, read from run_tags (IN) otherwise.
+    const std::int64_t page_rows = static_cast<std::int64_t>(plan.limit + 1);
+    const bool walk = !plan.conditions.empty() || plan.tag ? page.total * page.total > page_rows * runs : false;
+    if (walk && plan.tag) conditions.back() = "EXISTS (SELECT 1 FROM run_tags t WHERE t.tag = ? AND t.run_id = r.id)";
+    const std::string select = select_columns + " FROM runs r" + (walk ? " INDEXED BY " + index_of(*plan.sort) : "") +
+                               (query.include_documents ? kDocJoin : "");
+
+    // Keyset pages in up to two phases: rows with a sort value (ordered by value, id), then, for a
+    // nullable field, the rows without one (ordered by id). The cursor says where to resume.
+    const std::size_t want = plan.limit + 1;  // one more than a page tells whether there is a next
+    auto run_phase = [&](const std::string& sql_text, const std::vector<sql::Value>& extra) {
+      auto& s = r->cached(sql_text);
+      sql::Reset reset(s);
+      int i = 1;
+      for (const auto& v : binds) s.bind(i++, v);
+      for (const auto& v : extra) s.bind(i++, v);
+      s.bind(i, static_cast<std::int64_t>(want - page.items.size()));
+      while (s.step()) page.items.push_back(read_run(s, query.include_documents));
+    };
+    if (!resume_in_null_phase) {
+      std::vector<std::string> extra_cond;
+      std::vector<sql::Value> extra;
+      if (plan.sort->nullable) extra_cond.push_back(col + " IS NOT NULL");
+      if (plan.cursor) {
+        if (plan.sort->name == "id") {
+          extra_cond.push_back("r.id" + std::string(after) + "?");
+          extra.push_back(plan.cursor->id);
+        } else {
+          extra_cond.push_back("(" + col + ", r.id)" + after + "(?, ?)");
+          extra.push_back(plan.cursor->value);
+          extra.push_back(plan.cursor->id);
+        }
+      }
+      const std::string order =
+          plan.sort->name == "id" ? std::string(" ORDER BY r.id") + dir : " ORDER BY " + col + dir + ", r.id" + dir;
+      run_phase(select + detail::where_clause(conditions, extra_cond) + order + " LIMIT ?", extra);
+      value_rows = page.items.size();
+    }
+    if (plan.sort->nullable && page.items.size() < want) {
+      std::vector<std::string> extra_cond{col + " IS NULL"};
+      std::vector<sql::Value> extra;
+      if (resume_in_null_phase) {
+        extra_cond.push_back("r.id" + std::string(after) + "?");
+        extra.push_back(plan.cursor->id);
+      }
+      run_phase(select + detail::where_clause(conditions, extra_cond) + " ORDER BY r.id" + dir + " LIMIT ?", extra);
+    }
+    read.commit();
+  }  // the connection goes back to the pool
+
+  if (page.items.size() > plan.limit) {
+    page.items.resize(plan.limit);
+    const std::size_t last = plan.limit - 1;
+    detail::Cursor c;
+    c.field = std::string(plan.sort->name);
+    c.desc = plan.desc;
+    c.id = page.items[last].id;
+    c.null_phase = resume_in_null_phase || last >= value_rows;
+    if (!c.null_phase) {
+      const RunRecord& it = page.items[last];
+      const auto& m = it.summary;
+      const std::string_view f = plan.sort->name;
+      auto real = [](const std::optional<double>& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
+      auto text = [](const std::optional<std::string>& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
+      if (f == "id") c.value = it.id;
+      else if (f == "created_at") c.value = it.created_at;
+      else if (f == "started_at") c.value = text(it.started_at);
+      else if (f == "finished_at") c.value = text(it.finished_at);
+      else if (f == "links") c.value = m.links ? sql::Value(*m.links) : sql::Value();
+      else if (f == "alpha_deg") c.value = real(m.alpha_deg);
+      else if (f == "omega_deg_s") c.value = real(m.omega_deg_s);
+      else if (f == "delta_deg") c.value = real(m.delta_deg);
+      else if (f == "gamma_deg") c.value = real(m.gamma_deg);
+      else if (f == "tau_x_n") c.value = real(m.tau_x_n);
+      else if (f == "rtol") c.value = real(m.rtol);
+      else if (f == "distance_m") c.value = real(m.distance_m);
+      else if (f == "time_s") c.value = real(m.time_s);
+      else if (f == "energy_j") c.value = real(m.energy_j);
+      else if (f == "cot") c.value = real(m.cot);
+      else if (f == "mean_power_w") c.value = real(m.mean_power_w);
+      else if (f == "mean_speed_m_s") c.value = real(m.mean_speed_m_s);
+      else if (f == "energy_balance_residual") c.value = real(m.energy_balance_residual);
+      else throw StoreError("internal: no cursor value for sort field " + std::string(f));
+    }
+    page.next_cursor = detail::encode_cursor(c);
+  }
+  for (auto& item : page.items) impl_->attach_progress(item);
+  return page;
+}
+
+std::optional<SampleTable> RunStore::get_samples(const std::string& id) const {
+  auto r = impl_->reader();
+  auto& s = r->get_samples;
+  sql::Reset reset(s);
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  SampleTable t;
+  for (const auto& c : json::parse(s.text(0))) t.columns.push_back(c.get<std::string>());
+  const auto data = s.blob(2);
+  t.values = detail::unpack_doubles(data.data(), data.size());
+  return t;
+}
+
+RunRecord RunStore::patch_run(const std::string& id, const RunPatch& patch) {
+  std::optional<std::vector<std::string>> tags;
+  if (patch.tags) tags = checked_tags(*patch.tags);
+  if (patch.note) check_text("note", *patch.note, 10'000, true);
+  return impl_->enqueue<RunRecord>([id, tags, note = patch.note](Writer& w) {
+    if (tags) {
+      w.set_tags.bind(1, json(*tags).dump()).bind(2, id).run();
+      if (w.conn.changes() == 0) throw NotFoundError("run", id);
+      w.delete_tags.bind(1, id).run();
+      w.write_tags(id, *tags);
+    }
+    if (note) {
+      w.set_note.bind(1, *note).bind(2, id).run();
+      if (w.conn.changes() == 0) throw NotFoundError("run", id);
+    }
+    return w.load(id);
+  }).get();
+}
+
+bool RunStore::delete_run(const std::string& id) {
+  Impl* impl = impl_.get();
+  return impl_->enqueue<bool>([impl, id](Writer& w) {
+    w.delete_run.bind(1, id).run();
+    const bool deleted = w.conn.changes() > 0;
+    impl->drop_progress(id);
+    return deleted;
+  }).get();
+}
+
+CancelledCounts RunStore::mark_unfinished_as_cancelled(Timestamp now) {
+  return impl_->enqueue<CancelledCounts>([at = format_utc(now)](Writer& w) {
+    CancelledCounts n;
+    w.cancel_runs.bind(1, at).bind(2, "cancelled: the server stopped before the run finished").run();
+    n.runs = w.conn.changes();
+    w.cancel_sweeps.bind(1, at).run();
+    n.sweeps = w.conn.changes();
+    return n;
+  }).get();
+}
+
+// --- sweeps ------------------------------------------------------------------------------------
+SweepRecord RunStore::create_sweep(NewSweep in) {
+  parse_document("spec", in.spec_json);
+  if (in.total < 0) throw ValidationError("total", std::to_string(in.total), ">= 0");
+  SweepRecord rec;
+  const Timestamp created = in.created_at.value_or(std::chrono::system_clock::now());
+  rec.id = impl_->ids.next(created);
+  rec.created_at = rec.updated_at = format_utc(created);
+  rec.status = in.status;
+  rec.spec_json = std::move(in.spec_json);
+  rec.total = in.total;
+  return impl_->enqueue<SweepRecord>([rec = std::move(rec)](Writer& w) mutable {
+    w.insert_sweep.bind(1, rec.id)
+        .bind(2, rec.created_at)
+        .bind(3, rec.updated_at)
+        .bind(4, to_string(rec.status))
+        .bind(5, rec.spec_json)
+        .bind(6, rec.total)
+        .run();
+    return std::move(rec);
+  }).get();
+}
+
+std::future<void> RunStore::update_sweep(const std::string& id, SweepUpdate u) {
+  if (u.done && *u.done < 0) throw ValidationError("done", std::to_string(*u.done), ">= 0");
+  if (u.failed && *u.failed < 0) throw ValidationError("failed", std::to_string(*u.failed), ">= 0");
+  return impl_->enqueue<void>([id, u, at = format_utc(std::chrono::system_clock::now())](Writer& w) {
+    w.update_sweep.bind(1, u.status ? std::optional<std::string>(to_string(*u.status)) : std::nullopt)
+        .bind(2, u.done)
+        .bind(3, u.done_add)
+        .bind(4, u.failed)
+        .bind(5, u.failed_add)
+        .bind(6, at)
+        .bind(7, id)
+        .run();
+    if (w.conn.changes() == 0) throw NotFoundError("sweep", id);
+  });
+}
+
+std::optional<SweepRecord> RunStore::get_sweep(const std::string& id) const {
+  auto r = impl_->reader();
+  auto& s = r->get_sweep;
+  sql::Reset reset(s);
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return read_sweep(s);
+}
+
+std::vector<SweepRecord> RunStore::list_sweeps(std::size_t limit) const {
+  if (limit < 1 || limit > kMaxListLimit)
+    throw QueryError("limit", std::to_string(limit), "1 <= limit <= " + std::to_string(kMaxListLimit));
+  auto r = impl_->reader();
+  auto& s = r->list_sweeps;
+  sql::Reset reset(s);
+  s.bind(1, static_cast<std::int64_t>(limit));
+  std::vector<SweepRecord> out;
+  while (s.step()) out.push_back(read_sweep(s));
+  return out;
+}
+
+// --- maintenance -------------------------------------------------------------------------------
+bool RunStore::integrity_check(std::vector<std::string>* problems) const {
+  std::vector<std::string> found;
+  {
+    auto r = impl_->reader();
+    const auto integrity = sql::query_texts(r->conn, "PRAGMA integrity_check");
+    if (integrity.size() != 1 || integrity[0] != "ok") found = integrity;
+    sql::Statement s(r->conn, "PRAGMA foreign_key_check", false);
+    sql::Reset reset(s);
+    while (s.step())
+      found.push_back("foreign key violation in " + s.text(0) + " rowid " + s.text(1) + " -> " + s.text(2));
+  }
+  // The free-text index against its content: FTS5's check is spelled as an INSERT (it changes
+  // nothing), so it runs on the writer.
+  try {
+    impl_->enqueue<void>([](Writer& w) { w.conn.exec("INSERT INTO run_text (run_text) VALUES ('integrity-check')"); })
+        .get();
+  } catch (const std::exception& e) {
+    found.push_back(std::string("run_text: ") + e.what());
+  }
+  if (problems) *problems = found;
+  return found.empty();
+}
+
+void RunStore::flush() {
+  impl_->enqueue<void>([](Writer&) {}).get();
+}
+
+void RunStore::optimize() {
+  impl_->enqueue<void>([](Writer& w) { w.conn.exec("ANALYZE"); }).get();
+}
+
+WriterStats RunStore::writer_stats() const {
+  std::lock_guard lock(impl_->queue_mutex);
+  WriterStats s = impl_->stats;
+  s.queued = impl_->queue.size();
+  return s;
+}
+
+int RunStore::schema_version() const { return impl_->schema_version; }
+const std::string& RunStore::path() const { return impl_->path; }
+
+}  // namespace eelab::db

@@ -1,0 +1,115 @@
+#pragma once
+// The SQLite run store (see docs/database.md).
+//
+// Threads: every method may be called from any thread. Writes go to one writer thread that
+// owns the write connection, through a bounded queue (a caller blocks while it is full); the
+// writer commits a transaction per batch of queued writes, and a write's future resolves only
+// once its batch is committed (with synchronous=FULL: on disk). Reads use a small pool of
+// their own connections and never wait for the writer (WAL). A read sees every write whose
+// future has resolved; a write still queued may not be visible yet.
+//
+// Errors: see db/errors.hpp. A write that fails leaves the rest of its batch unaffected (each
+// write runs in its own savepoint) and delivers its exception through its future.
+
+#include <chrono>
+#include <cstdint>
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "db/errors.hpp"
+#include "db/records.hpp"
+#include "db/run_query.hpp"
+
+namespace eelab::db {
+
+enum class Durability {
+  full,    // PRAGMA synchronous=FULL: a committed write survives a crash and a power loss
+  normal,  // PRAGMA synchronous=NORMAL: survives a process crash; a power loss may lose the last commits
+};
+
+struct StoreOptions {
+  bool create = true;                       // create the file if missing
+  Durability durability = Durability::full;
+  std::chrono::milliseconds busy_timeout{5000};
+  std::size_t queue_capacity = 1024;        // queued writes before callers block
+  std::size_t max_batch = 256;              // writes per transaction at most
+  std::size_t max_readers = 4;              // reader connections at most (opened on demand)
+  bool verify_on_open = true;               // PRAGMA quick_check on an existing database
+};
+
+struct CancelledCounts {
+  std::int64_t runs = 0, sweeps = 0;
+};
+
+struct WriterStats {
+  std::uint64_t writes = 0;         // writes executed (succeeded or failed)
+  std::uint64_t failed_writes = 0;  // writes whose future holds an exception
+  std::uint64_t batches = 0;        // transactions committed
+  std::size_t queued = 0;           // writes waiting now
+};
+
+class RunStore {
+ public:
+  // Opens (or creates) the store at `path`: checks the file, migrates its schema forward and
+  // starts the writer. Throws OpenError when the file cannot be used; the file is then untouched.
+  static RunStore open(const std::string& path, StoreOptions options = {});
+
+  RunStore(RunStore&&) noexcept;
+  RunStore& operator=(RunStore&&) noexcept;
+  // Drains the queue, commits, stops the writer and closes every connection.
+  ~RunStore();
+
+  // --- runs -------------------------------------------------------------------------------
+  // A new run, status queued, with a fresh time-ordered id. Waits for the commit.
+  // Throws IdempotencyConflict (with the existing run) when the key is taken, ValidationError
+  // on bad input, NotFoundError when sweep_id names no sweep.
+  RunRecord create_run(NewRun run);
+  std::future<RunRecord> submit_run(NewRun run);  // the same without waiting
+
+  // queued -> running. ConflictError if the run is not queued, NotFoundError if there is none.
+  std::future<void> mark_running(const std::string& id, Timestamp started_at = std::chrono::system_clock::now());
+  // queued|running -> a terminal state, with the result document, its summary and the samples.
+  // ConflictError if the run has already finished, NotFoundError if there is none.
+  std::future<void> finish_run(const std::string& id, FinishRun finish);
+  // In memory only; returned with the run by get_run()/list_runs() until it finishes.
+  void update_progress(const std::string& id, const RunProgress& progress);
+
+  std::optional<RunRecord> get_run(const std::string& id) const;
+  RunPage list_runs(const RunQuery& query) const;  // QueryError on bad input
+  std::optional<SampleTable> get_samples(const std::string& id) const;
+
+  // Replaces the tags and/or the note; returns the run as committed. NotFoundError if none.
+  RunRecord patch_run(const std::string& id, const RunPatch& patch);
+  // Purges the run with its documents, tags and samples. False if there was none.
+  bool delete_run(const std::string& id);
+
+  // At startup: every run left queued or running (by a crash, a SIGTERM...) becomes
+  // cancelled, and so does every sweep left queued or running.
+  CancelledCounts mark_unfinished_as_cancelled(Timestamp now = std::chrono::system_clock::now());
+
+  // --- sweeps -----------------------------------------------------------------------------
+  SweepRecord create_sweep(NewSweep sweep);
+  std::future<void> update_sweep(const std::string& id, SweepUpdate update);
+  std::optional<SweepRecord> get_sweep(const std::string& id) const;
+  std::vector<SweepRecord> list_sweeps(std::size_t limit = 100) const;  // newest first
+
+  // --- maintenance ------------------------------------------------------------------------
+  // PRAGMA integrity_check and foreign_key_check; the problems found go to `problems`.
+  bool integrity_check(std::vector<std::string>* problems = nullptr) const;
+  void flush();     // returns once every write queued before the call is committed
+  void optimize();  // refreshes the planner's statistics (ANALYZE); also done at open and close
+  WriterStats writer_stats() const;
+  int schema_version() const;
+  const std::string& path() const;
+  static int latest_schema_version();
+
+ private:
+  struct Impl;
+  explicit RunStore(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace eelab::db

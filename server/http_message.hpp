@@ -1,0 +1,45 @@
+#pragma once
+// Plain HTTP request/response values. Handlers take and return these, so they can be tested
+// without sockets; server/http_session.cpp converts to and from Boost.Beast messages.
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/problem.hpp"
+
+namespace eelab::server {
+
+struct HttpRequest {
+  std::string method;  // "GET", "POST", ...
+  std::string path;    // decoded path without the query, e.g. "/api/v1/runs/abc"
+  std::map<std::string, std::string> query;    // decoded query parameters (last one wins)
+  std::map<std::string, std::string> headers;  // lower-case names
+  std::string body;
+  std::map<std::string, std::string> params;   // path parameters filled by the router
+
+  std::string header(const std::string& lower_name) const;
+  std::optional<std::string> query_value(const std::string& name) const;
+};
+
+struct HttpResponse {
+  int status = 200;
+  std::vector<std::pair<std::string, std::string>> headers;
+  std::string content_type = "application/json";
+  std::string body;
+
+  void set_header(const std::string& name, const std::string& value);
+};
+
+HttpResponse json_response(int status, const nlohmann::json& body);
+HttpResponse problem_response(const api::Problem& problem);
+// A problem with just a status, a title and a detail.
+HttpResponse problem_response(int status, const std::string& title, const std::string& detail,
+                              const std::string& type = "about:blank");
+
+// Splits "path?query" and percent-decodes both; returns false on a malformed escape.
+bool parse_target(const std::string& target, std::string& path, std::map<std::string, std::string>& query);
+
+}  // namespace eelab::server

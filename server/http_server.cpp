@@ -1,0 +1,63 @@
+#include "server/http_server.hpp"
+
+#include <boost/asio/strand.hpp>
+
+#include "server/http_session.hpp"
+
+namespace eelab::server {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+HttpServer::HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade)
+    : config_(config), handler_(std::move(handler)), upgrade_(std::move(upgrade)), ioc_(config.io_threads), acceptor_(asio::make_strand(ioc_)),
+      connections_(std::make_shared<std::atomic<int>>(0)) {}
+
+HttpServer::~HttpServer() {
+  stop();
+  join();
+}
+
+unsigned short HttpServer::listen() {
+  const auto addr = asio::ip::make_address(config_.host == "localhost" ? "127.0.0.1" : config_.host);
+  tcp::endpoint ep(addr, config_.port);
+  acceptor_.open(ep.protocol());
+  acceptor_.set_option(asio::socket_base::reuse_address(true));
+  acceptor_.bind(ep);
+  acceptor_.listen(asio::socket_base::max_listen_connections);
+  do_accept();
+  return acceptor_.local_endpoint().port();
+}
+
+void HttpServer::do_accept() {
+  acceptor_.async_accept(asio::make_strand(ioc_), [this](boost::system::error_code ec, tcp::socket socket) {
+    if (ec == asio::error::operation_aborted || !acceptor_.is_open()) return;
+    if (!ec) {
+      const int n = connections_->fetch_add(1) + 1;
+      std::make_shared<HttpSession>(std::move(socket), config_, handler_, upgrade_, connections_,
+                                    n > config_.max_connections)
+          ->run();
+    }
+    do_accept();
+  });
+}
+
+void HttpServer::start() {
+  for (int i = 0; i < config_.io_threads; ++i) threads_.emplace_back([this] { ioc_.run(); });
+}
+
+void HttpServer::stop() {
+  asio::post(acceptor_.get_executor(), [this] {
+    boost::system::error_code ec;
+    acceptor_.close(ec);
+  });
+  ioc_.stop();
+}
+
+void HttpServer::join() {
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
+  threads_.clear();
+}
+
+}  // namespace eelab::server

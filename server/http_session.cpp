@@ -1,0 +1,119 @@
+#include "server/http_session.hpp"
+
+#include <boost/asio/dispatch.hpp>
+#include <boost/beast/version.hpp>
+#include <boost/beast/websocket/rfc6455.hpp>
+
+namespace eelab::server {
+
+namespace beast = boost::beast;
+namespace http = beast::http;
+
+HttpSession::HttpSession(boost::asio::ip::tcp::socket&& socket, const ServerConfig& config,
+                         const RequestHandler& handler, const UpgradeHandler& upgrade,
+                         std::shared_ptr<std::atomic<int>> connections, bool over_limit)
+    : stream_(std::move(socket)), config_(config), handler_(handler), upgrade_(upgrade),
+      connections_(std::move(connections)), over_limit_(over_limit) {}
+
+HttpSession::~HttpSession() { connections_->fetch_sub(1); }
+
+void HttpSession::run() {
+  boost::asio::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+}
+
+void HttpSession::do_read() {
+  parser_.emplace();
+  parser_->body_limit(config_.body_limit);
+  parser_->header_limit(16 * 1024);
+  stream_.expires_after(config_.header_timeout);
+  http::async_read_header(stream_, buffer_, *parser_,
+                          beast::bind_front_handler(&HttpSession::on_read_header, shared_from_this()));
+}
+
+void HttpSession::on_read_header(beast::error_code ec, std::size_t) {
+  if (ec == http::error::end_of_stream || ec == beast::error::timeout || ec == boost::asio::error::eof ||
+      ec == boost::asio::error::connection_reset)
+    return do_close();
+  if (ec == http::error::header_limit) return send(problem_response(431, "Request header fields too large", "header limit is 16 KiB"), false);
+  if (ec) return send(problem_response(400, "Bad request", std::string("malformed HTTP request: ") + ec.message()), false);
+  // A declared body over the limit is refused before it is read.
+  if (auto len = parser_->content_length(); len && *len > config_.body_limit)
+    return send(problem_response(413, "Payload too large",
+                                 "body of " + std::to_string(*len) + " bytes is over the limit of " +
+                                     std::to_string(config_.body_limit) + " bytes"),
+                false);
+  stream_.expires_after(config_.body_timeout);
+  http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+}
+
+void HttpSession::on_read(beast::error_code ec, std::size_t) {
+  if (ec == http::error::body_limit)
+    return send(problem_response(413, "Payload too large",
+                                 "body is over the limit of " + std::to_string(config_.body_limit) + " bytes"),
+                false);
+  if (ec == beast::error::timeout) return send(problem_response(408, "Request timeout", "the body did not arrive in time"), false);
+  if (ec == http::error::end_of_stream || ec == boost::asio::error::eof || ec == boost::asio::error::connection_reset)
+    return do_close();
+  if (ec) return send(problem_response(400, "Bad request", std::string("malformed HTTP request: ") + ec.message()), false);
+
+  auto& msg = parser_->get();
+  const bool keep_alive = msg.keep_alive();
+  if (over_limit_) {
+    auto r = problem_response(503, "Too many connections", "the server's connection limit is reached; retry later");
+    r.set_header("Retry-After", "1");
+    return send(std::move(r), false);
+  }
+  HttpRequest req;
+  req.method = std::string(msg.method_string());
+  if (!parse_target(std::string(msg.target()), req.path, req.query))
+    return send(problem_response(400, "Bad request", "malformed percent-encoding in the request target"), keep_alive);
+  for (const auto& f : msg) {
+    std::string name(f.name_string());
+    for (auto& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    req.headers[name] = std::string(f.value());
+  }
+  if (boost::beast::websocket::is_upgrade(msg) && upgrade_) {
+    // The upgrade handler takes the stream (and answers the handshake) unless it refuses.
+    if (auto refused = upgrade_(stream_, msg, req)) return send(std::move(*refused), false);
+    return;
+  }
+  req.body = std::move(msg.body());
+  HttpResponse resp;
+  try {
+    resp = handler_(req);
+  } catch (const std::exception& e) {
+    resp = problem_response(500, "Internal error", e.what());
+  }
+  if (req.method == "HEAD") resp.body.clear();
+  send(std::move(resp), keep_alive);
+}
+
+void HttpSession::send(HttpResponse r, bool keep_alive) {
+  auto res = std::make_shared<http::response<http::string_body>>();
+  res->version(11);
+  res->result(static_cast<http::status>(r.status));
+  res->set(http::field::server, "eelab");
+  if (r.status != 304 && r.status != 204) res->set(http::field::content_type, r.content_type);
+  for (const auto& [k, v] : r.headers) res->set(k, v);
+  res->keep_alive(keep_alive);
+  res->body() = std::move(r.body);
+  res->prepare_payload();
+  response_ = res;
+  stream_.expires_after(config_.body_timeout);
+  http::async_write(stream_, *res, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), keep_alive));
+}
+
+void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
+  response_.reset();
+  if (ec) return do_close();
+  if (!keep_alive) return do_close();
+  do_read();
+}
+
+void HttpSession::do_close() {
+  beast::error_code ec;
+  stream_.socket().shutdown(boost::asio::ip::tcp::socket::shutdown_send, ec);
+  stream_.close();
+}
+
+}  // namespace eelab::server

@@ -1,0 +1,359 @@
+#include "server/live_session.hpp"
+
+#include <algorithm>
+#include <boost/asio/post.hpp>
+#include <cmath>
+
+#include "api/run_request_json.hpp"
+#include "api/run_result_json.hpp"
+#include "sim/snake_system.hpp"
+
+namespace eelab::server {
+
+using nlohmann::json;
+namespace asio = boost::asio;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+const char* action_name(LiveSession::Action a) {
+  return a == LiveSession::Action::pause ? "pause" : a == LiveSession::Action::resume ? "resume" : "stop";
+}
+}  // namespace
+
+std::shared_ptr<const std::string> encode_frame(const json& frame, unsigned fields, bool msgpack) {
+  const json* out = &frame;
+  json filtered;
+  if (fields != kAllFields && frame.value("type", "") == "state") {
+    filtered = frame;
+    if (!(fields & kPose)) {
+      for (const char* k : {"x_m", "y_m", "heading_deg", "pose", "velocity"}) filtered.erase(k);
+    }
+    if (!(fields & kLinks)) filtered.erase("links");
+    if (!(fields & kJoints)) filtered.erase("joints_deg");
+    if (!(fields & kSpeed)) filtered.erase("speed_m_s");
+    if (!(fields & kPower)) filtered.erase("power_w");
+    if (!(fields & kEnergy)) filtered.erase("energy_j");
+    out = &filtered;
+  }
+  if (msgpack) {
+    const auto bytes = json::to_msgpack(*out);
+    return std::make_shared<const std::string>(bytes.begin(), bytes.end());
+  }
+  return std::make_shared<const std::string>(out->dump());
+}
+
+LiveSession::LiveSession(asio::io_context& io, std::string id, RunSpec spec, SessionLimits limits, FinishFn on_finish,
+                         std::function<void()> on_done)
+    : strand_(asio::make_strand(io)), timer_(strand_), pause_timer_(strand_), id_(std::move(id)),
+      spec_(std::move(spec)), limits_(limits), on_finish_(std::move(on_finish)), on_done_(std::move(on_done)),
+      current_gait_(spec_.snake.gait), current_tau_(spec_.rov.tau) {}
+
+void LiveSession::start() {
+  asio::post(strand_, [self = shared_from_this()] {
+    self->system_ = make_robot_system(self->spec_);
+    self->hooks_.keep_samples = true;
+    self->hooks_.on_sample = [raw = self.get()](const Sample& s, const double* x) { raw->on_sample(s, x); };
+    try {
+      self->driver_ = std::make_unique<RunDriver>(*self->system_, self->spec_.stop, self->spec_.solver,
+                                                  self->spec_.output, self->hooks_);
+    } catch (const std::exception& e) {
+      RunResult r;
+      r.status = RunStatus::diverged;
+      r.message = std::string("run failed: ") + e.what();
+      self->ended_ = true;
+      if (self->on_finish_) self->on_finish_(self->id_, self->spec_, r);
+      if (self->on_done_) self->on_done_();
+      return;
+    }
+    self->wall_start_ = Clock::now();
+    self->send_event({{"event", "status"}, {"status", "running"}, {"t_s", 0.0}});
+    self->tick();
+  });
+}
+
+void LiveSession::tick() {
+  if (ended_ || paused_) return;
+  double target;
+  if (spec_.realtime_factor) {
+    const auto now = Clock::now();
+    if (now - wall_start_ - paused_total_ > limits_.max_paced_lifetime) {
+      driver_->cancel();
+      finish();
+      return;
+    }
+    const double wall = std::chrono::duration<double>(now - wall_start_ - paused_total_).count();
+    target = wall * *spec_.realtime_factor;
+  } else {
+    target = driver_->now() + 1.0;  // one second of sim time per slice
+  }
+  // Scheduled input changes (a replayed record) apply at their times.
+  bool done = false;
+  while (!done && next_scheduled_ < spec_.events.size() && spec_.events[next_scheduled_].t_s <= target) {
+    const InputEvent& e = spec_.events[next_scheduled_++];
+    done = driver_->advance(e.t_s);
+    if (!done) {
+      system_->apply(driver_->now(), e);
+      driver_->restart_at_now();
+      if (e.gait) current_gait_ = *e.gait;
+      if (e.tau) current_tau_ = *e.tau;
+    }
+  }
+  if (!done) done = driver_->advance(target);
+  {
+    std::lock_guard lock(progress_mutex_);
+    if (spec_.realtime_factor) {
+      const double wall = std::chrono::duration<double>(Clock::now() - wall_start_ - paused_total_).count();
+      progress_.behind_s = std::max(0.0, wall * *spec_.realtime_factor - driver_->now());
+    }
+  }
+  if (done) return finish();
+  schedule_next();
+}
+
+void LiveSession::schedule_next() {
+  if (!spec_.realtime_factor) {
+    asio::post(strand_, [self = shared_from_this()] { self->tick(); });
+    return;
+  }
+  // Wake at the wall time of the next output sample (or in 20 ms of sim-paced time without samples).
+  const double rate = spec_.output.rate_hz > 0 ? spec_.output.rate_hz : 50.0;
+  const double t_next = (std::floor(driver_->now() * rate + 1e-9) + 1.0) / rate;
+  const auto wake = wall_start_ + paused_total_ +
+                    std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_next / *spec_.realtime_factor));
+  timer_.expires_at(wake);
+  timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
+    if (!ec) self->tick();
+  });
+}
+
+void LiveSession::finish() {
+  if (ended_) return;
+  ended_ = true;
+  timer_.cancel();
+  pause_timer_.cancel();
+  RunResult result = driver_->finish();
+  // The input changes become part of the run's record: the scheduled ones that applied and the
+  // live ones, in time order.
+  RunSpec recorded = spec_;
+  recorded.events.resize(next_scheduled_);
+  recorded.events.insert(recorded.events.end(), live_events_.begin(), live_events_.end());
+  std::stable_sort(recorded.events.begin(), recorded.events.end(),
+                   [](const InputEvent& a, const InputEvent& b) { return a.t_s < b.t_s; });
+  const json result_doc = api::result_json(recorded, result);
+  if (on_finish_) on_finish_(id_, recorded, result);
+  summary_ = json{{"type", "summary"}, {"run_id", id_}, {"status", to_string(result.status)}, {"result", result_doc}};
+  send_event({{"event", "status"}, {"status", to_string(result.status)}, {"t_s", result.time_s}});
+  broadcast(*summary_, FrameKind::summary);
+  subscribers_.clear();
+  if (on_done_) on_done_();
+}
+
+void LiveSession::on_sample(const Sample& s, const double* x) {
+  const double wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
+  json f = {{"type", "state"},        {"seq", next_seq_++},         {"t", s.t_s}, {"wall_ms", wall_ms},
+            {"distance_m", s.distance_m}, {"speed_m_s", s.speed_m_s}, {"power_w", s.power_w},
+            {"energy_j", s.energy_j}};
+  if (spec_.robot == RobotKind::snake) {
+    const auto& snake = static_cast<const SnakeSystem&>(*system_);
+    const auto& model = snake.model();
+    const int n = model.links();
+    const Eigen::Map<const Eigen::VectorXd> xs(x, model.state_size());
+    Eigen::VectorXd X(n), Y(n), phi(n - 1), phid(n - 1);
+    model.link_positions(xs, X, Y);
+    model.joints(xs, phi, phid);
+    json links = json::array();
+    for (int i = 0; i < n; ++i) links.push_back({X[i], Y[i], xs[i] * kRadToDeg});
+    json joints = json::array();
+    for (int i = 0; i < n - 1; ++i) joints.push_back(phi[i] * kRadToDeg);
+    f["x_m"] = s.x_m;
+    f["y_m"] = s.y_m;
+    f["heading_deg"] = s.yaw_rad * kRadToDeg;
+    f["links"] = std::move(links);
+    f["joints_deg"] = std::move(joints);
+  } else {
+    f["pose"] = {s.x_m, s.y_m, s.z_m, s.roll_rad * kRadToDeg, s.pitch_rad * kRadToDeg, s.yaw_rad * kRadToDeg};
+    json vel = json::array();
+    for (int i = 7; i < 13; ++i) vel.push_back(i < 10 ? x[i] : x[i] * kRadToDeg);
+    f["velocity"] = std::move(vel);
+  }
+  {
+    std::lock_guard lock(progress_mutex_);
+    progress_.sim_time_s = s.t_s;
+    progress_.distance_m = s.distance_m;
+    progress_.energy_j = s.energy_j;
+  }
+  auto text = encode_frame(f, kAllFields, false);
+  ring_.push_back({f["seq"].get<long>(), text});
+  ring_bytes_ += text->size();
+  while (ring_bytes_ > limits_.ring_bytes && ring_.size() > 1) {
+    ring_bytes_ -= ring_.front().json->size();
+    ring_.pop_front();
+  }
+  broadcast(f, FrameKind::state, text);
+}
+
+void LiveSession::broadcast(const json& frame, FrameKind kind, std::shared_ptr<const std::string> full_json) {
+  if (subscribers_.empty()) return;
+  // Encode once per (fields, encoding) among the subscribers that take this frame.
+  std::vector<std::pair<unsigned, std::shared_ptr<const std::string>>> cache;
+  if (full_json) cache.emplace_back(kAllFields, full_json);
+  const double t = kind == FrameKind::state ? frame["t"].get<double>() : 0.0;
+  const bool last = kind == FrameKind::state && ended_;
+  for (auto& sub : subscribers_) {
+    if (kind == FrameKind::state && !last) {
+      if (t - sub->last_sent_t < 1.0 / sub->options.rate_hz - 1e-9) continue;  // per-subscriber decimation
+      sub->last_sent_t = t;
+    }
+    const unsigned key = (kind == FrameKind::state ? sub->options.fields : kAllFields) | (sub->options.msgpack ? 0x100u : 0u);
+    std::shared_ptr<const std::string> bytes;
+    for (auto& [k, b] : cache)
+      if (k == key) bytes = b;
+    if (!bytes) {
+      bytes = encode_frame(frame, key & 0xffu, sub->options.msgpack);
+      cache.emplace_back(key, bytes);
+    }
+    sub->deliver(bytes, sub->options.msgpack, kind);
+  }
+}
+
+void LiveSession::send_event(json event) {
+  event["type"] = "event";
+  event["event_seq"] = next_event_seq_++;
+  event["last_seq"] = next_seq_ - 1;
+  events_.push_back(event);
+  broadcast(event, FrameKind::event);
+}
+
+json LiveSession::hello() const {
+  json h = {{"type", "hello"},
+            {"run_id", id_},
+            {"robot", to_string(spec_.robot)},
+            {"output_rate_hz", spec_.output.rate_hz},
+            {"realtime_factor", spec_.realtime_factor ? json(*spec_.realtime_factor) : json(nullptr)},
+            {"last_seq", next_seq_ - 1},
+            {"status", ended_ ? "ended" : paused_ ? "paused" : "running"}};
+  if (spec_.robot == RobotKind::snake) {
+    h["links"] = spec_.snake.params.links;
+    h["link_length_m"] = spec_.snake.params.link_length_m;
+  }
+  return h;
+}
+
+void LiveSession::subscribe(std::shared_ptr<Subscriber> sub) {
+  asio::post(strand_, [self = shared_from_this(), sub] {
+    json h = self->hello();
+    h["stream_rate_hz"] = sub->options.rate_hz;
+    sub->deliver(encode_frame(h, kAllFields, sub->options.msgpack), sub->options.msgpack, FrameKind::hello);
+    for (const auto& e : self->events_) sub->deliver(encode_frame(e, kAllFields, sub->options.msgpack), sub->options.msgpack, FrameKind::event);
+    if (sub->options.since) {
+      // Replay what the ring still holds after `since`; tell the client what it no longer holds.
+      const long since = *sub->options.since;
+      const long first = self->ring_.empty() ? self->next_seq_ : self->ring_.front().seq;
+      if (since + 1 < first) {
+        const json lag = {{"type", "lag"}, {"dropped", first - since - 1}, {"reason", "older than the replay ring"}};
+        sub->deliver(encode_frame(lag, kAllFields, sub->options.msgpack), sub->options.msgpack, FrameKind::lag);
+      }
+      const bool as_is = sub->options.fields == kAllFields && !sub->options.msgpack;
+      for (const auto& f : self->ring_)
+        if (f.seq > since)
+          sub->deliver(as_is ? f.json : encode_frame(json::parse(*f.json), sub->options.fields, sub->options.msgpack),
+                       sub->options.msgpack, FrameKind::state);
+    }
+    if (self->summary_) {
+      sub->deliver(encode_frame(*self->summary_, kAllFields, sub->options.msgpack), sub->options.msgpack, FrameKind::summary);
+      return;
+    }
+    self->subscribers_.push_back(sub);
+  });
+}
+
+void LiveSession::unsubscribe(const Subscriber* sub) {
+  asio::post(strand_, [self = shared_from_this(), sub] {
+    auto& v = self->subscribers_;
+    v.erase(std::remove_if(v.begin(), v.end(), [&](const auto& s) { return s.get() == sub; }), v.end());
+  });
+}
+
+void LiveSession::control(Action action, std::function<void(std::string)> done) {
+  asio::post(strand_, [self = shared_from_this(), action, done] {
+    if (self->ended_) return done("the run has already ended");
+    if (!self->driver_) return done("the run has not started yet");
+    const double t = self->driver_->now();
+    switch (action) {
+      case Action::pause:
+        if (self->paused_) return done("the run is already paused");
+        self->paused_ = true;
+        self->pause_start_ = Clock::now();
+        self->timer_.cancel();
+        self->pause_timer_.expires_after(self->limits_.max_paused);
+        self->pause_timer_.async_wait([self](const boost::system::error_code& ec) {
+          if (!ec && self->paused_ && !self->ended_) {
+            self->send_event({{"event", "stop"}, {"t_s", self->driver_->now()}, {"reason", "paused for too long"}});
+            self->driver_->cancel();
+            self->finish();
+          }
+        });
+        break;
+      case Action::resume:
+        if (!self->paused_) return done("the run is not paused");
+        self->paused_ = false;
+        self->paused_total_ += Clock::now() - self->pause_start_;
+        self->pause_timer_.cancel();
+        break;
+      case Action::stop: break;
+    }
+    {
+      std::lock_guard lock(self->progress_mutex_);
+      self->progress_.paused = self->paused_;
+    }
+    self->send_event({{"event", action_name(action)}, {"t_s", t}});
+    done("");
+    if (action == Action::stop) {
+      self->driver_->cancel();
+      self->finish();
+    } else if (action == Action::resume) {
+      self->tick();
+    }
+  });
+}
+
+void LiveSession::change_inputs(json body, std::function<void(json, std::optional<api::Problem>)> done) {
+  asio::post(strand_, [self = shared_from_this(), body = std::move(body), done] {
+    api::Problem conflict;
+    conflict.status = 409;
+    conflict.title = "Run not running";
+    if (self->ended_ || !self->driver_) {
+      conflict.detail = "the run has ended or not started";
+      return done(nullptr, conflict);
+    }
+    InputEvent e;
+    try {
+      e = api::parse_input_change(body, self->spec_, self->current_gait_, self->current_tau_);
+    } catch (const api::ProblemError& err) {
+      return done(nullptr, err.problem());
+    }
+    e.t_s = self->driver_->now();
+    self->system_->apply(e.t_s, e);
+    self->driver_->restart_at_now();
+    self->live_events_.push_back(e);
+    if (e.gait) self->current_gait_ = *e.gait;
+    if (e.tau) self->current_tau_ = *e.tau;
+    json ev = {{"event", "inputs"}, {"t_s", e.t_s}};
+    if (e.gait) {
+      ev["gait"] = api::gait_json(*e.gait);
+      ev["blend_s"] = e.blend_s;
+    }
+    if (e.tau) ev["thrust"] = {{"tau", std::vector<double>(e.tau->data(), e.tau->data() + 6)}};
+    self->send_event(ev);
+    done(self->events_.back(), std::nullopt);
+  });
+}
+
+RunProgress LiveSession::progress() const {
+  std::lock_guard lock(progress_mutex_);
+  return progress_;
+}
+
+}  // namespace eelab::server

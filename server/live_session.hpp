@@ -1,0 +1,123 @@
+#pragma once
+// One run as a live session on the simulation pool. The session advances its RunDriver in
+// slices on its own strand: as fast as possible (slices of 1 s of sim time, so runs share the
+// workers fairly), or paced against the wall clock (realtime_factor sim seconds per second,
+// woken by a timer at each output sample — a waiting session holds no thread). It can be
+// paused, resumed, stopped and given new inputs between two slices, and fans its samples out to
+// subscribers: each frame is encoded once per (fields, encoding) and the bytes are shared.
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/strand.hpp>
+#include <chrono>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/problem.hpp"
+#include "sim/run_driver.hpp"
+#include "sim/simulate.hpp"
+
+namespace eelab::server {
+
+enum class FrameKind { hello, state, event, summary, lag };
+
+// Field groups of a state frame (seq, t and distance_m are always present).
+enum StreamField : unsigned { kPose = 1, kLinks = 2, kJoints = 4, kSpeed = 8, kPower = 16, kEnergy = 32, kAllFields = 63 };
+
+struct StreamOptions {
+  double rate_hz = 30;  // 1..240
+  unsigned fields = kAllFields;
+  bool msgpack = false;
+  std::optional<long> since;  // resume after this state seq
+};
+
+// A receiver of encoded frames (a WebSocket connection). deliver() must not block.
+class Subscriber {
+ public:
+  virtual ~Subscriber() = default;
+  virtual void deliver(std::shared_ptr<const std::string> bytes, bool binary, FrameKind kind) = 0;
+  StreamOptions options;
+  double last_sent_t = -1e300;
+};
+
+std::shared_ptr<const std::string> encode_frame(const nlohmann::json& frame, unsigned fields, bool msgpack);
+
+struct SessionLimits {
+  std::chrono::seconds max_paced_lifetime{3600};  // a paced session is stopped after this
+  std::chrono::seconds max_paused{600};           // a paused session is stopped after this
+  std::size_t ring_bytes = 512 * 1024;            // state frames kept for reconnects (JSON bytes)
+};
+
+struct RunProgress {
+  double sim_time_s = 0, distance_m = 0, energy_j = 0;
+  double behind_s = 0;  // paced runs: how far the simulation lags the wall clock (sim seconds)
+  bool paused = false;
+};
+
+class LiveSession : public std::enable_shared_from_this<LiveSession> {
+ public:
+  using FinishFn = std::function<void(const std::string& id, const RunSpec& spec, const RunResult& result)>;
+  LiveSession(boost::asio::io_context& io, std::string id, RunSpec spec, SessionLimits limits, FinishFn on_finish,
+              std::function<void()> on_done);
+
+  void start();
+  // Control (thread-safe; done is called on the session's strand with "" or an error).
+  enum class Action { pause, resume, stop };
+  void control(Action action, std::function<void(std::string error)> done);
+  // New inputs from the next step. `body` is the PATCH body; done gets the event or a problem.
+  void change_inputs(nlohmann::json body, std::function<void(nlohmann::json event, std::optional<api::Problem>)> done);
+  void subscribe(std::shared_ptr<Subscriber> subscriber);
+  void unsubscribe(const Subscriber* subscriber);
+
+  RunProgress progress() const;
+  const std::string& id() const { return id_; }
+  bool paced() const { return spec_.realtime_factor.has_value(); }
+  nlohmann::json hello() const;
+
+ private:
+  void tick();
+  void schedule_next();
+  void finish();
+  void on_sample(const Sample& s, const double* x);
+  void broadcast(const nlohmann::json& frame, FrameKind kind, std::shared_ptr<const std::string> full_json = nullptr);
+  void send_event(nlohmann::json event);
+  void check_paused_limit();
+
+  boost::asio::strand<boost::asio::io_context::executor_type> strand_;
+  boost::asio::steady_timer timer_, pause_timer_;
+  std::string id_;
+  RunSpec spec_;
+  SessionLimits limits_;
+  FinishFn on_finish_;
+  std::function<void()> on_done_;
+  std::unique_ptr<RobotSystem> system_;
+  RunHooks hooks_;
+  std::unique_ptr<RunDriver> driver_;
+  std::vector<std::shared_ptr<Subscriber>> subscribers_;
+  struct RingFrame {
+    long seq;
+    std::shared_ptr<const std::string> json;  // the full frame as JSON text
+  };
+  std::deque<RingFrame> ring_;
+  std::size_t ring_bytes_ = 0;
+  long next_seq_ = 0, next_event_seq_ = 0;
+  std::vector<nlohmann::json> events_;          // event frames sent (for late subscribers)
+  std::vector<InputEvent> live_events_;         // input changes made during the session
+  std::size_t next_scheduled_ = 0;              // next of spec_.events (scheduled changes) to apply
+  GaitSpec current_gait_;
+  Vector6d current_tau_;
+  bool paused_ = false, ended_ = false;
+  std::chrono::steady_clock::time_point wall_start_, pause_start_;
+  std::chrono::steady_clock::duration paused_total_{};
+  mutable std::mutex progress_mutex_;
+  RunProgress progress_;
+  std::optional<nlohmann::json> summary_;
+};
+
+}  // namespace eelab::server

@@ -1,0 +1,507 @@
+#include "server/run_service.hpp"
+
+#include <future>
+#include <set>
+#include <sstream>
+
+#include "api/run_request_json.hpp"
+#include "api/run_result_json.hpp"
+#include "api/version.hpp"
+
+namespace eelab::server {
+
+using nlohmann::json;
+
+namespace {
+
+db::RunState state_of(RunStatus s) {
+  switch (s) {
+    case RunStatus::completed: return db::RunState::completed;
+    case RunStatus::time_limit: return db::RunState::time_limit;
+    case RunStatus::diverged: return db::RunState::diverged;
+    case RunStatus::cancelled: return db::RunState::cancelled;
+  }
+  return db::RunState::failed;
+}
+
+json version_document(const std::string& v) {
+  const auto plus = v.find('+');
+  return {{"release", v.substr(0, plus)}, {"commit", plus == std::string::npos ? "unknown" : v.substr(plus + 1)}};
+}
+
+template <class T>
+json opt(const std::optional<T>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+bool is_json_body(const HttpRequest& req) {
+  std::string ct = req.header("content-type");
+  for (auto& c : ct) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto semi = ct.find(';');
+  std::string base = ct.substr(0, semi);
+  while (!base.empty() && base.back() == ' ') base.pop_back();
+  return base == "application/json" || (base.size() > 5 && base.compare(base.size() - 5, 5, "+json") == 0);
+}
+
+HttpResponse unsupported_media_type(const HttpRequest& req) {
+  const std::string ct = req.header("content-type");
+  return problem_response(415, "Unsupported media type",
+                          "the body must be application/json, got " + (ct.empty() ? std::string("no Content-Type") : "\"" + ct + "\""),
+                          "/problems/unsupported-media-type");
+}
+
+HttpResponse invalid(const std::string& field, const json& value, const std::string& limit) {
+  api::Problem p = api::invalid_fields({{field, value, limit}});
+  p.title = "Invalid parameters";
+  return problem_response(p);
+}
+
+std::vector<std::pair<std::string, std::string>> query_pairs(const HttpRequest& req,
+                                                             const std::set<std::string>& skip = {}) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& [k, v] : req.query)
+    if (!skip.count(k)) out.emplace_back(k, v);
+  return out;
+}
+
+// Flattens a normalized request into dotted paths ("gait.alpha_deg", "thrust.tau[0]").
+void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, json>>& out) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) flatten(*it, prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) flatten(j[i], prefix + "[" + std::to_string(i) + "]", out);
+  } else {
+    out.emplace_back(prefix, j);
+  }
+}
+
+std::string csv_cell(const json& v) {
+  if (v.is_null()) return "";
+  std::string s = v.is_string() ? v.get<std::string>() : v.dump();
+  if (s.find_first_of(",\"\n\r") != std::string::npos) {
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  }
+  return s;
+}
+
+// 503 when the run queue is full; 429 when too many paced sessions run at once.
+HttpResponse busy(bool paced) {
+  auto r = paced ? problem_response(429, "Too many live sessions",
+                                    "the server runs its maximum of paced sessions; retry later", "/problems/too-many-sessions")
+                 : problem_response(503, "Run queue full", "the run queue is full; retry later", "/problems/queue-full");
+  r.set_header("Retry-After", "2");
+  return r;
+}
+
+}  // namespace
+
+HttpResponse problem_for_current_exception() {
+  try {
+    throw;
+  } catch (const api::ProblemError& e) {
+    return problem_response(e.problem());
+  } catch (const db::InputError& e) {
+    api::Problem p = api::invalid_fields({{e.field(), e.value(), e.limit()}});
+    p.title = "Invalid parameters";
+    return problem_response(p);
+  } catch (const db::NotFoundError& e) {
+    return problem_response(404, "Not found", "no " + e.kind() + " with id \"" + e.id() + "\"");
+  } catch (const db::ConflictError& e) {
+    return problem_response(409, "Conflict", e.what());
+  } catch (const db::DatabaseError& e) {
+    if (e.busy()) {
+      auto r = problem_response(503, "Database busy", e.what());
+      r.set_header("Retry-After", "1");
+      return r;
+    }
+    throw;
+  }
+}
+
+RunService::RunService(db::RunStore& store, const ServerConfig& config) : store_(store), config_(config) {}
+
+RunCallbacks RunService::callbacks() {
+  RunCallbacks cb;
+  cb.on_start = [this](const std::string& id) { store_.mark_running(id).get(); };
+  cb.on_finish = [this](const std::string& id, const RunSpec& spec, const RunResult& result) {
+    db::FinishRun f;
+    f.status = state_of(result.status);
+    f.result_json = api::result_json(spec, result).dump();
+    f.message = result.message;
+    if (!result.samples.empty()) f.samples = db::SampleTable{api::sample_columns(), api::sample_values(result.samples)};
+    store_.finish_run(id, std::move(f)).get();  // durable before the run reads as finished
+  };
+  cb.on_cancel_queued = [this](const std::string& id) {
+    db::FinishRun f;
+    f.status = db::RunState::cancelled;
+    f.message = "cancelled before it started";
+    store_.finish_run(id, std::move(f)).get();
+  };
+  return cb;
+}
+
+void RunService::add_routes(Router& r) {
+  r.add("POST", "/api/v1/runs", [this](HttpRequest& q) { return create(q); });
+  r.add("GET", "/api/v1/runs", [this](HttpRequest& q) { return list(q); });
+  r.add("GET", "/api/v1/runs/export", [this](HttpRequest& q) { return export_runs(q); });
+  r.add("GET", "/api/v1/runs/{id}", [this](HttpRequest& q) { return get(q); });
+  r.add("PATCH", "/api/v1/runs/{id}", [this](HttpRequest& q) { return patch(q); });
+  r.add("DELETE", "/api/v1/runs/{id}", [this](HttpRequest& q) { return remove(q); });
+  r.add("GET", "/api/v1/runs/{id}/samples", [this](HttpRequest& q) { return samples(q); });
+  r.add("POST", "/api/v1/runs/{id}/control", [this](HttpRequest& q) { return control(q); });
+  r.add("PATCH", "/api/v1/runs/{id}/inputs", [this](HttpRequest& q) { return inputs(q); });
+  r.add("GET", "/api/v1/runs/{id}/stream", [](HttpRequest& q) {
+    auto resp = problem_response(426, "Upgrade required", "GET " + q.path + " is a WebSocket endpoint");
+    resp.set_header("Upgrade", "websocket");
+    resp.set_header("Connection", "Upgrade");
+    return resp;
+  });
+}
+
+json RunService::run_document(const db::RunRecord& rec) const {
+  json doc = {{"id", rec.id},
+              {"status", db::to_string(rec.status)},
+              {"robot", rec.robot},
+              {"created_at", rec.created_at},
+              {"started_at", opt(rec.started_at)},
+              {"finished_at", opt(rec.finished_at)},
+              {"request", json::parse(rec.request_json)},
+              {"normalized_request", json::parse(rec.normalized_request_json)},
+              {"request_hash", rec.request_hash},
+              {"version", version_document(rec.version)},
+              {"result", rec.result_json && !rec.result_json->empty() ? json::parse(*rec.result_json) : json(nullptr)},
+              {"message", rec.message.empty() ? json(nullptr) : json(rec.message)},
+              {"sweep_id", opt(rec.sweep_id)},
+              {"tags", rec.tags},
+              {"note", rec.note},
+              {"links", {{"self", "/api/v1/runs/" + rec.id}, {"samples", "/api/v1/runs/" + rec.id + "/samples"}}}};
+  if (rec.status == db::RunState::running && manager_) {
+    if (auto p = manager_->progress(rec.id))
+      doc["progress"] = {{"sim_time_s", p->sim_time_s}, {"distance_m", p->distance_m}, {"energy_j", p->energy_j},
+                         {"behind_s", p->behind_s},     {"paused", p->paused}};
+  }
+  return doc;
+}
+
+json RunService::summary_document(const db::RunRecord& r) {
+  const auto& s = r.summary;
+  return {{"id", r.id},
+          {"status", db::to_string(r.status)},
+          {"robot", r.robot},
+          {"created_at", r.created_at},
+          {"started_at", opt(r.started_at)},
+          {"finished_at", opt(r.finished_at)},
+          {"sweep_id", opt(r.sweep_id)},
+          {"tags", r.tags},
+          {"note", r.note},
+          {"links", opt(s.links)},
+          {"pattern", opt(s.pattern)},
+          {"alpha_deg", opt(s.alpha_deg)},
+          {"omega_deg_s", opt(s.omega_deg_s)},
+          {"delta_deg", opt(s.delta_deg)},
+          {"gamma_deg", opt(s.gamma_deg)},
+          {"tau_x_n", opt(s.tau_x_n)},
+          {"solver_method", opt(s.solver_method)},
+          {"rtol", opt(s.rtol)},
+          {"distance_m", opt(s.distance_m)},
+          {"time_s", opt(s.time_s)},
+          {"energy_j", opt(s.energy_j)},
+          {"cot", opt(s.cot)},
+          {"mean_power_w", opt(s.mean_power_w)},
+          {"mean_speed_m_s", opt(s.mean_speed_m_s)},
+          {"energy_balance_residual", opt(s.energy_balance_residual)},
+          {"request_hash", r.request_hash},
+          {"version", r.version}};
+}
+
+HttpResponse RunService::create(HttpRequest& req) {
+  if (!is_json_body(req)) return unsupported_media_type(req);
+  json body;
+  try {
+    body = json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    return problem_response(api::malformed_json(e.what()));
+  }
+  const RunSpec spec = api::parse_run_request(body);  // ProblemError → 422
+  if (spec.realtime_factor ? manager_->paced_running() >= static_cast<std::size_t>(config_.max_sessions)
+                           : manager_->queued() >= static_cast<std::size_t>(config_.max_queued))
+    return busy(spec.realtime_factor.has_value());
+  db::NewRun nr;
+  nr.request_json = body.dump();
+  nr.normalized_request_json = api::normalized_request(spec).dump();
+  nr.request_hash = api::request_hash(spec);
+  nr.version = api::version_string();
+  const std::string key = req.header("idempotency-key");
+  if (!key.empty()) {
+    if (key.size() > 200) return invalid("Idempotency-Key", key.substr(0, 40) + "...", "at most 200 characters");
+    nr.idempotency_key = key;
+  }
+  db::RunRecord rec;
+  try {
+    rec = store_.create_run(std::move(nr));
+  } catch (const db::IdempotencyConflict& e) {
+    if (e.existing().request_hash != api::request_hash(spec))
+      return problem_response(409, "Idempotency-Key reused",
+                              "the key \"" + key + "\" was used for a different request (run " + e.existing().id + ")",
+                              "/problems/idempotency-conflict");
+    auto existing = store_.get_run(e.existing().id);
+    return json_response(200, run_document(existing ? *existing : e.existing()));
+  }
+  if (const SubmitResult sr = manager_->submit(rec.id, spec); sr != SubmitResult::accepted) {
+    db::FinishRun f;
+    f.status = db::RunState::cancelled;
+    f.message = "not started: the server was busy or stopping";
+    store_.finish_run(rec.id, std::move(f)).get();
+    return busy(sr == SubmitResult::too_many_paced);
+  }
+  auto resp = json_response(201, run_document(rec));
+  resp.set_header("Location", "/api/v1/runs/" + rec.id);
+  return resp;
+}
+
+HttpResponse RunService::get(HttpRequest& req) {
+  const auto rec = store_.get_run(req.params["id"]);
+  if (!rec) return problem_response(404, "Not found", "no run with id \"" + req.params["id"] + "\"");
+  auto resp = json_response(200, run_document(*rec));
+  resp.set_header("Cache-Control", "no-cache");
+  return resp;
+}
+
+HttpResponse RunService::list(HttpRequest& req) {
+  const db::RunQuery q = db::parse_run_query(query_pairs(req));
+  const db::RunPage page = store_.list_runs(q);
+  json items = json::array();
+  for (const auto& r : page.items) items.push_back(summary_document(r));
+  return json_response(200, {{"items", items}, {"total", page.total}, {"limit", q.limit}, {"next_cursor", opt(page.next_cursor)}});
+}
+
+HttpResponse RunService::export_runs(HttpRequest& req) {
+  const std::string format = req.query_value("format").value_or("csv");
+  if (format != "csv" && format != "jsonl") return invalid("format", format, "one of \"csv\" \"jsonl\"");
+  for (const char* k : {"limit", "cursor", "include"})
+    if (req.query.count(k)) return invalid(k, req.query.at(k), "not accepted by export (it returns every matching run)");
+  db::RunQuery q = db::parse_run_query(query_pairs(req, {"format"}));
+  q.limit = db::kMaxListLimit;
+  q.include_documents = true;
+  std::vector<db::RunRecord> all;
+  for (;;) {
+    db::RunPage page = store_.list_runs(q);
+    for (auto& r : page.items) all.push_back(std::move(r));
+    if (!page.next_cursor) break;
+    q.cursor = page.next_cursor;
+  }
+  HttpResponse resp;
+  std::ostringstream out;
+  if (format == "jsonl") {
+    resp.content_type = "application/x-ndjson";
+    for (const auto& r : all) {
+      json line = summary_document(r);
+      line["request"] = json::parse(r.normalized_request_json);
+      line["result"] = r.result_json && !r.result_json->empty() ? json::parse(*r.result_json) : json(nullptr);
+      out << line.dump() << "\n";
+    }
+  } else {
+    resp.content_type = "text/csv; charset=utf-8";
+    // Summary columns, then every request parameter (union over the runs, in order of appearance).
+    const json first_summary = summary_document(db::RunRecord{});
+    std::vector<std::string> columns;
+    for (auto it = first_summary.begin(); it != first_summary.end(); ++it) columns.push_back(it.key());
+    std::vector<std::vector<std::pair<std::string, json>>> params(all.size());
+    std::vector<std::string> param_cols;
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      flatten(json::parse(all[i].normalized_request_json), "", params[i]);
+      for (const auto& [k, v] : params[i])
+        if (seen.insert(k).second) param_cols.push_back(k);
+    }
+    for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
+    for (const auto& p : param_cols) out << ",request." << p;
+    out << "\r\n";
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      const json s = summary_document(all[i]);
+      for (std::size_t c = 0; c < columns.size(); ++c) {
+        const json& v = s[columns[c]];
+        out << (c ? "," : "") << csv_cell(v.is_array() ? json(v.dump()) : v);
+      }
+      std::map<std::string, json> by_key(params[i].begin(), params[i].end());
+      for (const auto& p : param_cols) {
+        auto it = by_key.find(p);
+        out << "," << (it == by_key.end() ? "" : csv_cell(it->second));
+      }
+      out << "\r\n";
+    }
+    resp.set_header("Content-Disposition", "attachment; filename=\"eelab-runs.csv\"");
+  }
+  resp.body = out.str();
+  return resp;
+}
+
+HttpResponse RunService::patch(HttpRequest& req) {
+  if (!is_json_body(req)) return unsupported_media_type(req);
+  json body;
+  try {
+    body = json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    return problem_response(api::malformed_json(e.what()));
+  }
+  std::vector<api::FieldError> errors;
+  db::RunPatch p;
+  if (!body.is_object()) {
+    errors.push_back({"", body, "the body must be a JSON object with \"tags\" and/or \"note\""});
+  } else {
+    if (body.empty()) errors.push_back({"", body, "give \"tags\" and/or \"note\""});
+    for (auto it = body.begin(); it != body.end(); ++it) {
+      if (it.key() == "tags") {
+        if (!it->is_array()) {
+          errors.push_back({"tags", *it, "an array of strings"});
+          continue;
+        }
+        std::vector<std::string> tags;
+        for (std::size_t i = 0; i < it->size(); ++i) {
+          if (!(*it)[i].is_string()) errors.push_back({"tags[" + std::to_string(i) + "]", (*it)[i], "a string"});
+          else tags.push_back((*it)[i].get<std::string>());
+        }
+        p.tags = tags;
+      } else if (it.key() == "note") {
+        if (!it->is_string()) errors.push_back({"note", *it, "a string"});
+        else p.note = it->get<std::string>();
+      } else {
+        errors.push_back({it.key(), *it, "unknown field"});
+      }
+    }
+  }
+  if (!errors.empty()) {
+    api::Problem prob = api::invalid_fields(std::move(errors));
+    prob.title = "Invalid patch";
+    return problem_response(prob);
+  }
+  const db::RunRecord rec = store_.patch_run(req.params["id"], p);
+  return json_response(200, run_document(rec));
+}
+
+HttpResponse RunService::remove(HttpRequest& req) {
+  const std::string id = req.params["id"];
+  const std::string purge_text = req.query_value("purge").value_or("false");
+  if (purge_text != "true" && purge_text != "false") return invalid("purge", purge_text, "\"true\" or \"false\"");
+  const bool purge = purge_text == "true";
+  const auto rec = store_.get_run(id);
+  if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
+  if (!db::is_terminal(rec->status)) {
+    if (purge)
+      return problem_response(409, "Run not finished",
+                              "run " + id + " is " + db::to_string(rec->status) + "; cancel it (DELETE without purge) first");
+    manager_->cancel(id);
+    const auto now = store_.get_run(id);
+    return json_response(200, run_document(now ? *now : *rec));
+  }
+  if (!purge)
+    return problem_response(409, "Run already finished",
+                            "run " + id + " is " + db::to_string(rec->status) + "; DELETE with ?purge=true deletes it");
+  store_.delete_run(id);
+  HttpResponse r;
+  r.status = 204;
+  return r;
+}
+
+HttpResponse RunService::samples(HttpRequest& req) {
+  const std::string id = req.params["id"];
+  const auto rec = store_.get_run(id);
+  if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
+  std::string format = req.query_value("format").value_or("");
+  if (!format.empty() && format != "json" && format != "csv") return invalid("format", format, "one of \"json\" \"csv\"");
+  if (format.empty()) format = req.header("accept").find("text/csv") != std::string::npos ? "csv" : "json";
+  std::size_t every = 1;
+  if (auto e = req.query_value("every")) {
+    char* end = nullptr;
+    const long v = std::strtol(e->c_str(), &end, 10);
+    if (e->empty() || *end || v < 1 || v > 1000000) return invalid("every", *e, "1 <= every <= 1000000, an integer");
+    every = static_cast<std::size_t>(v);
+  }
+  if (!db::is_terminal(rec->status))
+    return problem_response(409, "Run not finished", "samples are stored when run " + id + " ends; it is " +
+                                                         db::to_string(rec->status));
+  const auto table = store_.get_samples(id);
+  const std::vector<std::string> columns = table ? table->columns : api::sample_columns();
+  const std::vector<double> empty;
+  const std::vector<double>& values = table ? table->values : empty;
+  HttpResponse resp;
+  if (format == "csv") {
+    std::ostringstream out;
+    api::write_table_csv(out, columns, values, every);
+    resp.content_type = "text/csv; charset=utf-8";
+    resp.body = out.str();
+    return resp;
+  }
+  json rows = json::array();
+  const std::size_t nc = columns.size(), nr = nc ? values.size() / nc : 0;
+  for (std::size_t r = 0; r < nr; ++r) {
+    if (r % every != 0 && r + 1 != nr) continue;
+    rows.push_back(std::vector<double>(values.begin() + r * nc, values.begin() + (r + 1) * nc));
+  }
+  return json_response(200, {{"columns", columns}, {"rows", rows}});
+}
+
+HttpResponse RunService::control(HttpRequest& req) {
+  if (!is_json_body(req)) return unsupported_media_type(req);
+  json body;
+  try {
+    body = json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    return problem_response(api::malformed_json(e.what()));
+  }
+  const json* action = body.is_object() && body.contains("action") ? &body["action"] : nullptr;
+  if (!action || !action->is_string() || (*action != "pause" && *action != "resume" && *action != "stop"))
+    return invalid("action", action ? *action : json(nullptr), "one of \"pause\" \"resume\" \"stop\"");
+  for (auto it = body.begin(); it != body.end(); ++it)
+    if (it.key() != "action") return invalid(it.key(), *it, "unknown field");
+  const std::string id = req.params["id"];
+  const auto rec = store_.get_run(id);
+  if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
+  const std::string a = *action;
+  auto session = manager_->session(id);
+  if (!session) {
+    if (rec->status == db::RunState::queued && a == "stop" && manager_->cancel(id)) {
+      const auto now = store_.get_run(id);
+      return json_response(200, run_document(now ? *now : *rec));
+    }
+    return problem_response(409, "Run not running", "run " + id + " is " + db::to_string(rec->status));
+  }
+  std::promise<std::string> done;
+  auto fut = done.get_future();
+  session->control(a == "pause" ? LiveSession::Action::pause : a == "resume" ? LiveSession::Action::resume : LiveSession::Action::stop,
+                   [&done](std::string err) { done.set_value(std::move(err)); });
+  if (fut.wait_for(std::chrono::seconds(10)) != std::future_status::ready)
+    return problem_response(503, "Session busy", "the session did not answer in time");
+  const std::string err = fut.get();
+  if (!err.empty()) return problem_response(409, "Conflict", err);
+  if (a == "stop") store_.flush();
+  const auto now = store_.get_run(id);
+  return json_response(200, run_document(now ? *now : *rec));
+}
+
+HttpResponse RunService::inputs(HttpRequest& req) {
+  if (!is_json_body(req)) return unsupported_media_type(req);
+  json body;
+  try {
+    body = json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    return problem_response(api::malformed_json(e.what()));
+  }
+  const std::string id = req.params["id"];
+  const auto rec = store_.get_run(id);
+  if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
+  auto session = manager_->session(id);
+  if (!session) return problem_response(409, "Run not running", "run " + id + " is " + db::to_string(rec->status));
+  std::promise<std::pair<json, std::optional<api::Problem>>> done;
+  auto fut = done.get_future();
+  session->change_inputs(body, [&done](json ev, std::optional<api::Problem> p) { done.set_value({std::move(ev), std::move(p)}); });
+  if (fut.wait_for(std::chrono::seconds(10)) != std::future_status::ready)
+    return problem_response(503, "Session busy", "the session did not answer in time");
+  auto [event, problem] = fut.get();
+  if (problem) return problem_response(*problem);
+  return json_response(200, event);
+}
+
+}  // namespace eelab::server

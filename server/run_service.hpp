@@ -1,0 +1,48 @@
+#pragma once
+// The /api/v1/runs endpoints: create (POST), read, list, export, patch, cancel/purge, samples.
+// Handlers take and return plain HttpRequest/HttpResponse values; runs are executed by the
+// RunManager and stored by the db::RunStore. A run is answered `completed` only once its
+// result is committed.
+
+#include <nlohmann/json.hpp>
+
+#include "db/run_store.hpp"
+#include "server/router.hpp"
+#include "server/run_manager.hpp"
+#include "server/server_config.hpp"
+
+namespace eelab::server {
+
+class RunService {
+ public:
+  RunService(db::RunStore& store, const ServerConfig& config);
+
+  // The callbacks the RunManager calls on its workers.
+  RunCallbacks callbacks();
+  void attach(RunManager& manager) { manager_ = &manager; }
+  void add_routes(Router& router);
+
+  HttpResponse create(HttpRequest& req);
+  HttpResponse get(HttpRequest& req);
+  HttpResponse list(HttpRequest& req);
+  HttpResponse export_runs(HttpRequest& req);
+  HttpResponse patch(HttpRequest& req);
+  HttpResponse remove(HttpRequest& req);
+  HttpResponse samples(HttpRequest& req);
+  HttpResponse control(HttpRequest& req);  // POST {id}/control {"action": "pause"|"resume"|"stop"}
+  HttpResponse inputs(HttpRequest& req);   // PATCH {id}/inputs {"gait": {...}} | {"thrust": {"tau": [...]}}
+
+  // The run document of a record (with live progress while running).
+  nlohmann::json run_document(const db::RunRecord& record) const;
+  static nlohmann::json summary_document(const db::RunRecord& record);
+
+ private:
+  db::RunStore& store_;
+  const ServerConfig& config_;
+  RunManager* manager_ = nullptr;
+};
+
+// Maps the store's exceptions (and api::ProblemError) to problem responses; rethrows others.
+HttpResponse problem_for_current_exception();
+
+}  // namespace eelab::server

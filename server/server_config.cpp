@@ -1,0 +1,130 @@
+#include "server/server_config.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace eelab::server {
+
+const char* kServeHelp = R"(Usage: eelab serve [options]
+
+Runs the REST server (and the dashboard's static files). Every option also reads from an
+environment variable (EELAB_HOST, EELAB_PORT, ...); the command line wins.
+
+  --host ADDR             listen address (127.0.0.1). Any other address needs --auth-token-file
+                          or --insecure
+  --port N                TCP port, 0 for an ephemeral one (8080); the port is printed on stdout
+  --db FILE               SQLite run store (./eelab.db)
+  --web-root DIR          static dashboard files (./web if present)
+  --workers N             simulation threads (hardware concurrency)
+  --io-threads N          HTTP threads (2)
+  --max-queued N          queued runs before 503 + Retry-After (256)
+  --max-connections N     open connections before 503 (1024)
+  --body-limit BYTES      request body limit, 413 above it (1048576)
+  --auth-token-file FILE  bearer token required on POST, PATCH, DELETE
+  --auth-reads            require the token on GET as well
+  --insecure              allow a non-loopback address without a token
+  --finish-on-stop        on SIGINT/SIGTERM finish running runs instead of cancelling them
+  --max-sessions N        paced (realtime_factor) sessions at once before 429 (256)
+  --max-session-s S       a paced session is stopped after S seconds (3600)
+  --max-paused-s S        a paused session is stopped after S seconds (600)
+  --stall-timeout-s S     a stream client that reads nothing for S seconds is closed with 1008 (10)
+)";
+
+namespace {
+
+long to_long(const std::string& opt, const std::string& v, long lo, long hi) {
+  char* end = nullptr;
+  errno = 0;
+  const long x = std::strtol(v.c_str(), &end, 10);
+  if (v.empty() || *end || errno || x < lo || x > hi)
+    throw std::invalid_argument(opt + " = \"" + v + "\": must be an integer in " + std::to_string(lo) + ".." +
+                                std::to_string(hi));
+  return x;
+}
+
+}  // namespace
+
+bool is_loopback(const std::string& host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+ServerConfig parse_server_config(const std::vector<std::string>& args) {
+  ServerConfig c;
+  struct Opt {
+    const char* flag;
+    const char* env;
+    bool takes_value;
+  };
+  const std::vector<Opt> opts = {
+      {"--host", "EELAB_HOST", true},           {"--port", "EELAB_PORT", true},
+      {"--db", "EELAB_DB", true},               {"--web-root", "EELAB_WEB_ROOT", true},
+      {"--workers", "EELAB_WORKERS", true},     {"--io-threads", "EELAB_IO_THREADS", true},
+      {"--max-queued", "EELAB_MAX_QUEUED", true}, {"--max-connections", "EELAB_MAX_CONNECTIONS", true},
+      {"--body-limit", "EELAB_BODY_LIMIT", true}, {"--auth-token-file", "EELAB_AUTH_TOKEN_FILE", true},
+      {"--auth-reads", "EELAB_AUTH_READS", false}, {"--insecure", "EELAB_INSECURE", false},
+      {"--finish-on-stop", "EELAB_FINISH_ON_STOP", false},
+      {"--max-sessions", "EELAB_MAX_SESSIONS", true},   {"--max-session-s", "EELAB_MAX_SESSION_S", true},
+      {"--max-paused-s", "EELAB_MAX_PAUSED_S", true},    {"--stall-timeout-s", "EELAB_STALL_TIMEOUT_S", true},
+  };
+  auto apply = [&c](const std::string& flag, const std::string& v) {
+    if (flag == "--host") c.host = v;
+    else if (flag == "--port") c.port = static_cast<unsigned short>(to_long(flag, v, 0, 65535));
+    else if (flag == "--db") c.db_path = v;
+    else if (flag == "--web-root") c.web_root = v;
+    else if (flag == "--workers") c.workers = static_cast<int>(to_long(flag, v, 1, 256));
+    else if (flag == "--io-threads") c.io_threads = static_cast<int>(to_long(flag, v, 1, 64));
+    else if (flag == "--max-queued") c.max_queued = static_cast<int>(to_long(flag, v, 1, 1000000));
+    else if (flag == "--max-connections") c.max_connections = static_cast<int>(to_long(flag, v, 1, 100000));
+    else if (flag == "--body-limit") c.body_limit = static_cast<std::size_t>(to_long(flag, v, 1024, 1L << 30));
+    else if (flag == "--auth-token-file") c.auth_token_file = v;
+    else if (flag == "--auth-reads") c.auth_reads = v != "0" && v != "false";
+    else if (flag == "--insecure") c.insecure = v != "0" && v != "false";
+    else if (flag == "--finish-on-stop") c.finish_on_stop = v != "0" && v != "false";
+    else if (flag == "--max-sessions") c.max_sessions = static_cast<int>(to_long(flag, v, 1, 100000));
+    else if (flag == "--max-session-s") c.max_paced_lifetime_s = static_cast<int>(to_long(flag, v, 1, 86400 * 7));
+    else if (flag == "--max-paused-s") c.max_paused_s = static_cast<int>(to_long(flag, v, 1, 86400));
+    else if (flag == "--stall-timeout-s") c.stall_timeout_s = static_cast<int>(to_long(flag, v, 1, 3600));
+  };
+  for (const auto& o : opts)
+    if (const char* e = std::getenv(o.env)) apply(o.flag, e);
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    const Opt* found = nullptr;
+    for (const auto& o : opts)
+      if (a == o.flag) found = &o;
+    if (!found) throw std::invalid_argument("unknown option \"" + a + "\" (see eelab serve --help)");
+    if (found->takes_value) {
+      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
+      apply(a, args[++i]);
+    } else {
+      apply(a, "1");
+    }
+  }
+  if (c.workers == 0) c.workers = std::max(1u, std::thread::hardware_concurrency());
+  return c;
+}
+
+void finalize_server_config(ServerConfig& c) {
+  if (!c.auth_token_file.empty()) {
+    std::ifstream in(c.auth_token_file);
+    if (!in) throw std::invalid_argument("--auth-token-file = \"" + c.auth_token_file + "\": cannot read it");
+    std::stringstream s;
+    s << in.rdbuf();
+    std::string t = s.str();
+    while (!t.empty() && (t.back() == '\n' || t.back() == '\r' || t.back() == ' ')) t.pop_back();
+    if (t.size() < 16)
+      throw std::invalid_argument("--auth-token-file: the token must have at least 16 characters");
+    c.auth_token = t;
+  }
+  if (!is_loopback(c.host) && c.auth_token.empty() && !c.insecure)
+    throw std::invalid_argument("--host = \"" + c.host +
+                                "\" is not a loopback address: give --auth-token-file FILE, or --insecure to run "
+                                "without authentication");
+  if (c.auth_reads && c.auth_token.empty())
+    throw std::invalid_argument("--auth-reads needs --auth-token-file");
+}
+
+}  // namespace eelab::server

@@ -1,0 +1,40 @@
+#pragma once
+// `eelab serve` settings, from the command line and EELAB_* environment variables
+// (the command line wins). parse_server_config throws std::invalid_argument with a message
+// naming the option, the value and the limit.
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace eelab::server {
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";
+  unsigned short port = 8080;
+  std::string db_path = "./eelab.db";
+  std::string web_root;  // empty: the web/ folder next to the executable's source tree, if any
+  int workers = 0;       // simulation threads; 0: hardware concurrency
+  int io_threads = 2;
+  int max_queued = 256;  // queued runs before 503
+  int max_sessions = 256;  // paced (realtime_factor) sessions at once before 429
+  int max_paced_lifetime_s = 3600, max_paused_s = 600, stall_timeout_s = 10;
+  std::string auth_token_file;
+  bool insecure = false;    // allow a non-loopback bind without a token
+  bool auth_reads = false;  // also require the token for GET
+  std::size_t body_limit = 1 << 20;
+  int max_connections = 1024;
+  std::chrono::seconds header_timeout{10}, body_timeout{30}, idle_timeout{60};
+  bool finish_on_stop = false;  // on SIGTERM: finish running runs instead of cancelling them
+  std::string auth_token;       // read from auth_token_file
+};
+
+ServerConfig parse_server_config(const std::vector<std::string>& args);
+// Checks the combination (e.g. a non-loopback host needs a token or --insecure) and reads the
+// token file; throws std::invalid_argument.
+void finalize_server_config(ServerConfig& config);
+bool is_loopback(const std::string& host);
+extern const char* kServeHelp;
+
+}  // namespace eelab::server

@@ -1,0 +1,13 @@
+# Unit tests of sim/ (integrators, robot systems, run driver): one file per source concept.
+eelab_test(sim_test
+  integrator_test.cpp
+  snake_system_test.cpp
+  rov_system_test.cpp
+  simulate_test.cpp
+  run_spec_test.cpp)
+target_link_libraries(sim_test PRIVATE eelab_sim)
+
+# The allocation test replaces the global allocation functions (operator new/delete and malloc),
+# which is process-wide, so it gets an executable of its own.
+eelab_test(sim_rhs_allocation_test rhs_allocation_test.cpp)
+target_link_libraries(sim_rhs_allocation_test PRIVATE eelab_sim)

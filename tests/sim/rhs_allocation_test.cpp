@@ -1,0 +1,243 @@
+// The right-hand sides must not allocate (ode_system.hpp): rhs() and quadrature_rhs() of
+// SnakeSystem and RovSystem are called millions of times per run.
+//
+// This executable replaces the global allocation functions with counting versions:
+//   * operator new / new[] / delete / delete[] (all the usual variants), and
+//   * malloc / calloc / realloc / free (glibc: forwarded to __libc_malloc & co).
+// The second is needed because Eigen allocates its dynamic-size temporaries with std::malloc, not
+// with operator new: a counter on operator new alone would never see an Eigen temporary (a test
+// that could not fail). Counting is switched on only around the calls under test.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <new>
+#include <vector>
+
+#include "sim/rov_system.hpp"
+#include "sim/snake_system.hpp"
+
+// ---- counting allocation functions ------------------------------------------------------------
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_new_calls{0}, g_malloc_calls{0}, g_free_calls{0};
+
+inline void count(std::atomic<long>& c) {
+  if (g_counting.load(std::memory_order_relaxed)) c.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+
+void* malloc(std::size_t n) {
+  count(g_malloc_calls);
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t k, std::size_t n) {
+  count(g_malloc_calls);
+  return __libc_calloc(k, n);
+}
+void* realloc(void* p, std::size_t n) {
+  count(g_malloc_calls);
+  return __libc_realloc(p, n);
+}
+void free(void* p) {
+  if (p) count(g_free_calls);
+  __libc_free(p);
+}
+}
+
+namespace {
+void* counted_new(std::size_t n) {
+  count(g_new_calls);
+  void* p = __libc_malloc(n ? n : 1);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+void* counted_new_aligned(std::size_t n, std::align_val_t al) {
+  count(g_new_calls);
+  void* p = __libc_memalign(static_cast<std::size_t>(al), n ? n : 1);
+  if (!p) throw std::bad_alloc();
+  return p;
+}
+void counted_delete(void* p) noexcept {
+  if (p) count(g_free_calls);
+  __libc_free(p);
+}
+}  // namespace
+
+void* operator new(std::size_t n) { return counted_new(n); }
+void* operator new[](std::size_t n) { return counted_new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  try {
+    return counted_new(n);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  try {
+    return counted_new(n);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new(std::size_t n, std::align_val_t al) { return counted_new_aligned(n, al); }
+void* operator new[](std::size_t n, std::align_val_t al) { return counted_new_aligned(n, al); }
+void operator delete(void* p) noexcept { counted_delete(p); }
+void operator delete[](void* p) noexcept { counted_delete(p); }
+void operator delete(void* p, std::size_t) noexcept { counted_delete(p); }
+void operator delete[](void* p, std::size_t) noexcept { counted_delete(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { counted_delete(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { counted_delete(p); }
+void operator delete(void* p, std::align_val_t) noexcept { counted_delete(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { counted_delete(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_delete(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { counted_delete(p); }
+
+namespace eelab {
+namespace {
+
+struct Counts {
+  long news = 0, mallocs = 0, frees = 0;
+  long allocations() const { return news + mallocs; }
+};
+
+// Runs f with counting on and returns what it allocated.
+template <class F>
+Counts counted(F&& f) {
+  g_new_calls = g_malloc_calls = g_free_calls = 0;
+  g_counting = true;
+  f();
+  g_counting = false;
+  return {g_new_calls.load(), g_malloc_calls.load(), g_free_calls.load()};
+}
+
+void* volatile g_sink = nullptr;  // keeps the sanity allocations observable
+
+TEST(RhsAllocation, TheCountersSeeOperatorNewAndEigenTemporaries) {
+  // Guard against a test that cannot fail: both allocation routes are counted.
+  const Counts c1 = counted([] {
+    int* p = new int[16];
+    g_sink = p;
+    delete[] static_cast<int*>(g_sink);
+  });
+  EXPECT_GE(c1.news, 1);
+  const Counts c2 = counted([] {
+    Eigen::VectorXd v = Eigen::VectorXd::Constant(100, 1.0);  // Eigen: std::malloc
+    g_sink = v.data();
+  });
+  EXPECT_GE(c2.mallocs, 1);
+  EXPECT_GE(c2.frees, 1);
+  // and a dynamic-size Eigen product into a temporary (no noalias, non-direct operand) allocates
+  Eigen::MatrixXd A = Eigen::MatrixXd::Random(30, 30);
+  Eigen::VectorXd b = Eigen::VectorXd::Random(30), y(30);
+  const Counts c3 = counted([&] {
+    y = A * (b.array().sin()).matrix();
+    g_sink = y.data();
+  });
+  EXPECT_GE(c3.allocations(), 1);
+}
+
+// A state off the gait's initial state (so that no term vanishes) and a second, different one.
+std::vector<double> perturbed_state(const SnakeSystem& sys, double shift) {
+  std::vector<double> x(sys.state_size());
+  sys.initial_state(x.data());
+  for (size_t i = 0; i < x.size(); ++i) x[i] += shift * std::sin(1.0 + 0.7 * i);
+  return x;
+}
+
+class SnakeRhsAllocation : public ::testing::TestWithParam<int> {};
+
+TEST_P(SnakeRhsAllocation, RhsAndQuadraturesDoNotAllocate) {
+  // n = 5, 10, 20, with and without ocean current (the current has its own code path): the
+  // sequence rhs(t, x), quadrature_rhs(t, x) (reuses the accelerations), quadrature_rhs(t', x')
+  // (computes them itself), repeated at several times, allocates nothing (acceptance criterion).
+  const int n = GetParam();
+  for (const auto& cur : {std::array<double, 2>{0, 0}, std::array<double, 2>{0.2, -0.1}}) {
+    SnakeSpec spec;
+    spec.params.links = n;
+    spec.params.current_m_s = cur;
+    SnakeSystem sys(spec);
+    const std::vector<double> x1 = perturbed_state(sys, 0.05), x2 = perturbed_state(sys, -0.08);
+    std::vector<double> xdot(sys.state_size()), q(sys.quadrature_size());
+    bool ok = true;
+    const Counts c = counted([&] {
+      for (int k = 0; k < 5; ++k) {
+        const double t = 0.1 * k;
+        ok = sys.rhs(t, x1.data(), xdot.data()) && ok;
+        ok = sys.quadrature_rhs(t, x1.data(), q.data()) && ok;
+        ok = sys.quadrature_rhs(t + 0.05, x2.data(), q.data()) && ok;
+        ok = sys.rhs(t + 0.05, x2.data(), xdot.data()) && ok;
+      }
+    });
+    EXPECT_TRUE(ok);
+    EXPECT_EQ(c.allocations(), 0) << "n = " << n << " (operator new " << c.news << ", malloc " << c.mallocs << ")";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sim, SnakeRhsAllocation, ::testing::Values(5, 10, 20));
+
+TEST(RhsAllocation, RovRhsAndQuadraturesDoNotAllocate) {
+  // All ROV quantities are fixed-size (6, 13): nothing may allocate. Both Coriolis models.
+  for (auto cm : {CoriolisModel::full, CoriolisModel::rigid_body}) {
+    RovSpec spec;
+    spec.params.coriolis = cm;
+    RovSystem sys(spec);
+    std::vector<double> x(13), xdot(13), q(sys.quadrature_size());
+    sys.initial_state(x.data());
+    x[4] = 0.3;  // some attitude (unnormalised quaternion is normalised inside)
+    x[10] = 0.2;
+    bool ok = true;
+    const Counts c = counted([&] {
+      for (int k = 0; k < 5; ++k) {
+        ok = sys.rhs(0.1 * k, x.data(), xdot.data()) && ok;
+        ok = sys.quadrature_rhs(0.1 * k, x.data(), q.data()) && ok;
+      }
+    });
+    EXPECT_TRUE(ok);
+    EXPECT_EQ(c.allocations(), 0) << "operator new " << c.news << ", malloc " << c.mallocs;
+  }
+}
+
+TEST(RhsAllocation, LargeSnakeAllocationsAreTransient) {
+  // n = 200 (the largest allowed): Eigen's GEMM packs its operands in buffers that live on the
+  // stack only up to EIGEN_STACK_ALLOCATION_LIMIT (128 kB); for the two 200×200 products
+  // K·diag·Kᵀ in SnakeModel::accelerations they are 320 kB and 160 kB, so each rhs() call makes
+  // 4 heap allocations (observed; reported, not asserted — see the report). What is asserted:
+  // every allocation is released within the same calls (no leak, no growth with the number of
+  // calls), so the cost is per call and bounded.
+  SnakeSpec spec;
+  spec.params.links = 200;
+  SnakeSystem sys(spec);
+  const std::vector<double> x = perturbed_state(sys, 0.01);
+  std::vector<double> xdot(sys.state_size()), q(sys.quadrature_size());
+  const Counts c1 = counted([&] {
+    sys.rhs(0.0, x.data(), xdot.data());
+    sys.quadrature_rhs(0.0, x.data(), q.data());
+  });
+  const Counts c5 = counted([&] {
+    for (int k = 0; k < 5; ++k) {
+      sys.rhs(0.1 * k, x.data(), xdot.data());
+      sys.quadrature_rhs(0.1 * k, x.data(), q.data());
+    }
+  });
+  EXPECT_EQ(c1.allocations(), c1.frees);
+  EXPECT_EQ(c5.allocations(), c5.frees);
+  EXPECT_EQ(c5.allocations(), 5 * c1.allocations());
+  std::cout << "n = 200: " << c1.allocations() << " heap allocations per rhs() + quadrature_rhs() pair\n";
+  RecordProperty("allocations_per_call_n200", static_cast<int>(c1.allocations()));
+}
+
+}  // namespace
+}  // namespace eelab
