@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# README's run command: installs what is missing, builds, and runs eelab's main job: the paper's
-# default snake robot and ROV, printing their results.
+# README's run command: installs what is missing, builds, and starts the server on an embedded
+# SQLite database (./eelab.db), listening on 127.0.0.1:8080 with the dashboard from web/.
+# Extra arguments go to `eelab serve` (see `./build/eelab serve --help`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
-./build/eelab simulate --preset snake --pretty
-./build/eelab simulate --preset rov --pretty
+exec ./build/eelab serve --db ./eelab.db --web-root web "$@"
