@@ -85,8 +85,9 @@ add_library(eelab_server
   server/run_service.cpp
   server/live_session.cpp
   server/ws_session.cpp
-  server/stream_service.cpp)
-target_link_libraries(eelab_server PUBLIC eelab_api eelab_db Boost::headers Threads::Threads)
+  server/stream_service.cpp
+  server/sweep_service.cpp)
+target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep Boost::headers Threads::Threads)
 
 # db/: the SQLite run store (sqlite3.h stays private to db/).
 find_package(SQLite3 REQUIRED)
@@ -105,10 +106,14 @@ target_link_libraries(eelab_db PUBLIC nlohmann_json::nlohmann_json Threads::Thre
 add_executable(eelab_db_seed db/tools/seed_runs.cpp)
 target_link_libraries(eelab_db_seed PRIVATE eelab_db SQLite::SQLite3)
 
+# sweep/: the sweep engine and the paper's studies (eelab sweep, eelab paper).
+add_subdirectory(sweep)
 
 add_executable(eelab cli/main.cpp cli/simulate_command.cpp cli/serve_command.cpp)
 target_link_libraries(eelab PRIVATE eelab_api eelab_server)
 target_compile_definitions(eelab PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_sources(eelab PRIVATE cli/sweep_command.cpp cli/paper_command.cpp)
+target_link_libraries(eelab PRIVATE eelab_sweep)
 
 if(EELAB_BUILD_TESTS)
   enable_testing()

@@ -7,4 +7,6 @@
 namespace eelab::cli {
 int simulate_command(const std::vector<std::string>& args);
 int serve_command(const std::vector<std::string>& args);
+int sweep_command(const std::vector<std::string>& args);  // eelab sweep (cli/sweep_command.cpp)
+int paper_command(const std::vector<std::string>& args);  // eelab paper (cli/paper_command.cpp)
 }

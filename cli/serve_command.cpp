@@ -15,6 +15,7 @@
 #include "server/server_config.hpp"
 #include "server/static_files.hpp"
 #include "server/stream_service.hpp"
+#include "server/sweep_service.hpp"
 
 namespace eelab::cli {
 
@@ -83,12 +84,14 @@ int serve_command(const std::vector<std::string>& args) {
   ws_limits.stall_timeout = std::chrono::seconds(config.stall_timeout_s);
   ws_limits.ping_interval = std::chrono::seconds(std::max(1, config.stall_timeout_s / 3));
   server::StreamService streams(*store, manager, config, ws_limits);
+  server::SweepService sweeps(*store, config);
 
   server::Router router;
   server::add_meta_routes(router, [&] {
     return server::HealthInfo{manager.queued(), manager.running(), config.workers};
   });
   runs.add_routes(router);
+  sweeps.add_routes(router);
   server::StaticFiles statics(config.web_root);
   router.fallback([&](server::HttpRequest& req) {
     if (req.path.rfind("/api/", 0) == 0)
@@ -122,6 +125,7 @@ int serve_command(const std::vector<std::string>& args) {
   http.stop();
   http.join();
   manager.shutdown(config.finish_on_stop);
+  sweeps.shutdown();
   store->flush();
   store.reset();
   std::cerr << "eelab serve: stopped\n";

@@ -6,4 +6,4 @@ scripts/install-deps.sh
 scripts/build.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j2
 # Live sessions and the WebSocket stream against the real server (Node's test runner).
-EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/
+EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/

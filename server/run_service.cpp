@@ -262,11 +262,31 @@ HttpResponse RunService::create(HttpRequest& req) {
 }
 
 HttpResponse RunService::get(HttpRequest& req) {
-  const auto rec = store_.get_run(req.params["id"]);
-  if (!rec) return problem_response(404, "Not found", "no run with id \"" + req.params["id"] + "\"");
-  auto resp = json_response(200, run_document(*rec));
+  const std::string& id = req.params["id"];
+  HttpResponse resp;
   resp.set_header("Cache-Control", "no-cache");
+  // A finished run's document changes only by PATCH or DELETE: serve it from the cache.
+  {
+    std::lock_guard lock(cache_mutex_);
+    if (auto it = doc_cache_.find(id); it != doc_cache_.end()) {
+      resp.body = it->second;
+      return resp;
+    }
+  }
+  const auto rec = store_.get_run(id);
+  if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
+  resp.body = run_document(*rec).dump();
+  if (db::is_terminal(rec->status)) {
+    std::lock_guard lock(cache_mutex_);
+    if (doc_cache_.size() >= kDocCacheEntries) doc_cache_.clear();  // bounded; refills on demand
+    doc_cache_.emplace(id, resp.body);
+  }
   return resp;
+}
+
+void RunService::forget(const std::string& id) {
+  std::lock_guard lock(cache_mutex_);
+  doc_cache_.erase(id);
 }
 
 HttpResponse RunService::list(HttpRequest& req) {
@@ -377,7 +397,9 @@ HttpResponse RunService::patch(HttpRequest& req) {
     prob.title = "Invalid patch";
     return problem_response(prob);
   }
+  forget(req.params["id"]);
   const db::RunRecord rec = store_.patch_run(req.params["id"], p);
+  forget(req.params["id"]);
   return json_response(200, run_document(rec));
 }
 
@@ -400,6 +422,7 @@ HttpResponse RunService::remove(HttpRequest& req) {
     return problem_response(409, "Run already finished",
                             "run " + id + " is " + db::to_string(rec->status) + "; DELETE with ?purge=true deletes it");
   store_.delete_run(id);
+  forget(id);
   HttpResponse r;
   r.status = 204;
   return r;

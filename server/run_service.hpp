@@ -4,7 +4,9 @@
 // RunManager and stored by the db::RunStore. A run is answered `completed` only once its
 // result is committed.
 
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <unordered_map>
 
 #include "db/run_store.hpp"
 #include "server/router.hpp"
@@ -37,9 +39,14 @@ class RunService {
   static nlohmann::json summary_document(const db::RunRecord& record);
 
  private:
+  void forget(const std::string& id);  // drops a cached document
+
   db::RunStore& store_;
   const ServerConfig& config_;
   RunManager* manager_ = nullptr;
+  static constexpr std::size_t kDocCacheEntries = 10'000;
+  std::mutex cache_mutex_;
+  std::unordered_map<std::string, std::string> doc_cache_;  // finished runs' documents
 };
 
 // Maps the store's exceptions (and api::ProblemError) to problem responses; rethrows others.

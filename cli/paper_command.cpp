@@ -1,0 +1,204 @@
+// eelab paper: re-run the seed paper's studies through the sweep engine and write the report.
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+
+#include "api/problem.hpp"
+#include "cli/commands.hpp"
+#include "sweep/paper.hpp"
+#include "sweep/progress_text.hpp"
+
+namespace eelab::cli {
+
+namespace {
+
+const char* kPaperHelp = R"(Usage: eelab paper --out DIR [options]
+
+Re-runs the studies of Kelasidi, Pettersen & Gravdahl, "Energy efficiency of underwater robots"
+(IFAC MCMC 2015): the ROV over τx (Fig. 2) on the paper's apparent coarse grid and a fine grid,
+and the snake robot for n = 5, 10, 20, lateral undulation and eel-like motion, sub-figures (a)-(c)
+(Figs. 3-6, Tables 2-3). Writes DIR/report.md (Tables 2-3 side by side with the paper's, the ROV
+comparison and the paper's claims checked PASS/FAIL) and one CSV per study:
+rov_paper_grid.csv, rov_fine_grid.csv, snake_lateral.csv, snake_eel.csv.
+
+The paper does not print its snake grids; the grids used are inferred and live, with the paper's
+published values, in data/paper_grids.json (built into this binary; --grids reads another copy).
+
+Options:
+  --out DIR              output directory (created if needed)
+  --quick                coarse grids (each free snake axis at its two ends, ROV fine grid at
+                         1000 N, tolerances 1e-6): a smoke test of a few seconds, not the
+                         reproduction
+  --grids FILE           grids and published values to use instead of the built-in copy
+  --jobs N               worker threads (default: the number of cores)
+  --tol X                solver rtol = atol = X instead of the grids file's (1e-8 there;
+                         1e-6 is about twice as fast, Es within 0.3 %: docs/sweeps.md)
+  --quiet                no progress on stderr
+  --progress-interval S  seconds between progress lines when stderr is not a terminal (5)
+  --help                 this text
+
+Exit codes: 0 done, 1 the output could not be written, 2 invalid input (a problem document on
+stderr), 130 interrupted by Ctrl-C (the CSVs of the finished runs are written, the report is not).
+)";
+
+std::atomic<bool> g_interrupted{false};
+
+void on_sigint(int) {
+  g_interrupted.store(true);
+  std::signal(SIGINT, SIG_DFL);
+}
+
+int fail(const api::Problem& p) {
+  std::cerr << p.to_json().dump(2) << "\n";
+  return 2;
+}
+
+api::Problem usage(const std::string& detail) {
+  api::Problem p;
+  p.type = "/problems/usage";
+  p.title = "Invalid command line";
+  p.status = 400;
+  p.detail = detail + " (see eelab paper --help)";
+  return p;
+}
+
+}  // namespace
+
+int paper_command(const std::vector<std::string>& args) {
+  std::string out_dir, grids_path;
+  bool quick = false, quiet = false;
+  unsigned jobs = 0;
+  double progress_interval = 5.0, tol = 0.0;
+  std::string command = "eelab paper";
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    command += " " + a;
+    auto value = [&]() -> const std::string* {
+      if (i + 1 >= args.size()) return nullptr;
+      command += " " + args[i + 1];
+      return &args[++i];
+    };
+    if (a == "--help" || a == "-h") {
+      std::cout << kPaperHelp;
+      return 0;
+    } else if (a == "--quick") {
+      quick = true;
+    } else if (a == "--quiet" || a == "-q") {
+      quiet = true;
+    } else if (a == "--out" || a == "--grids" || a == "--jobs" || a == "--progress-interval" || a == "--tol") {
+      const std::string* v = value();
+      if (!v) return fail(usage(a + " needs a value"));
+      if (a == "--out") {
+        out_dir = *v;
+      } else if (a == "--grids") {
+        grids_path = *v;
+      } else if (a == "--tol") {
+        try {
+          std::size_t used = 0;
+          tol = std::stod(*v, &used);
+          if (used != v->size() || !(tol > 0)) throw std::invalid_argument("range");
+        } catch (const std::exception&) {
+          return fail(usage("--tol needs a positive number, got \"" + *v + "\""));
+        }
+      } else if (a == "--jobs") {
+        try {
+          std::size_t used = 0;
+          const long n = std::stol(*v, &used);
+          if (used != v->size() || n < 1 || n > 1024) throw std::invalid_argument("range");
+          jobs = static_cast<unsigned>(n);
+        } catch (const std::exception&) {
+          return fail(usage("--jobs needs an integer 1..1024, got \"" + *v + "\""));
+        }
+      } else {
+        try {
+          std::size_t used = 0;
+          progress_interval = std::stod(*v, &used);
+          if (used != v->size() || !(progress_interval > 0)) throw std::invalid_argument("range");
+        } catch (const std::exception&) {
+          return fail(usage("--progress-interval needs a positive number of seconds, got \"" + *v + "\""));
+        }
+      }
+    } else {
+      return fail(usage("unknown argument \"" + a + "\""));
+    }
+  }
+  if (out_dir.empty()) return fail(usage("--out DIR is required"));
+
+  try {
+    sweep::paper::Grids grids;
+    if (grids_path.empty()) {
+      grids = sweep::paper::builtin_grids();
+    } else {
+      std::ifstream in(grids_path, std::ios::binary);
+      if (!in) return fail(usage("cannot read \"" + grids_path + "\""));
+      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      nlohmann::json doc;
+      try {
+        doc = nlohmann::json::parse(text);
+      } catch (const nlohmann::json::parse_error& e) {
+        return fail(api::malformed_json(e.what()));
+      }
+      grids = sweep::paper::parse_grids(doc, grids_path);
+    }
+
+    if (tol > 0) {
+      for (auto* solver : {&grids.solver, &grids.quick_solver}) {
+        (*solver)["rtol"] = tol;
+        (*solver)["atol"] = tol;
+      }
+    }
+    const bool tty = !quiet && isatty(STDERR_FILENO);
+    sweep::paper::Options opt;
+    opt.quick = quick;
+    opt.jobs = jobs;
+    opt.cancel = &g_interrupted;
+    opt.progress_interval_s = tty ? 0.2 : progress_interval;
+    if (!quiet) {
+      opt.on_progress = [&](const sweep::Progress& p) {
+        if (tty) std::cerr << "\r" << sweep::progress_bar(p) << "\033[K" << (p.finished ? "\n" : "") << std::flush;
+        else if (!p.finished) std::cerr << sweep::progress_line(p, "paper") << "\n";
+      };
+      std::cerr << "paper: " << (quick ? "quick grids" : "full grids") << " from " << grids.origin << "\n";
+    }
+    g_interrupted.store(false);
+    auto previous = std::signal(SIGINT, on_sigint);
+    sweep::paper::Outcome outcome;
+    try {
+      outcome = sweep::paper::run(grids, opt);
+    } catch (...) {
+      std::signal(SIGINT, previous);
+      throw;
+    }
+    std::signal(SIGINT, previous);
+    outcome.command = command;
+    std::vector<std::string> written;
+    try {
+      written = sweep::paper::write_outputs(outcome, out_dir);
+    } catch (const std::exception& e) {
+      std::cerr << "eelab paper: " << e.what() << "\n";
+      return 1;
+    }
+    if (!quiet) {
+      char rate[64];
+      std::snprintf(rate, sizeof rate, "%.1f", outcome.summary.wall_time_s > 0 ? outcome.summary.done / outcome.summary.wall_time_s : 0.0);
+      std::cerr << "paper: " << outcome.summary.done << " runs (" << outcome.summary.failed << " failed) in "
+                << sweep::format_duration(outcome.summary.wall_time_s) << ", " << rate << " runs/s on " << outcome.summary.jobs
+                << (outcome.summary.jobs == 1 ? " thread" : " threads") << "\n";
+      for (const auto& w : written) std::cerr << "  wrote " << w << "\n";
+    }
+    if (outcome.summary.cancelled) {
+      std::cerr << "paper: interrupted; the CSVs hold the " << outcome.summary.done
+                << " finished runs, no report was written\n";
+      return 130;
+    }
+    return 0;
+  } catch (const api::ProblemError& e) {
+    return fail(e.problem());
+  }
+}
+
+}  // namespace eelab::cli

@@ -1,0 +1,125 @@
+// `eelab paper --quick`: the report's structure, and its tables coming from this run's CSVs.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "sweep/row_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class PaperQuick : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("eelab_paper_quick_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    const std::string cmd = std::string("'") + EELAB_BINARY + "' paper --quick --quiet --out '" + dir_.string() + "'";
+    const int status = std::system(cmd.c_str());
+    code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    report_ = slurp(dir_ / "report.md");
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+
+  // Records of a study CSV as maps column → cell.
+  static std::vector<std::map<std::string, std::string>> rows(const std::string& file) {
+    const auto records = eelab::sweep::parse_csv(slurp(dir_ / file));
+    std::vector<std::map<std::string, std::string>> out;
+    for (std::size_t r = 1; r < records.size(); ++r) {
+      std::map<std::string, std::string> m;
+      for (std::size_t c = 0; c < records[0].size(); ++c) m[records[0][c]] = records[r][c];
+      out.push_back(m);
+    }
+    return out;
+  }
+  // The cells of the report's table row that starts with `prefix`, after the next `heading`.
+  static std::vector<std::string> table_row(const std::string& heading, const std::string& prefix) {
+    const auto h = report_.find(heading);
+    if (h == std::string::npos) return {};
+    const auto at = report_.find("\n" + prefix, h);
+    if (at == std::string::npos) return {};
+    const std::string line = report_.substr(at + 1, report_.find('\n', at + 1) - at - 1);
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, '|')) {
+      const auto a = cell.find_first_not_of(' '), b = cell.find_last_not_of(' ');
+      if (a != std::string::npos) cells.push_back(cell.substr(a, b - a + 1));
+    }
+    return cells;
+  }
+
+  static inline fs::path dir_;
+  static inline int code_ = -1;
+  static inline std::string report_;
+};
+
+}  // namespace
+
+// One test (ctest runs each test in its own process, and each would rerun `eelab paper`).
+TEST_F(PaperQuick, WritesTheReportAndCsvsFromThisRun) {
+  ASSERT_EQ(code_, 0);
+  for (const char* f : {"report.md", "rov_paper_grid.csv", "rov_fine_grid.csv", "snake_lateral.csv", "snake_eel.csv"})
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  EXPECT_EQ(rows("rov_paper_grid.csv").size(), 4u);
+  EXPECT_EQ(rows("rov_fine_grid.csv").size(), 7u);
+  EXPECT_EQ(rows("snake_lateral.csv").size(), 36u);
+  EXPECT_EQ(rows("snake_eel.csv").size(), 36u);
+
+  // The report's structure.
+  for (const char* s : {"> **Quick mode**", "## Run", "| eelab version | 0.", "| solver | bdf", "| wall time |",
+                        "## ROV (Fig. 2, sect. 5.3)", "### Against the paper's printed values", "paper/physical factor",
+                        "### Fine grid", "## Snake robot (Figs. 3-6, Tables 2-3)", "**The grids are inferred",
+                        "### Table 2 — lateral undulation", "### Table 3 — eel-like motion",
+                        "## The paper's claims, checked on this run", "### What changes with the ROV's reading",
+                        "## Summary of verdicts", "## Files"})
+    EXPECT_NE(report_.find(s), std::string::npos) << s;
+  for (const char* c : {"### (1)", "### (2)", "### (3)", "### (4)", "### (5)"}) {
+    const auto at = report_.find(c);
+    ASSERT_NE(at, std::string::npos) << c;
+    const auto next = report_.find("\n### ", at + 1);
+    const std::string section = report_.substr(at, next - at);
+    EXPECT_TRUE(section.find("**PASS**") != std::string::npos || section.find("**FAIL**") != std::string::npos) << c;
+  }
+  // Claims (3) and (5) are judged twice, against the printed and the physical ROV values.
+  const std::regex twice(R"(\| \((3|5)\) [^\n]*— (printed|physical) ROV values \| \*\*(PASS|FAIL)\*\* \|)");
+  EXPECT_EQ(std::distance(std::sregex_iterator(report_.begin(), report_.end(), twice), std::sregex_iterator()), 4);
+
+  // The tables come from this run. Table 2, n = 5, (a): max and min Es must be the extremes of the CSV's rows for that group
+  // (5 significant digits in the report).
+  const auto cells = table_row("### Table 2", "| 5 | 3a/4a |");
+  ASSERT_EQ(cells.size(), 14u);
+  double mx = -1, mn = 1e300;
+  for (const auto& r : rows("snake_lateral.csv")) {
+    if (r.at("links") != "5" || r.at("subfigure") != "a" || r.at("status") != "completed") continue;
+    const double e = std::stod(r.at("energy_j"));
+    mx = std::max(mx, e);
+    mn = std::min(mn, e);
+  }
+  ASSERT_GT(mx, 0);
+  EXPECT_NEAR(std::stod(cells[3]), mx, 5e-5 * mx);
+  EXPECT_NEAR(std::stod(cells[6]), mn, 5e-5 * mn);
+  EXPECT_EQ(cells[2], "1.1967");  // the paper's value, from the data file
+  // The ROV's paper-grid row at 2000 N against its CSV row.
+  const auto rov = table_row("### The paper's grid", "| 2000 |");
+  ASSERT_EQ(rov.size(), 5u);
+  for (const auto& r : rows("rov_paper_grid.csv"))
+    if (r.at("thrust.tau[0]") == "2000") {
+      EXPECT_NEAR(std::stod(rov[3]), std::stod(r.at("energy_j")), 1e-5 * std::stod(r.at("energy_j")));
+      EXPECT_NEAR(std::stod(rov[1]), std::stod(r.at("time_s")), 1e-3);
+    }
+}
