@@ -23,6 +23,8 @@ servers:
 tags:
   - name: runs
     description: Simulation runs
+  - name: sweeps
+    description: Parameter sweeps through the sweep engine
   - name: meta
     description: Health, version, presets and this document
 security:
@@ -375,17 +377,110 @@ paths:
       tags: [runs]
       operationId: streamRun
       summary: The run's samples and events over a WebSocket
-      description: A WebSocket endpoint (Upgrade websocket); a plain GET gets 426.
+      description: A WebSocket endpoint (Upgrade websocket; see docs/streaming.md); a plain GET gets 426.
+      parameters:
+        - name: rate_hz
+          in: query
+          required: false
+          schema: {type: number, minimum: 1, maximum: 240, default: 30}
+        - name: fields
+          in: query
+          required: false
+          description: Comma-separated subset of pose, links, joints, speed, power, energy (default all)
+          schema: {type: string}
+        - name: since
+          in: query
+          required: false
+          description: Resume after this state seq (-1 replays from the start)
+          schema: {type: integer, minimum: -1}
+        - name: encoding
+          in: query
+          required: false
+          schema: {type: string, enum: [json, msgpack], default: json}
       responses:
         "101":
           description: Switching to the WebSocket protocol
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
+        "422": {$ref: "#/components/responses/Invalid"}
         "426":
           description: Not a WebSocket upgrade request
           content:
             application/problem+json:
               schema: {$ref: "#/components/schemas/Problem"}
+  /api/v1/sweeps:
+    post:
+      tags: [sweeps]
+      operationId: createSweep
+      description: Expands the axes over the base request, validates every point first (422 naming the field), then runs them on the server's cores.
+      summary: Run a sweep (base request + axes) in the background; every point is stored as a run
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/SweepSpec"}
+      responses:
+        "201":
+          description: Started
+          headers:
+            Location:
+              description: URL of the new sweep
+              schema: {type: string}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Sweep"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "413": {$ref: "#/components/responses/TooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Invalid"}
+        "503": {$ref: "#/components/responses/Busy"}
+    get:
+      tags: [sweeps]
+      operationId: listSweeps
+      description: The 100 newest sweeps with their counts.
+      summary: The newest sweeps
+      responses:
+        "200":
+          description: Sweeps, newest first
+          content:
+            application/json:
+              schema:
+                type: object
+                required: [items]
+                properties:
+                  items: {type: array, items: {$ref: "#/components/schemas/Sweep"}}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+  /api/v1/sweeps/{id}:
+    parameters:
+      - {$ref: "#/components/parameters/id"}
+    get:
+      tags: [sweeps]
+      operationId: getSweep
+      description: Counts from the run store; runs/s and the ETA while the sweep runs.
+      summary: A sweep's progress (counts, runs/s, ETA)
+      responses:
+        "200":
+          description: The sweep
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Sweep"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    delete:
+      tags: [sweeps]
+      operationId: cancelSweep
+      description: Stops taking points and interrupts the runs in flight; 409 when the sweep is not running.
+      summary: Cancel a running sweep (its finished runs stay stored)
+      responses:
+        "200":
+          description: Cancellation requested
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Sweep"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
   /api/v1/presets:
     get:
       tags: [meta]
@@ -907,6 +1002,10 @@ components:
         cycle_power_w: {type: [number, "null"]}
         per_joint_energy_j: {type: array, items: {type: number}}
         per_dof_energy_j: {type: array, items: {type: number}}
+        input_events:
+          type: array
+          description: The input changes of the run (scheduled and live), in request form; POSTing the normalized request with `events` = these replays the run
+          items: {type: object}
         version: {$ref: "#/components/schemas/Version"}
         request_hash: {type: string}
     Progress:
@@ -986,6 +1085,44 @@ components:
         total: {type: integer, minimum: 0}
         limit: {type: integer, minimum: 1, maximum: 500}
         next_cursor: {type: [string, "null"]}
+    SweepSpec:
+      type: object
+      description: "A base run request and axes; the Cartesian product of the axes is run (docs/sweeps.md)."
+      required: [axes]
+      properties:
+        base: {type: object}
+        axes:
+          type: array
+          minItems: 1
+          items:
+            type: object
+            required: [path]
+            properties:
+              path: {type: string, description: "A dotted field path, e.g. gait.alpha_deg or thrust.tau[0]"}
+              values: {type: array, minItems: 1, items: {}}
+              range:
+                type: object
+                properties:
+                  from: {type: number}
+                  to: {type: number}
+                  step: {type: number}
+                  count: {type: integer}
+    Sweep:
+      type: object
+      required: [id, status, created_at, total, done, failed, progress, spec, runs]
+      properties:
+        id: {type: string}
+        status: {type: string, enum: [queued, running, completed, cancelled, failed]}
+        created_at: {type: string}
+        updated_at: {type: string}
+        total: {type: integer, minimum: 0}
+        done: {type: integer, minimum: 0}
+        failed: {type: integer, minimum: 0}
+        progress: {type: number, minimum: 0, maximum: 1}
+        runs_per_s: {type: [number, "null"]}
+        eta_s: {type: [number, "null"]}
+        spec: {type: object}
+        runs: {type: string, description: "The sweep's runs: /api/v1/runs?sweep_id=..."}
     RunPatch:
       type: object
       additionalProperties: false

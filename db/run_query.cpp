@@ -61,8 +61,15 @@ RunQuery parse_run_query(const std::vector<std::pair<std::string, std::string>>&
     if (name == "robot") q.robot = value;
     else if (name == "status") q.status = value;
     else if (name == "links") q.links = parse_int<std::int64_t>(name, value, 0, 1'000'000);
-    else if (name == "pattern") q.pattern = value;
-    else if (name == "solver_method") q.solver_method = value;
+    else if (name == "pattern") {
+      if (value != "lateral" && value != "eel" && value != "custom")
+        throw QueryError(name, value, "one of \"lateral\" \"eel\" \"custom\"");
+      q.pattern = value;
+    } else if (name == "solver_method") {
+      if (value != "bdf" && value != "adams" && value != "rk45")
+        throw QueryError(name, value, "one of \"bdf\" \"adams\" \"rk45\"");
+      q.solver_method = value;
+    }
     else if (name == "sweep_id") q.sweep_id = value;
     else if (name == "tag") q.tag = value;
     else if (name == "q") q.text = value;

@@ -20,8 +20,11 @@ std::optional<HttpResponse> check_auth(const ServerConfig& config, const HttpReq
   const bool open_path = req.path == "/api/v1/health" || req.path == "/api/v1/version" || req.path == "/api/v1/openapi.json";
   if (!write && (!config.auth_reads || open_path)) return std::nullopt;
   const std::string h = req.header("authorization");
+  // The scheme name is case-insensitive (RFC 9110 §11.1).
+  std::string scheme = h.substr(0, 7);
+  for (auto& c : scheme) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   const std::string prefix = "Bearer ";
-  if (h.size() > prefix.size() && h.compare(0, prefix.size(), prefix) == 0 &&
+  if (h.size() > prefix.size() && scheme == "bearer " &&
       constant_time_equal(h.substr(prefix.size()), config.auth_token))
     return std::nullopt;
   auto r = problem_response(401, "Unauthorized",

@@ -1,5 +1,6 @@
 #include "server/http_session.hpp"
 
+#include <array>
 #include <boost/asio/dispatch.hpp>
 #include <boost/beast/version.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
@@ -35,6 +36,10 @@ void HttpSession::on_read_header(beast::error_code ec, std::size_t) {
       ec == boost::asio::error::connection_reset)
     return do_close();
   if (ec == http::error::header_limit) return send(problem_response(431, "Request header fields too large", "header limit is 16 KiB"), false);
+  if (ec == http::error::body_limit)  // a declared Content-Length over the limit
+    return send(problem_response(413, "Payload too large",
+                                 "the body is over the limit of " + std::to_string(config_.body_limit) + " bytes"),
+                false);
   if (ec) return send(problem_response(400, "Bad request", std::string("malformed HTTP request: ") + ec.message()), false);
   // A declared body over the limit is refused before it is read.
   if (auto len = parser_->content_length(); len && *len > config_.body_limit)
@@ -97,7 +102,7 @@ void HttpSession::send(HttpResponse r, bool keep_alive) {
   for (const auto& [k, v] : r.headers) res->set(k, v);
   res->keep_alive(keep_alive);
   res->body() = std::move(r.body);
-  res->prepare_payload();
+  if (r.status != 204 && r.status != 304) res->prepare_payload();  // 204/304 carry no Content-Length
   response_ = res;
   stream_.expires_after(config_.body_timeout);
   http::async_write(stream_, *res, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), keep_alive));
@@ -111,9 +116,21 @@ void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
 }
 
 void HttpSession::do_close() {
+  // Half-close, then read and discard what the client still sends (briefly), so that an error
+  // answer sent before the whole request was read is not lost to a TCP reset.
   beast::error_code ec;
   stream_.socket().shutdown(boost::asio::ip::tcp::socket::shutdown_send, ec);
-  stream_.close();
+  if (ec) return stream_.close();
+  stream_.expires_after(std::chrono::seconds(1));
+  do_drain();
+}
+
+void HttpSession::do_drain() {
+  auto buf = std::make_shared<std::array<char, 4096>>();
+  stream_.async_read_some(boost::asio::buffer(*buf), [self = shared_from_this(), buf](beast::error_code e, std::size_t) {
+    if (e) return self->stream_.close();  // EOF, timeout or reset: done
+    self->do_drain();
+  });
 }
 
 }  // namespace eelab::server

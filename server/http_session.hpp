@@ -36,6 +36,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void send(HttpResponse response, bool keep_alive);
   void on_write(bool keep_alive, boost::beast::error_code ec, std::size_t);
   void do_close();
+  void do_drain();
 
   boost::beast::tcp_stream stream_;
   boost::beast::flat_buffer buffer_;

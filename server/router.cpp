@@ -58,6 +58,7 @@ HttpResponse Router::dispatch(HttpRequest& request) const {
     return best->handler(request);
   }
   if (!allowed.empty()) {
+    if (allowed.count("GET")) allowed.insert("HEAD");
     std::string allow;
     for (const auto& m : allowed) allow += (allow.empty() ? "" : ", ") + m;
     auto resp = problem_response(405, "Method not allowed",

@@ -49,7 +49,6 @@ void RunManager::start_eligible() {
 
 void RunManager::launch(Pending job) {
   boost::asio::post(io_, [this, job = std::move(job)]() mutable {
-    if (cb_.on_start) cb_.on_start(job.id);
     const bool paced = job.spec.realtime_factor.has_value();
     const std::string id = job.id;
     auto session = std::make_shared<LiveSession>(io_, id, std::move(job.spec), limits_, cb_.on_finish,
@@ -61,6 +60,9 @@ void RunManager::launch(Pending job) {
       starting_.erase(id);
       stop_now = (stopping_ && stop_all_) || stop_requested_.erase(id) > 0;
     }
+    // Registered before the store says "running", so that a client that sees "running" finds
+    // the session (stream, control, progress).
+    if (cb_.on_start) cb_.on_start(id);
     session->start();
     if (stop_now) session->control(LiveSession::Action::stop, [](std::string) {});
   });

@@ -294,7 +294,8 @@ HttpResponse RunService::list(HttpRequest& req) {
   const db::RunPage page = store_.list_runs(q);
   json items = json::array();
   for (const auto& r : page.items) items.push_back(summary_document(r));
-  return json_response(200, {{"items", items}, {"total", page.total}, {"limit", q.limit}, {"next_cursor", opt(page.next_cursor)}});
+  return json_response(200, {{"items", std::move(items)}, {"total", page.total}, {"limit", q.limit},
+                             {"next_cursor", opt(page.next_cursor)}});
 }
 
 HttpResponse RunService::export_runs(HttpRequest& req) {

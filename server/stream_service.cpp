@@ -85,8 +85,9 @@ std::optional<HttpResponse> StreamService::upgrade(boost::beast::tcp_stream& str
   auto ws = std::make_shared<WsSession>(std::move(stream), limits_);
   ws->options = opts;
   auto live = manager_.session(id);
-  if (!live && rec->status == db::RunState::queued) {
-    auto r = problem_response(409, "Run not started", "run " + id + " is queued; connect again when it runs");
+  if (!live && !db::is_terminal(rec->status)) {
+    auto r = problem_response(409, "Run not started", "run " + id + " is " + db::to_string(rec->status) +
+                                                          " and not live yet; connect again in a moment");
     r.set_header("Retry-After", "1");
     return r;
   }

@@ -42,7 +42,7 @@ TEST(Router, WrongMethodIs405WithAllow) {
   EXPECT_EQ(resp.content_type, "application/problem+json");
   ASSERT_EQ(resp.headers.size(), 1u);
   EXPECT_EQ(resp.headers[0].first, "Allow");
-  EXPECT_EQ(resp.headers[0].second, "GET, PATCH");
+  EXPECT_EQ(resp.headers[0].second, "GET, HEAD, PATCH");
 }
 
 TEST(Router, UnknownPathIs404OrFallback) {
