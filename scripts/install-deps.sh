@@ -8,7 +8,7 @@ build_pkgs=(
   build-essential cmake git pkg-config
   libeigen3-dev libboost-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libsundials-dev
   googletest libgtest-dev libbenchmark-dev
-  wrk
+  wrk chromium
 )
 runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libstdc++6)
 
@@ -40,6 +40,6 @@ if [ "${EELAB_DEPS:-build}" = build ]; then
   fi
   cd "$(dirname "$0")/.."
   if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
-    npm ci --no-audit --no-fund --loglevel=error
+    PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error
   fi
 fi

@@ -5,5 +5,9 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 scripts/build.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j2
-# Live sessions and the WebSocket stream against the real server (Node's test runner).
+# The REST contract and integration tests (Spectral, Prism, fuzzing) against the real server.
+scripts/test-integration.sh
+# Live sessions, the WebSocket stream and sweeps against the real server (Node's test runner).
 EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/
+# The dashboard in Debian's Chromium (Playwright).
+EELAB_BIN="${BUILD_DIR:-build}/eelab" scripts/test-e2e.sh

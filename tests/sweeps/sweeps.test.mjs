@@ -56,10 +56,12 @@ describe('sweeps', () => {
 
   test('cancel stops a running sweep and keeps its finished runs', async () => {
     const r = await fetch(`${server.base}/api/v1/sweeps`, json({
-      base: { stop: { distance_m: 3 } },
-      axes: [{ path: 'gait.omega_deg_s', range: { from: 20, to: 60, step: 2 } }],
+      // 161 runs of a 20-link snake: several seconds of work, so the cancel lands mid-sweep.
+      base: { snake: { links: 20 }, stop: { distance_m: 4 } },
+      axes: [{ path: 'gait.omega_deg_s', range: { from: 20, to: 60, step: 0.25 } }],
     }));
     const created = await r.json();
+    assert.equal(created.total, 161);
     await sleep(300);
     const c = await fetch(`${server.base}/api/v1/sweeps/${created.id}`, { method: 'DELETE' });
     assert.equal(c.status, 200);

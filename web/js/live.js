@@ -1,0 +1,342 @@
+// View 2: a run live over the WebSocket stream — animation, plots, control, input sliders,
+// reconnection with since=<last seq>, and the result when the run ends.
+import { api, getRun, control, changeInputs, waitRun, TERMINAL, ApiError } from './api.js';
+import { LivePlot } from './plot.js';
+import { drawSnake, drawRov } from './draw.js';
+import { $, $$, h, fmt } from './util.js';
+
+const STREAM_RATE_HZ = 30;
+const MAX_TRAIL = 20000;
+let plots;
+let cur = null; // the run on screen
+let drawPending = false;
+
+function setConn(state, text) {
+  const el = $('#conn');
+  el.dataset.state = state;
+  el.textContent = text;
+}
+
+function setStatus(status) {
+  const el = $('#live-status');
+  el.textContent = status;
+  el.dataset.status = status;
+  if (cur) cur.status = status;
+  syncButtons();
+}
+
+function syncButtons() {
+  const live = cur && !cur.ended && (cur.status === 'running' || cur.status === 'paused');
+  $('#btn-pause').disabled = !live || cur.status === 'paused';
+  $('#btn-resume').disabled = !live || cur.status !== 'paused';
+  $('#btn-stop').disabled = !live;
+  for (const s of $$('#view-live input[type=range]')) s.disabled = !live;
+}
+
+function message(text, isError = false) {
+  const el = $('#live-msg');
+  el.textContent = text;
+  el.classList.toggle('error', isError);
+}
+
+function logEvent(ev) {
+  const t = typeof ev.t_s === 'number' ? `t = ${ev.t_s.toFixed(2)} s` : '';
+  let what = ev.event;
+  if (ev.event === 'status') what = `status: ${ev.status}`;
+  if (ev.event === 'stop' && ev.reason) what = `stop (${ev.reason})`;
+  if (ev.event === 'inputs') {
+    const parts = [];
+    const g = ev.gait || {};
+    if (cur?.lastGait) {
+      for (const [k, sym, unit] of [['alpha_deg', 'α', '°'], ['omega_deg_s', 'ω', '°/s'], ['delta_deg', 'δ', '°'], ['gamma_deg', 'γ', '°']])
+        if (g[k] !== undefined && g[k] !== cur.lastGait[k]) parts.push(`${sym} = ${fmt(g[k])}${unit}`);
+    }
+    if (ev.gait) cur.lastGait = { ...cur.lastGait, ...ev.gait };
+    if (ev.thrust) parts.push(`τ = [${ev.thrust.tau.map((x) => fmt(x)).join(', ')}] N, N·m`);
+    if (ev.blend_s !== undefined) parts.push(`blend ${fmt(ev.blend_s)} s`);
+    what = `inputs: ${parts.join(', ') || 'unchanged'}`;
+  }
+  $('#event-log').append(h('li', { 'data-event': ev.event }, h('span', { class: 'muted' }, t), ' ', what));
+  const log = $('#event-log');
+  log.scrollTop = log.scrollHeight;
+}
+
+function onEvent(ev) {
+  if (ev.event_seq !== undefined) {
+    if (cur.events.has(ev.event_seq)) return; // replayed on every reconnect
+    cur.events.add(ev.event_seq);
+  }
+  logEvent(ev);
+  if (ev.event === 'pause') setStatus('paused');
+  else if (ev.event === 'resume') setStatus('running');
+  else if (ev.event === 'status') setStatus(ev.status);
+}
+
+function normalize(f) {
+  // Live snake frames: x_m, y_m, heading_deg, links; live ROV frames: pose; stored replays: the sample columns.
+  const pose = f.pose || [f.x_m, f.y_m, f.z_m, f.roll_deg, f.pitch_deg, f.yaw_deg];
+  return {
+    t: f.t, seq: f.seq, x: pose[0], y: pose[1], z: pose[2] ?? 0, pitch_deg: pose[4], heading_deg: f.heading_deg ?? f.yaw_deg ?? pose[5],
+    links: f.links, speed: f.speed_m_s, power: f.power_w, energy: f.energy_j, distance: f.distance_m, replayed: !!f.replayed,
+  };
+}
+
+function onState(f) {
+  if (cur.lastSeq !== null && f.seq <= cur.lastSeq) return; // already have it
+  cur.lastSeq = f.seq;
+  cur.frames++;
+  const s = normalize(f);
+  cur.latest = s;
+  if (s.replayed) cur.replayed = true;
+  if (cur.robot === 'snake') cur.trail.push([s.x, s.y]);
+  else cur.trail.push([s.x, s.z]);
+  if (cur.trail.length > MAX_TRAIL) cur.trail.splice(0, cur.trail.length - MAX_TRAIL);
+  if (s.power !== undefined) plots.power.push(s.t, s.power);
+  if (s.energy !== undefined) plots.energy.push(s.t, s.energy);
+  if (s.speed !== undefined) plots.speed.push(s.t, s.speed);
+  if (s.distance !== undefined) plots.distance.push(s.t, s.distance);
+  requestDraw();
+}
+
+function requestDraw() {
+  if (drawPending) return;
+  drawPending = true;
+  requestAnimationFrame(() => {
+    drawPending = false;
+    draw();
+  });
+}
+
+function draw() {
+  if (!cur) return;
+  const canvas = $('#live-canvas');
+  const s = cur.latest;
+  if (s) {
+    $('#ro-t').textContent = fmt(s.t);
+    $('#ro-d').textContent = fmt(s.distance);
+    $('#ro-v').textContent = fmt(s.speed);
+    $('#ro-p').textContent = fmt(s.power);
+    $('#ro-e').textContent = fmt(s.energy);
+  }
+  $('#ro-n').textContent = String(cur.frames);
+  $('#ro-lag').textContent = cur.dropped ? `(${cur.dropped} dropped)` : '';
+  const note = cur.replayed ? 'stored replay' : '';
+  if (cur.robot === 'rov') drawRov(canvas, { state: s, path: cur.trail, note });
+  else drawSnake(canvas, { state: s, trail: cur.trail, linkLength: cur.linkLength, nLinks: cur.nLinks, note: cur.replayed && cur.robot === 'snake' ? 'stored replay (link positions are not stored)' : note });
+}
+
+function showResult(status, r) {
+  const box = $('#live-result');
+  const rows = [
+    ['Status', status, '', 'status'], ['Energy E', r?.energy_j, 'J', 'energy'], ['Cost of transport', r?.cot, '–', 'cot'],
+    ['Mean speed', r?.mean_speed_m_s, 'm/s', 'speed'], ['Time', r?.time_s, 's', 'time'], ['Distance', r?.distance_m, 'm', 'distance'],
+    ['Mean power', r?.mean_power_w, 'W', 'power'], ['Energy-balance residual', r?.energy_balance_residual, '–', 'residual'],
+  ];
+  $('#result-grid').replaceChildren(...rows.map(([k, v, unit, key]) => h('div', {},
+    h('dt', {}, k), h('dd', { 'data-testid': `result-${key}` }, typeof v === 'number' ? fmt(v, 5) : (v ?? '—'), unit && unit !== '–' && typeof v === 'number' ? ` ${unit}` : ''))));
+  if (r?.message) $('#result-grid').append(h('div', { class: 'wide' }, h('dt', {}, 'Message'), h('dd', {}, r.message)));
+  box.hidden = false;
+}
+
+function onMessage(cur0, ev) {
+  if (cur !== cur0) return;
+  let m;
+  try { m = JSON.parse(ev.data); } catch { return; }
+  switch (m.type) {
+    case 'hello':
+      if (m.links) cur.nLinks = m.links;
+      if (m.link_length_m) cur.linkLength = m.link_length_m;
+      if (m.status === 'paused') setStatus('paused');
+      break;
+    case 'state': onState(m); break;
+    case 'event': onEvent(m); break;
+    case 'lag': cur.dropped += m.dropped || 0; requestDraw(); break;
+    case 'summary':
+      // Server race (RunManager::launch marks the run running before it registers its session): a
+      // stream opened in that window gets the finished-run replay with a non-final status. Not the
+      // end: the socket closes and we reconnect.
+      if (!TERMINAL.has(m.status)) break;
+      cur.ended = true;
+      setStatus(m.status);
+      showResult(m.status, m.result);
+      requestDraw();
+      break;
+    case 'error': message(m.detail || m.problem?.detail || 'stream error', true); break;
+    default: break;
+  }
+}
+
+function connect() {
+  const c = cur;
+  if (!c || c.ended) return;
+  const q = new URLSearchParams({ rate_hz: String(STREAM_RATE_HZ), since: String(c.lastSeq ?? -1) });
+  const ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/api/v1/runs/${encodeURIComponent(c.id)}/stream?${q}`);
+  c.ws = ws;
+  setConn('connecting', c.attempts ? `reconnecting (since seq ${c.lastSeq ?? -1})…` : 'connecting…');
+  ws.onopen = () => {
+    if (cur !== c || c.ws !== ws) return;
+    c.attempts = 0;
+    c.connects++;
+    setConn('open', c.connects > 1 ? `connected (reconnected ×${c.connects - 1})` : 'connected');
+  };
+  ws.onmessage = (ev) => { if (c.ws === ws) onMessage(c, ev); };
+  ws.onclose = () => {
+    if (cur !== c || c.ws !== ws) return;
+    c.ws = null;
+    if (c.ended) { setConn('closed', 'closed — run ended'); return; }
+    c.attempts++;
+    const delay = Math.min(5000, 250 * 2 ** Math.min(c.attempts, 5));
+    setConn('retry', `disconnected — reconnecting in ${(delay / 1000).toFixed(1)} s`);
+    c.retryTimer = setTimeout(connect, delay);
+  };
+}
+
+function closeCurrent() {
+  if (!cur) return;
+  const c = cur;
+  cur = null;
+  clearTimeout(c.retryTimer);
+  c.abort.abort();
+  if (c.ws) { c.ws.onclose = null; c.ws.close(1000); }
+}
+
+function resetUi() {
+  for (const p of Object.values(plots)) p.reset();
+  $('#event-log').replaceChildren();
+  $('#live-result').hidden = true;
+  for (const id of ['#ro-t', '#ro-d', '#ro-v', '#ro-p', '#ro-e']) $(id).textContent = '—';
+  $('#ro-n').textContent = '0';
+  message('');
+}
+
+function setSliders(run) {
+  const req = run.normalized_request || {};
+  const isSnake = run.robot === 'snake';
+  $('#sliders-snake').hidden = !isSnake;
+  $('#sliders-rov').hidden = isSnake;
+  if (isSnake) {
+    cur.lastGait = { ...(req.gait || {}) };
+    for (const s of $$('#sliders-snake input[type=range]')) {
+      const v = req.gait?.[s.dataset.gait];
+      if (v !== undefined) {
+        s.min = String(Math.min(Number(s.min), v));
+        s.max = String(Math.max(Number(s.max), v));
+        s.value = String(v);
+        s.nextElementSibling.value = String(v);
+      }
+    }
+  } else {
+    cur.tau = (req.thrust?.tau || [0, 0, 0, 0, 0, 0]).slice();
+    const s = $('#s-taux');
+    s.value = String(cur.tau[0]);
+    $('#o-taux').value = String(cur.tau[0]);
+  }
+}
+
+async function listRunning() {
+  const box = $('#live-running');
+  try {
+    const page = await api('/api/v1/runs?status=running&limit=10');
+    box.replaceChildren(...(page.items.length ? ['Running now: ', ...page.items.map((r, i) => [i ? ', ' : '', h('a', { href: `#/live/${r.id}` }, `${r.robot} ${r.id}`)])] : []));
+  } catch { box.replaceChildren(); }
+}
+
+/** Shows run `id` (or the empty state without one). */
+export async function openLive(id) {
+  if (cur && cur.id === id) return;
+  closeCurrent();
+  $('#live-empty').hidden = !!id;
+  $('#live-body').hidden = !id;
+  $('#live-id').textContent = id || '—';
+  if (!id) { setConn('idle', 'not connected'); setStatus('—'); listRunning(); return; }
+  resetUi();
+  const c = {
+    id, robot: 'snake', ws: null, lastSeq: null, frames: 0, dropped: 0, events: new Set(), ended: false, attempts: 0, connects: 0,
+    trail: [], latest: null, nLinks: 10, linkLength: 0.28, status: '…', abort: new AbortController(), replayed: false,
+  };
+  cur = c;
+  setStatus('…');
+  setConn('connecting', 'loading run…');
+  try {
+    let run = await getRun(id);
+    if (cur !== c) return;
+    c.robot = run.robot;
+    c.nLinks = run.normalized_request?.snake?.links ?? 10;
+    c.linkLength = run.normalized_request?.snake?.link_length_m ?? 0.28;
+    setSliders(run);
+    setStatus(run.status);
+    requestDraw();
+    if (run.status === 'queued') {
+      setConn('connecting', 'waiting for the run to start…');
+      run = await waitRun(id, (r) => r.status !== 'queued', { signal: c.abort.signal });
+      if (cur !== c) return;
+      setStatus(run.status);
+    }
+    if (TERMINAL.has(run.status)) message('The run has ended: replaying its stored samples.');
+    connect();
+  } catch (err) {
+    if (cur !== c || err.name === 'AbortError') return;
+    setConn('closed', 'error');
+    message(err instanceof ApiError && err.status === 404 ? `No run with id ${id}` : `Could not load the run: ${err.message}`, true);
+  }
+}
+
+export function closeLive() { closeCurrent(); }
+
+async function doControl(action) {
+  if (!cur) return;
+  const c = cur;
+  try {
+    await control(c.id, action);
+    message(`${action} sent`);
+  } catch (err) {
+    if (cur === c) message(`${action} failed: ${err.message}`, true);
+  }
+}
+
+function debounce(fn, ms) {
+  let t;
+  return (...a) => { clearTimeout(t); t = setTimeout(() => fn(...a), ms); };
+}
+
+async function sendInputs(body, what) {
+  if (!cur || cur.ended) return;
+  const c = cur;
+  try {
+    await changeInputs(c.id, body);
+    message(`${what} sent`);
+  } catch (err) {
+    if (cur !== c) return;
+    const detail = err instanceof ApiError && err.errors.length ? err.errors.map((e) => `${e.field}: ${e.limit}`).join('; ') : err.message;
+    message(`${what} refused: ${detail}`, true);
+  }
+}
+
+export function initLive() {
+  plots = {
+    power: new LivePlot($('#plot-power'), 'P', 'W'),
+    energy: new LivePlot($('#plot-energy'), 'E', 'J'),
+    speed: new LivePlot($('#plot-speed'), 'v', 'm/s'),
+    distance: new LivePlot($('#plot-distance'), 'd', 'm'),
+  };
+  $('#btn-pause').addEventListener('click', () => doControl('pause'));
+  $('#btn-resume').addEventListener('click', () => doControl('resume'));
+  $('#btn-stop').addEventListener('click', () => doControl('stop'));
+  for (const s of $$('#sliders-snake input[type=range]')) {
+    const send = debounce(() => sendInputs({ gait: { [s.dataset.gait]: Number(s.value) }, blend_s: 0.5 }, `${s.labels[0].textContent.split(' (')[0]} = ${s.value}`), 200);
+    s.addEventListener('input', () => { s.nextElementSibling.value = s.value; });
+    s.addEventListener('change', send);
+  }
+  const tx = $('#s-taux');
+  const sendTau = debounce(() => {
+    if (!cur?.tau) return;
+    cur.tau[0] = Number(tx.value);
+    sendInputs({ thrust: { tau: cur.tau.slice() } }, `τx = ${tx.value} N`);
+  }, 200);
+  tx.addEventListener('input', () => { $('#o-taux').value = tx.value; });
+  tx.addEventListener('change', sendTau);
+  new ResizeObserver(() => requestDraw()).observe($('#live-canvas'));
+  syncButtons();
+  // For the end-to-end tests: drop the socket as a network fault would.
+  window.__eelab = { ...(window.__eelab || {}), dropStream: () => cur?.ws?.close(4000, 'test') };
+}
