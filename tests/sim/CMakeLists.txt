@@ -8,6 +8,10 @@ eelab_test(sim_test
 target_link_libraries(sim_test PRIVATE eelab_sim)
 
 # The allocation test replaces the global allocation functions (operator new/delete and malloc),
-# which is process-wide, so it gets an executable of its own.
-eelab_test(sim_rhs_allocation_test rhs_allocation_test.cpp)
-target_link_libraries(sim_rhs_allocation_test PRIVATE eelab_sim)
+# which is process-wide, so it gets an executable of its own. AddressSanitizer intercepts malloc
+# itself and the two cannot coexist, so the sanitizer build (.ci/run) leaves it out; the plain
+# build (scripts/test.sh) runs it.
+if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
+  eelab_test(sim_rhs_allocation_test rhs_allocation_test.cpp)
+  target_link_libraries(sim_rhs_allocation_test PRIVATE eelab_sim)
+endif()
