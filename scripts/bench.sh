@@ -1,0 +1,158 @@
+#!/usr/bin/env bash
+# Build the Release benchmarks in build-bench/ and run them with repetitions, then print a table
+# of medians, the ratios of docs/benchmarks.md and the target checks.
+#
+#   scripts/bench.sh            eelab_bench_rhs + eelab_bench_run (the documented benchmarks)
+#   scripts/bench.sh --alt      also eelab_bench_alt and eelab_bench_cvodes (experiments:
+#                               faster RHS vs production, CVODES solver variants)
+#   scripts/bench.sh --no-build run the already built binaries
+#   scripts/bench.sh --report   only print the table from the JSON of the last runs
+#
+# Environment: BENCH_REPS (default 5), BENCH_MIN_TIME (seconds per repetition, default: the
+# library's 0.5), BENCH_FILTER (regex passed as --benchmark_filter), BENCH_JOBS (default 2; the
+# machine is shared, do not raise it), BUILD_DIR (default build-bench), BENCH_MAX_LOAD (if set,
+# wait up to BENCH_WAIT_S seconds, default 600, for the 1-minute load average to drop below it).
+# JSON results are kept in $BUILD_DIR/bench-results/.
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${BUILD_DIR:-$root/build-bench}"
+reps="${BENCH_REPS:-5}"
+jobs="${BENCH_JOBS:-2}"
+alt=0
+do_build=1
+report_only=0
+for arg in "$@"; do
+  case "$arg" in
+    --alt) alt=1 ;;
+    --no-build) do_build=0 ;;
+    --report) report_only=1; do_build=0 ;;
+    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    *) echo "unknown argument: $arg" >&2; exit 2 ;;
+  esac
+done
+
+targets=(eelab_bench_rhs eelab_bench_run)
+[[ $alt == 1 ]] && targets+=(eelab_bench_alt eelab_bench_cvodes)
+
+if [[ $do_build == 1 ]]; then
+  # Tests are not needed for benchmarking (and may be mid-edit): configure them off here.
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DEELAB_BUILD_BENCH=ON -DEELAB_BUILD_TESTS=OFF >/dev/null
+  cmake --build "$build" -j"$jobs" --target "${targets[@]}"
+fi
+
+out="$build/bench-results"
+mkdir -p "$out"
+flags=(--benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true)
+[[ -n "${BENCH_MIN_TIME:-}" ]] && flags+=(--benchmark_min_time="$BENCH_MIN_TIME")
+[[ -n "${BENCH_FILTER:-}" ]] && flags+=(--benchmark_filter="$BENCH_FILTER")
+
+jsons=()
+if [[ $report_only == 1 ]]; then
+  for t in eelab_bench_rhs eelab_bench_run eelab_bench_alt eelab_bench_cvodes; do
+    [[ -f "$out/$t.json" ]] && jsons+=("$out/$t.json")
+  done
+else
+  if [[ -n "${BENCH_MAX_LOAD:-}" ]]; then
+    waited=0
+    while awk -v max="$BENCH_MAX_LOAD" '{ exit !($1 >= max) }' /proc/loadavg && (( waited < ${BENCH_WAIT_S:-600} )); do
+      sleep 10; waited=$((waited + 10))
+    done
+    echo "waited ${waited}s for load < $BENCH_MAX_LOAD"
+  fi
+  echo "machine: $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//'), load: $(cut -d' ' -f1-3 /proc/loadavg)"
+  for t in "${targets[@]}"; do
+    json="$out/$t.json"
+    echo "== $t ${flags[*]}"
+    "$build/bench/$t" "${flags[@]}" --benchmark_out="$json" --benchmark_out_format=json >/dev/null
+    jsons+=("$json")
+  done
+  echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+fi
+
+python3 - "${jsons[@]}" <<'EOF'
+import json, sys
+
+def fmt_t(ns):
+    if ns >= 1e6: return f"{ns / 1e6:9.3f} ms"
+    if ns >= 1e3: return f"{ns / 1e3:9.3f} us"
+    return f"{ns:9.1f} ns"
+
+to_ns = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+med, cv, ctr = {}, {}, {}
+order = []
+for path in sys.argv[1:]:
+    data = json.load(open(path))
+    for b in data["benchmarks"]:
+        name, agg = b.get("run_name", b["name"]), b.get("aggregate_name", "")
+        if agg == "median":
+            med[name] = (b["real_time"] * to_ns[b["time_unit"]], b["cpu_time"] * to_ns[b["time_unit"]])
+            ctr[name] = {k: v for k, v in b.items() if k not in (
+                "name", "run_name", "run_type", "repetitions", "repetition_index", "threads", "aggregate_name",
+                "aggregate_unit", "iterations", "real_time", "cpu_time", "time_unit", "family_index",
+                "per_family_instance_index", "label", "error_occurred", "error_message")}
+            order.append(name)
+        elif agg == "cv":
+            cv[name] = b["real_time"]
+    ctx = data["context"]
+
+keep = ("steps", "rhs_evals", "jac_evals", "err_fails", "quad_calls", "quad_at_last_rhs", "t_end_s", "reached",
+        "rhs_us_per_call", "quad_us_per_call", "rhs_ms_per_run", "quad_ms_per_run", "rel_err",
+        "d_energy_rel", "max_abs_diff_vs_closed_form")
+print()
+print(f"{'benchmark (median of reps)':<44} {'wall':>12} {'cpu':>12} {'cv(wall)':>8}  counters")
+for name in order:
+    w, c = med[name]
+    extra = " ".join(f"{k}={ctr[name][k]:.4g}" for k in keep if k in ctr[name])
+    print(f"{name:<44} {fmt_t(w):>12} {fmt_t(c):>12} {100 * cv.get(name, 0):7.1f}%  {extra}")
+
+def get(name, i=0):
+    return med[name][i] if name in med else None
+
+def ratio(a, b):  # "wall x / cpu y" for two benchmark names
+    if a not in med or b not in med: return None
+    return f"{med[a][0] / med[b][0]:6.2f}x wall {med[a][1] / med[b][1]:6.2f}x cpu"
+
+def line(label, a, b, note=""):
+    r = ratio(a, b)
+    if r: print(f"  {label:<62} {r}{note}")
+
+print("\nratios of medians (wall and cpu; they agree when the machine is quiet):")
+for n in (5, 10, 20):
+    line(f"n={n}: Newton-Euler / closed-form accelerations", f"BM_NewtonEuler/{n}", f"BM_SnakeAccelerations/{n}")
+    line(f"n={n}: Newton-Euler / full RHS (gait + PD + closed form)", f"BM_NewtonEuler/{n}", f"BM_SnakeRhs/{n}")
+line("n=10 run 1e-8: rk45 / bdf", "BM_SnakeRun/rk45/tol:1e-08/rate:0", "BM_SnakeRun/bdf/tol:1e-08/rate:0")
+line("n=10 run 1e-8: adams / bdf", "BM_SnakeRun/adams/tol:1e-08/rate:0", "BM_SnakeRun/bdf/tol:1e-08/rate:0")
+line("n=10 run bdf: 1e-8 / 1e-4", "BM_SnakeRun/bdf/tol:1e-08/rate:0", "BM_SnakeRun/bdf/tol:1e-04/rate:0")
+line("n=10 run bdf 1e-8: 50 Hz output / no output", "BM_SnakeRun/bdf/tol:1e-08/rate:50",
+     "BM_SnakeRun/bdf/tol:1e-08/rate:0")
+line("ROV run 1e-8: bdf / rk45", "BM_RovRun/bdf/tol:1e-08/rate:0", "BM_RovRun/rk45/tol:1e-08/rate:0")
+bdf8 = "BM_SnakeRun/bdf/tol:1e-08/rate:0"
+if bdf8 in med:
+    print(f"  n=10 run bdf 1e-8 vs the 2.5 s SciPy run: {2.5e9 / med[bdf8][0]:.0f}x wall, "
+          f"{2.5e9 / med[bdf8][1]:.0f}x cpu (goal >= 200x)")
+
+# Experiments (scripts/bench.sh --alt): production vs the bench/ alternatives.
+for kind in ("Accel", "Rhs"):
+    for n in (5, 10, 20, 50, 200):
+        line(f"{kind} n={n}: production / fast", f"BM_{kind}/ref/{n}", f"BM_{kind}/fast/{n}")
+for case in ("bdf/tol:1e-04/rate:0", "bdf/tol:1e-08/rate:0", "rk45/tol:1e-08/rate:0", "bdf/tol:1e-08/rate:50"):
+    b = f"BM_Run/fast/{case}"
+    note = f"   fast: {fmt_t(med[b][0]).strip()} wall = {2.5e9 / med[b][0]:.0f}x vs SciPy" if b in med else ""
+    line(f"run {case}: production / fast", f"BM_Run/ref/{case}", b, note)
+for impl in ("ref", "fast"):
+    for v in ("ls:hand/qerr:1/maxord:5", "ls:eigen/qerr:1/maxord:5", "ls:sundials/qerr:0/maxord:5",
+              "ls:sundials/qerr:1/maxord:3"):
+        line(f"bare CVODES {impl}: {v} / sundials dense", f"BM_Cvodes/{impl}/{v}",
+             f"BM_Cvodes/{impl}/ls:sundials/qerr:1/maxord:5")
+
+print("\ntargets (wall / cpu medians):")
+def target(label, name, limit_ns):
+    if name in med:
+        w, c = med[name]
+        print(f"  {label:<28} {fmt_t(w).strip():>12} / {fmt_t(c).strip():>12}   "
+              f"{'MET' if w < limit_ns else 'NOT MET'} (wall), {'MET' if c < limit_ns else 'NOT MET'} (cpu)")
+target("RHS n=10 < 3 us", "BM_SnakeRhs/10", 3e3)
+target("n=10 run bdf 1e-8 < 12 ms", bdf8, 12e6)
+print(f"\n(JSON in {sys.argv[1].rsplit('/', 1)[0]}; library built as {ctx.get('library_build_type', '?')})")
+EOF
