@@ -50,6 +50,17 @@ HttpResponse unsupported_media_type(const HttpRequest& req) {
                           "/problems/unsupported-media-type");
 }
 
+// The JSON body of a POST/PATCH, or the 415/400 answer that refuses it.
+std::optional<HttpResponse> read_json_body(const HttpRequest& req, json& body) {
+  if (!is_json_body(req)) return unsupported_media_type(req);
+  try {
+    body = json::parse(req.body);
+  } catch (const json::parse_error& e) {
+    return problem_response(api::malformed_json(e.what()));
+  }
+  return std::nullopt;
+}
+
 HttpResponse invalid(const std::string& field, const json& value, const std::string& limit) {
   api::Problem p = api::invalid_fields({{field, value, limit}});
   p.title = "Invalid parameters";
@@ -217,13 +228,8 @@ json RunService::summary_document(const db::RunRecord& r) {
 }
 
 HttpResponse RunService::create(HttpRequest& req) {
-  if (!is_json_body(req)) return unsupported_media_type(req);
   json body;
-  try {
-    body = json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    return problem_response(api::malformed_json(e.what()));
-  }
+  if (auto refused = read_json_body(req, body)) return *refused;
   const RunSpec spec = api::parse_run_request(body);  // ProblemError → 422
   if (spec.realtime_factor ? manager_->paced_running() >= static_cast<std::size_t>(config_.max_sessions)
                            : manager_->queued() >= static_cast<std::size_t>(config_.max_queued))
@@ -360,13 +366,8 @@ HttpResponse RunService::export_runs(HttpRequest& req) {
 }
 
 HttpResponse RunService::patch(HttpRequest& req) {
-  if (!is_json_body(req)) return unsupported_media_type(req);
   json body;
-  try {
-    body = json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    return problem_response(api::malformed_json(e.what()));
-  }
+  if (auto refused = read_json_body(req, body)) return *refused;
   std::vector<api::FieldError> errors;
   db::RunPatch p;
   if (!body.is_object()) {
@@ -468,13 +469,8 @@ HttpResponse RunService::samples(HttpRequest& req) {
 }
 
 HttpResponse RunService::control(HttpRequest& req) {
-  if (!is_json_body(req)) return unsupported_media_type(req);
   json body;
-  try {
-    body = json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    return problem_response(api::malformed_json(e.what()));
-  }
+  if (auto refused = read_json_body(req, body)) return *refused;
   const json* action = body.is_object() && body.contains("action") ? &body["action"] : nullptr;
   if (!action || !action->is_string() || (*action != "pause" && *action != "resume" && *action != "stop"))
     return invalid("action", action ? *action : json(nullptr), "one of \"pause\" \"resume\" \"stop\"");
@@ -506,13 +502,8 @@ HttpResponse RunService::control(HttpRequest& req) {
 }
 
 HttpResponse RunService::inputs(HttpRequest& req) {
-  if (!is_json_body(req)) return unsupported_media_type(req);
   json body;
-  try {
-    body = json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    return problem_response(api::malformed_json(e.what()));
-  }
+  if (auto refused = read_json_body(req, body)) return *refused;
   const std::string id = req.params["id"];
   const auto rec = store_.get_run(id);
   if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
