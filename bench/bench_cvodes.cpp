@@ -225,6 +225,7 @@ void bm_cvodes(benchmark::State& state, Impl impl, CvOptions o) {
   state.counters["ls_setups"] = static_cast<double>(s.setups);
   state.counters["newton_iters"] = static_cast<double>(s.newton_iters);
   state.counters["d_energy_rel"] = std::abs(s.energy - e_ref) / std::abs(e_ref);
+  state.counters["energy_j"] = s.energy;
 }
 
 void bm_simulate(benchmark::State& state, Impl impl) {

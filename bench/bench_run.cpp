@@ -11,8 +11,8 @@
 //   steps, rhs_evals (SolverStats: CVODES rhs + finite-difference-Jacobian rhs; rk45 counts
 //   system calls), jac_evals, err_fails, rhs_calls / quad_calls (counted at the OdeSystem
 //   boundary), quad_at_last_rhs (quadrature calls at the (t, x) of the preceding rhs, i.e. that
-//   can reuse its accelerations), t_end_s (simulated time), reached (1 = distance reached),
-//   samples.
+//   can reuse its accelerations), t_end_s (simulated time), energy_j (actuator work),
+//   audit_residual (energy-balance residual), reached (1 = distance reached), samples.
 
 #include <benchmark/benchmark.h>
 
@@ -48,6 +48,8 @@ void add_stats(benchmark::State& state, const RunSpec& spec) {
   state.counters["quad_calls"] = static_cast<double>(counting.quad_calls);
   state.counters["quad_at_last_rhs"] = static_cast<double>(counting.quad_at_last_rhs);
   state.counters["t_end_s"] = r.time_s;
+  state.counters["energy_j"] = r.energy_j;
+  state.counters["audit_residual"] = r.audit.residual;
   state.counters["reached"] = r.reached ? 1.0 : 0.0;
   state.counters["samples"] = static_cast<double>(r.samples.size());
   state.SetLabel(to_string(r.status));

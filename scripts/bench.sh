@@ -96,7 +96,7 @@ for path in sys.argv[1:]:
             cv[name] = b["real_time"]
     ctx = data["context"]
 
-keep = ("steps", "rhs_evals", "jac_evals", "err_fails", "quad_calls", "quad_at_last_rhs", "t_end_s", "reached",
+keep = ("steps", "rhs_evals", "jac_evals", "err_fails", "quad_calls", "quad_at_last_rhs", "t_end_s", "energy_j", "audit_residual", "reached",
         "rhs_us_per_call", "quad_us_per_call", "rhs_ms_per_run", "quad_ms_per_run", "rel_err",
         "d_energy_rel", "max_abs_diff_vs_closed_form")
 print()
