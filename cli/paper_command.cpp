@@ -9,6 +9,7 @@
 
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
+#include "cli/usage.hpp"
 #include "sweep/paper.hpp"
 #include "sweep/progress_text.hpp"
 
@@ -52,19 +53,9 @@ void on_sigint(int) {
   std::signal(SIGINT, SIG_DFL);
 }
 
-int fail(const api::Problem& p) {
-  std::cerr << p.to_json().dump(2) << "\n";
-  return 2;
-}
+int fail(const api::Problem& p) { return print_problem(p); }
 
-api::Problem usage(const std::string& detail) {
-  api::Problem p;
-  p.type = "/problems/usage";
-  p.title = "Invalid command line";
-  p.status = 400;
-  p.detail = detail + " (see eelab paper --help)";
-  return p;
-}
+api::Problem usage(const std::string& detail) { return usage_problem(detail, "paper"); }
 
 }  // namespace
 
@@ -97,30 +88,17 @@ int paper_command(const std::vector<std::string>& args) {
       } else if (a == "--grids") {
         grids_path = *v;
       } else if (a == "--tol") {
-        try {
-          std::size_t used = 0;
-          tol = std::stod(*v, &used);
-          if (used != v->size() || !(tol > 0)) throw std::invalid_argument("range");
-        } catch (const std::exception&) {
-          return fail(usage("--tol needs a positive number, got \"" + *v + "\""));
-        }
+        const auto x = parse_positive(*v);
+        if (!x) return fail(usage("--tol needs a positive number, got \"" + *v + "\""));
+        tol = *x;
       } else if (a == "--jobs") {
-        try {
-          std::size_t used = 0;
-          const long n = std::stol(*v, &used);
-          if (used != v->size() || n < 1 || n > 1024) throw std::invalid_argument("range");
-          jobs = static_cast<unsigned>(n);
-        } catch (const std::exception&) {
-          return fail(usage("--jobs needs an integer 1..1024, got \"" + *v + "\""));
-        }
+        const auto n = parse_integer(*v, 1, 1024);
+        if (!n) return fail(usage("--jobs needs an integer 1..1024, got \"" + *v + "\""));
+        jobs = static_cast<unsigned>(*n);
       } else {
-        try {
-          std::size_t used = 0;
-          progress_interval = std::stod(*v, &used);
-          if (used != v->size() || !(progress_interval > 0)) throw std::invalid_argument("range");
-        } catch (const std::exception&) {
-          return fail(usage("--progress-interval needs a positive number of seconds, got \"" + *v + "\""));
-        }
+        const auto x = parse_positive(*v);
+        if (!x) return fail(usage("--progress-interval needs a positive number of seconds, got \"" + *v + "\""));
+        progress_interval = *x;
       }
     } else {
       return fail(usage("unknown argument \"" + a + "\""));

@@ -10,6 +10,7 @@
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
 #include "cli/commands.hpp"
+#include "cli/usage.hpp"
 #include "sim/simulate.hpp"
 
 namespace eelab::cli {
@@ -65,19 +66,9 @@ max_speed_m_s, energy_balance_residual, energy_balance {...}, solver {...}, fina
 snake: cycle_energy_j, cycle_power_w, per_joint_energy_j; ROV: max_surge_m_s, per_dof_energy_j.
 )";
 
-int fail(const api::Problem& p) {
-  std::cerr << p.to_json().dump(2) << "\n";
-  return 2;
-}
+int fail(const api::Problem& p) { return print_problem(p); }
 
-api::Problem usage(const std::string& detail) {
-  api::Problem p;
-  p.type = "/problems/usage";
-  p.title = "Invalid command line";
-  p.status = 400;
-  p.detail = detail + " (see eelab simulate --help)";
-  return p;
-}
+api::Problem usage(const std::string& detail) { return usage_problem(detail, "simulate"); }
 
 }  // namespace
 

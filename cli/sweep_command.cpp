@@ -16,6 +16,7 @@
 #include "api/presets.hpp"
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
+#include "cli/usage.hpp"
 #include "sweep/grid.hpp"
 #include "sweep/progress_text.hpp"
 #include "sweep/row_io.hpp"
@@ -72,19 +73,9 @@ void on_sigint(int) {
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C ends the process at once
 }
 
-int fail(const api::Problem& p) {
-  std::cerr << p.to_json().dump(2) << "\n";
-  return 2;
-}
+int fail(const api::Problem& p) { return print_problem(p); }
 
-api::Problem usage(const std::string& detail) {
-  api::Problem p;
-  p.type = "/problems/usage";
-  p.title = "Invalid command line";
-  p.status = 400;
-  p.detail = detail + " (see eelab sweep --help)";
-  return p;
-}
+api::Problem usage(const std::string& detail) { return usage_problem(detail, "sweep"); }
 
 bool looks_like_sweep_file(const nlohmann::json& j) {
   return j.is_object() && (j.contains("axes") || j.contains("base")) && !j.contains("robot");
@@ -133,22 +124,13 @@ int sweep_command(const std::vector<std::string>& args) {
         if (*v != "fail" && *v != "row") return fail(usage("--invalid is fail or row, got \"" + *v + "\""));
         invalid_policy = *v;
       } else if (a == "--jobs") {
-        try {
-          std::size_t used = 0;
-          const long n = std::stol(*v, &used);
-          if (used != v->size() || n < 1 || n > 1024) throw std::invalid_argument("range");
-          jobs = static_cast<unsigned>(n);
-        } catch (const std::exception&) {
-          return fail(usage("--jobs needs an integer 1..1024, got \"" + *v + "\""));
-        }
+        const auto n = parse_integer(*v, 1, 1024);
+        if (!n) return fail(usage("--jobs needs an integer 1..1024, got \"" + *v + "\""));
+        jobs = static_cast<unsigned>(*n);
       } else {
-        try {
-          std::size_t used = 0;
-          progress_interval = std::stod(*v, &used);
-          if (used != v->size() || !(progress_interval > 0)) throw std::invalid_argument("range");
-        } catch (const std::exception&) {
-          return fail(usage("--progress-interval needs a positive number of seconds, got \"" + *v + "\""));
-        }
+        const auto x = parse_positive(*v);
+        if (!x) return fail(usage("--progress-interval needs a positive number of seconds, got \"" + *v + "\""));
+        progress_interval = *x;
       }
     } else if (a.size() > 1 && a[0] == '-') {
       return fail(usage("unknown option \"" + a + "\""));
