@@ -86,6 +86,7 @@ add_library(eelab_server
   server/live_session.cpp
   server/ws_session.cpp
   server/stream_service.cpp
+  server/sweep_results.cpp
   server/sweep_service.cpp)
 target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep Boost::headers Threads::Threads)
 

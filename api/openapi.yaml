@@ -481,6 +481,67 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/Conflict"}
+  /api/v1/sweeps/{id}/results:
+    parameters:
+      - {$ref: "#/components/parameters/id"}
+    get:
+      tags: [sweeps]
+      operationId: getSweepResults
+      description: "Each finished point of the grid with its run's summary, in grid order (first axis slowest). Runs are matched to points by request hash; points not finished yet are left out."
+      summary: A sweep's runs on its grid (axis values, energy, COT, speed)
+      responses:
+        "200":
+          description: The results so far
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/SweepResults"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+  /api/v1/sweeps/{id}/report:
+    parameters:
+      - {$ref: "#/components/parameters/id"}
+    get:
+      tags: [sweeps]
+      operationId: getPaperReport
+      description: "The report of a completed paper study (`eelab paper`'s report.json): 409 while it runs, 404 for a sweep that is not a paper study or did not complete."
+      summary: A paper study's report (Tables 2-3, the ROV, the claims)
+      responses:
+        "200":
+          description: The report
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/PaperReport"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+  /api/v1/paper:
+    post:
+      tags: [sweeps]
+      operationId: createPaperStudy
+      description: "The seed paper's studies (ROV Fig. 2; snake Figs. 3-6, Tables 2-3) from the server's built-in data/paper_grids.json, run as a sweep (docs/sweeps.md, `eelab paper`): 479 runs, or 83 with quick. Every run is stored under the sweep; the report is at the sweep's `report` link once it completes. No body means the full studies."
+      summary: Run the paper's studies as a sweep
+      requestBody:
+        required: false
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/PaperRequest"}
+      responses:
+        "201":
+          description: Started
+          headers:
+            Location:
+              description: URL of the new sweep
+              schema: {type: string}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Sweep"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "413": {$ref: "#/components/responses/TooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Invalid"}
+        "503": {$ref: "#/components/responses/Busy"}
   /api/v1/presets:
     get:
       tags: [meta]
@@ -1121,8 +1182,151 @@ components:
         progress: {type: number, minimum: 0, maximum: 1}
         runs_per_s: {type: [number, "null"]}
         eta_s: {type: [number, "null"]}
-        spec: {type: object}
+        spec: {type: object, description: "The sweep spec (axes as value lists), or {study: paper, quick} for a paper study"}
         runs: {type: string, description: "The sweep's runs: /api/v1/runs?sweep_id=..."}
+        results: {type: string, description: "The runs on the grid: /api/v1/sweeps/{id}/results"}
+        report: {type: string, description: "Paper studies only: /api/v1/sweeps/{id}/report"}
+    SweepResults:
+      type: object
+      required: [sweep_id, status, total, done, axes, rows]
+      properties:
+        sweep_id: {type: string}
+        status: {type: string, enum: [queued, running, completed, cancelled, failed]}
+        total: {type: integer, minimum: 0}
+        done: {type: integer, minimum: 0}
+        axes:
+          type: array
+          description: Every label of the grid's points (the axis paths; a paper study adds subfigure) with its distinct values in order of first appearance
+          items:
+            type: object
+            required: [path, values]
+            properties:
+              path: {type: string}
+              values: {type: array, items: {}}
+        rows:
+          type: array
+          items:
+            type: object
+            required: [index, point, run_id, status]
+            properties:
+              index: {type: integer, minimum: 0, description: Position in the grid}
+              point: {type: object, description: "label → value, e.g. {\"gait.alpha_deg\": 20}"}
+              run_id: {type: string}
+              status: {$ref: "#/components/schemas/RunStatus"}
+              message: {type: string}
+              time_s: {type: [number, "null"]}
+              distance_m: {type: [number, "null"]}
+              energy_j: {type: [number, "null"]}
+              cot: {type: [number, "null"]}
+              mean_power_w: {type: [number, "null"]}
+              mean_speed_m_s: {type: [number, "null"]}
+              energy_balance_residual: {type: [number, "null"]}
+    PaperRequest:
+      type: object
+      additionalProperties: false
+      properties:
+        quick: {type: boolean, default: false, description: "Coarse grids (83 runs, tolerances 1e-6): a smoke test, not the reproduction"}
+    TableEntry:
+      type: object
+      required: [max_es_j, min_es_j, max_cot, min_cot]
+      properties:
+        max_es_j: {type: [number, "null"]}
+        min_es_j: {type: [number, "null"]}
+        max_cot: {type: [number, "null"]}
+        min_cot: {type: [number, "null"]}
+    RovStudyRun:
+      type: object
+      required: [tau_x_n, time_s, max_surge_m_s, mean_speed_m_s, energy_j, cot]
+      properties:
+        tau_x_n: {type: number}
+        time_s: {type: number}
+        max_surge_m_s: {type: number}
+        mean_speed_m_s: {type: number}
+        energy_j: {type: number}
+        cot: {type: [number, "null"]}
+    PaperReport:
+      type: object
+      description: "`eelab paper`'s report as data (sweep/paper.hpp report_json); every eelab number is computed from the study's runs, the paper's from data/paper_grids.json."
+      required: [quick, version, generated_at, grids_origin, solver, runs, statuses, wall_time_s, rov, tables, table_agreement, snake_runs, claims, markdown]
+      properties:
+        quick: {type: boolean}
+        version: {type: string}
+        generated_at: {type: string}
+        grids_origin: {type: string}
+        solver: {type: string}
+        runs: {type: integer, minimum: 0}
+        statuses: {type: object, additionalProperties: {type: integer}}
+        wall_time_s: {type: number}
+        rov:
+          type: object
+          required: [paper, paper_grid, fine_grid, factor_at_min_tau, factor_at_max_tau, min_cot_physical]
+          properties:
+            paper:
+              type: object
+              description: The paper's printed ROV values (sect. 5.3)
+              required: [energy_min_j, energy_max_j, cot_min, cot_max, source]
+              properties:
+                energy_min_j: {type: number}
+                energy_max_j: {type: number}
+                cot_min: {type: number}
+                cot_max: {type: number}
+                source: {type: string}
+            paper_grid: {type: array, items: {$ref: "#/components/schemas/RovStudyRun"}}
+            fine_grid: {type: array, items: {$ref: "#/components/schemas/RovStudyRun"}}
+            factor_at_min_tau: {type: [number, "null"], description: The paper's printed minimum energy over eelab's at the lowest thrust}
+            factor_at_max_tau: {type: [number, "null"]}
+            min_cot_physical: {type: [number, "null"]}
+        tables:
+          type: array
+          description: Tables 2 (lateral undulation) and 3 (eel-like motion), one entry per n and sub-figure
+          items:
+            type: object
+            required: [table, pattern, links, subfigure, figure, paper, eelab]
+            properties:
+              table: {type: integer}
+              pattern: {type: string}
+              links: {type: integer}
+              subfigure: {type: string}
+              figure: {type: string, description: "The paper's figures, e.g. 3a/4a"}
+              paper: {$ref: "#/components/schemas/TableEntry"}
+              eelab:
+                oneOf:
+                  - {$ref: "#/components/schemas/TableEntry"}
+                  - {type: "null"}
+        table_agreement:
+          type: object
+          required: [entries, median_abs_rel]
+          properties:
+            entries: {type: integer, minimum: 0}
+            median_abs_rel: {type: [number, "null"]}
+        snake_runs:
+          type: array
+          description: Every completed snake run of the study
+          items:
+            type: object
+            required: [links, pattern, subfigure, alpha_deg, omega_deg_s, delta_deg, time_s, energy_j, cot, mean_speed_m_s]
+            properties:
+              links: {type: integer}
+              pattern: {type: string}
+              subfigure: {type: string}
+              alpha_deg: {type: number}
+              omega_deg_s: {type: number}
+              delta_deg: {type: number}
+              time_s: {type: number}
+              energy_j: {type: number}
+              cot: {type: [number, "null"]}
+              mean_speed_m_s: {type: number}
+        claims:
+          type: array
+          items:
+            type: object
+            required: [id, claim, against, pass]
+            properties:
+              id: {type: string}
+              claim: {type: string}
+              against: {type: [string, "null"], enum: [printed, physical, null], description: "Which ROV values a comparison with the ROV uses"}
+              pass: {type: boolean}
+        markdown: {type: string, description: The report as report.md}
     RunPatch:
       type: object
       additionalProperties: false

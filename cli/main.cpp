@@ -13,7 +13,7 @@ Usage:
   eelab simulate [FILE|-] [options]   run one simulation, print its result as JSON
   eelab serve [options]               the REST server on an SQLite run store (eelab serve --help)
   eelab sweep [FILE] [AXES] [options] run a grid of simulations in parallel, rows to CSV/JSONL (eelab sweep --help)
-  eelab paper --out DIR [--quick]     re-run the paper's studies, write DIR/report.md and CSVs (eelab paper --help)
+  eelab paper --out DIR [--quick]     re-run the paper's studies, write DIR/report.{md,json} and CSVs (eelab paper --help)
   eelab --version                     print the version (release+commit)
   eelab --help                        this text
 

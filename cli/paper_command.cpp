@@ -23,8 +23,8 @@ Re-runs the studies of Kelasidi, Pettersen & Gravdahl, "Energy efficiency of und
 (IFAC MCMC 2015): the ROV over τx (Fig. 2) on the paper's apparent coarse grid and a fine grid,
 and the snake robot for n = 5, 10, 20, lateral undulation and eel-like motion, sub-figures (a)-(c)
 (Figs. 3-6, Tables 2-3). Writes DIR/report.md (Tables 2-3 side by side with the paper's, the ROV
-comparison and the paper's claims checked PASS/FAIL) and one CSV per study:
-rov_paper_grid.csv, rov_fine_grid.csv, snake_lateral.csv, snake_eel.csv.
+comparison and the paper's claims checked PASS/FAIL), the same report as data in DIR/report.json,
+and one CSV per study: rov_paper_grid.csv, rov_fine_grid.csv, snake_lateral.csv, snake_eel.csv.
 
 The paper does not print its snake grids; the grids used are inferred and live, with the paper's
 published values, in data/paper_grids.json (built into this binary; --grids reads another copy).

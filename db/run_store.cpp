@@ -212,7 +212,7 @@ struct Writer {
   sql::Connection& conn;
   sql::Statement get_run, status_of, by_key, sweep_exists, insert_run, insert_doc, insert_tag, delete_tags,
       set_tags, set_note, mark_running, finish, finish_doc, put_samples, delete_run, cancel_runs, cancel_sweeps,
-      insert_sweep, update_sweep, get_sweep;
+      insert_sweep, update_sweep, get_sweep, put_report;
 
   explicit Writer(sql::Connection& c)
       : conn(c),
@@ -250,7 +250,8 @@ struct Writer {
         update_sweep(c,
                      "UPDATE sweeps SET status = coalesce(?, status), done = coalesce(?, done) + ?, "
                      "failed = coalesce(?, failed) + ?, updated_at = ? WHERE id = ?"),
-        get_sweep(c, std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = ?") {}
+        get_sweep(c, std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = ?"),
+        put_report(c, "INSERT OR REPLACE INTO sweep_reports (sweep_id, report) VALUES (?, ?)") {}
 
   RunRecord load(const std::string& id) {
     sql::Reset r(get_run);
@@ -275,7 +276,7 @@ struct Writer {
 // Reader connections, each with its own statements, handed out one per thread at a time.
 struct Reader {
   sql::Connection conn;
-  sql::Statement get_run, get_samples, get_sweep, list_sweeps;
+  sql::Statement get_run, get_samples, get_sweep, list_sweeps, get_report;
   std::unordered_map<std::string, sql::Statement> cache;  // list queries by SQL text
 
   Reader(const std::string& path, std::chrono::milliseconds busy)
@@ -288,6 +289,7 @@ struct Reader {
     get_sweep = sql::Statement(conn, std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = ?");
     list_sweeps = sql::Statement(
         conn, std::string("SELECT ") + kSweepColumns + " FROM sweeps ORDER BY created_at DESC, id DESC LIMIT ?");
+    get_report = sql::Statement(conn, "SELECT report FROM sweep_reports WHERE sweep_id = ?");
   }
 
   sql::Statement& cached(const std::string& text) {
@@ -906,6 +908,27 @@ std::vector<SweepRecord> RunStore::list_sweeps(std::size_t limit) const {
   std::vector<SweepRecord> out;
   while (s.step()) out.push_back(read_sweep(s));
   return out;
+}
+
+std::future<void> RunStore::put_sweep_report(const std::string& id, std::string report_json) {
+  parse_document("report", report_json);
+  return impl_->enqueue<void>([id, report = std::move(report_json)](Writer& w) {
+    {
+      sql::Reset r(w.sweep_exists);
+      w.sweep_exists.bind(1, id);
+      if (!w.sweep_exists.step()) throw NotFoundError("sweep", id);
+    }
+    w.put_report.bind(1, id).bind(2, report).run();
+  });
+}
+
+std::optional<std::string> RunStore::get_sweep_report(const std::string& id) const {
+  auto r = impl_->reader();
+  auto& s = r->get_report;
+  sql::Reset reset(s);
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return s.text(0);
 }
 
 // --- maintenance -------------------------------------------------------------------------------

@@ -95,6 +95,10 @@ class RunStore {
   std::future<void> update_sweep(const std::string& id, SweepUpdate update);
   std::optional<SweepRecord> get_sweep(const std::string& id) const;
   std::vector<SweepRecord> list_sweeps(std::size_t limit = 100) const;  // newest first
+  // A sweep's report (a JSON document, e.g. the paper study's), replacing any earlier one.
+  // ValidationError when it is not JSON, NotFoundError when there is no such sweep.
+  std::future<void> put_sweep_report(const std::string& id, std::string report_json);
+  std::optional<std::string> get_sweep_report(const std::string& id) const;
 
   // --- maintenance ------------------------------------------------------------------------
   // PRAGMA integrity_check and foreign_key_check; the problems found go to `problems`.

@@ -1,5 +1,7 @@
 #include "server/http_message.hpp"
 
+#include <cctype>
+
 namespace eelab::server {
 
 std::string HttpRequest::header(const std::string& lower_name) const {
@@ -94,6 +96,32 @@ bool parse_target(const std::string& target, std::string& path, std::map<std::st
     i = amp + 1;
   }
   return true;
+}
+
+bool is_json_body(const HttpRequest& req) {
+  std::string ct = req.header("content-type");
+  for (auto& c : ct) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto semi = ct.find(';');
+  std::string base = ct.substr(0, semi);
+  while (!base.empty() && base.back() == ' ') base.pop_back();
+  return base == "application/json" || (base.size() > 5 && base.compare(base.size() - 5, 5, "+json") == 0);
+}
+
+HttpResponse unsupported_media_type(const HttpRequest& req) {
+  const std::string ct = req.header("content-type");
+  return problem_response(415, "Unsupported media type",
+                          "the body must be application/json, got " + (ct.empty() ? std::string("no Content-Type") : "\"" + ct + "\""),
+                          "/problems/unsupported-media-type");
+}
+
+std::optional<HttpResponse> read_json_body(const HttpRequest& req, nlohmann::json& body) {
+  if (!is_json_body(req)) return unsupported_media_type(req);
+  try {
+    body = nlohmann::json::parse(req.body);
+  } catch (const nlohmann::json::parse_error& e) {
+    return problem_response(api::malformed_json(e.what()));
+  }
+  return std::nullopt;
 }
 
 }  // namespace eelab::server

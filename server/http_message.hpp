@@ -39,6 +39,12 @@ HttpResponse problem_response(const api::Problem& problem);
 HttpResponse problem_response(int status, const std::string& title, const std::string& detail,
                               const std::string& type = "about:blank");
 
+// application/json or any +json media type (parameters such as charset ignored).
+bool is_json_body(const HttpRequest& req);
+HttpResponse unsupported_media_type(const HttpRequest& req);  // 415 naming the Content-Type sent
+// The JSON body of a POST/PATCH, or the 415/400 answer that refuses it.
+std::optional<HttpResponse> read_json_body(const HttpRequest& req, nlohmann::json& body);
+
 // Splits "path?query" and percent-decodes both; returns false on a malformed escape.
 bool parse_target(const std::string& target, std::string& path, std::map<std::string, std::string>& query);
 

@@ -34,33 +34,6 @@ json opt(const std::optional<T>& v) {
   return v ? json(*v) : json(nullptr);
 }
 
-bool is_json_body(const HttpRequest& req) {
-  std::string ct = req.header("content-type");
-  for (auto& c : ct) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const auto semi = ct.find(';');
-  std::string base = ct.substr(0, semi);
-  while (!base.empty() && base.back() == ' ') base.pop_back();
-  return base == "application/json" || (base.size() > 5 && base.compare(base.size() - 5, 5, "+json") == 0);
-}
-
-HttpResponse unsupported_media_type(const HttpRequest& req) {
-  const std::string ct = req.header("content-type");
-  return problem_response(415, "Unsupported media type",
-                          "the body must be application/json, got " + (ct.empty() ? std::string("no Content-Type") : "\"" + ct + "\""),
-                          "/problems/unsupported-media-type");
-}
-
-// The JSON body of a POST/PATCH, or the 415/400 answer that refuses it.
-std::optional<HttpResponse> read_json_body(const HttpRequest& req, json& body) {
-  if (!is_json_body(req)) return unsupported_media_type(req);
-  try {
-    body = json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    return problem_response(api::malformed_json(e.what()));
-  }
-  return std::nullopt;
-}
-
 HttpResponse invalid(const std::string& field, const json& value, const std::string& limit) {
   api::Problem p = api::invalid_fields({{field, value, limit}});
   p.title = "Invalid parameters";

@@ -1,10 +1,12 @@
 #include "server/sweep_service.hpp"
 
+#include "api/field_reader.hpp"
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
 #include "api/version.hpp"
-#include "sweep/engine.hpp"
+#include "server/sweep_results.hpp"
 #include "sweep/grid.hpp"
+#include "sweep/paper.hpp"
 
 namespace eelab::server {
 
@@ -19,6 +21,16 @@ db::RunState state_of(const std::string& status) {
   if (status == "diverged") return db::RunState::diverged;
   if (status == "cancelled") return db::RunState::cancelled;
   return db::RunState::failed;  // invalid, error
+}
+
+bool is_paper(const json& spec) { return spec.is_object() && spec.value("study", "") == "paper"; }
+
+HttpResponse no_sweep(const std::string& id) { return problem_response(404, "Not found", "no sweep with id \"" + id + "\""); }
+
+// The grid a stored spec describes, as the sweep ran it.
+std::vector<sweep::Point> grid_of(const json& spec) {
+  if (is_paper(spec)) return sweep::paper::build_plan(sweep::paper::builtin_grids(), spec.value("quick", false)).points;
+  return sweep::expand(sweep::parse_sweep_spec(spec));
 }
 }  // namespace
 
@@ -40,12 +52,16 @@ void SweepService::shutdown() {
 
 void SweepService::add_routes(Router& r) {
   r.add("POST", "/api/v1/sweeps", [this](HttpRequest& q) { return create(q); });
+  r.add("POST", "/api/v1/paper", [this](HttpRequest& q) { return create_paper(q); });
   r.add("GET", "/api/v1/sweeps", [this](HttpRequest& q) { return list(q); });
   r.add("GET", "/api/v1/sweeps/{id}", [this](HttpRequest& q) { return get(q); });
+  r.add("GET", "/api/v1/sweeps/{id}/results", [this](HttpRequest& q) { return results(q); });
+  r.add("GET", "/api/v1/sweeps/{id}/report", [this](HttpRequest& q) { return report(q); });
   r.add("DELETE", "/api/v1/sweeps/{id}", [this](HttpRequest& q) { return cancel(q); });
 }
 
 json SweepService::document(const db::SweepRecord& rec) const {
+  json spec = json::parse(rec.spec_json);
   json doc = {{"id", rec.id},
               {"status", db::to_string(rec.status)},
               {"created_at", rec.created_at},
@@ -54,8 +70,10 @@ json SweepService::document(const db::SweepRecord& rec) const {
               {"done", rec.done},
               {"failed", rec.failed},
               {"progress", rec.total > 0 ? double(rec.done) / double(rec.total) : 1.0},
-              {"spec", json::parse(rec.spec_json)},
-              {"runs", "/api/v1/runs?sweep_id=" + rec.id}};
+              {"spec", spec},
+              {"runs", "/api/v1/runs?sweep_id=" + rec.id},
+              {"results", "/api/v1/sweeps/" + rec.id + "/results"}};
+  if (is_paper(spec)) doc["report"] = "/api/v1/sweeps/" + rec.id + "/report";
   std::lock_guard lock(mutex_);
   if (auto it = live_.find(rec.id); it != live_.end() && !it->second->finished) {
     doc["runs_per_s"] = it->second->runs_per_s.load();
@@ -68,26 +86,34 @@ json SweepService::document(const db::SweepRecord& rec) const {
   return doc;
 }
 
-HttpResponse SweepService::create(HttpRequest& req) {
-  std::string ct = req.header("content-type");
-  if (ct.rfind("application/json", 0) != 0)
-    return problem_response(415, "Unsupported media type", "the body must be application/json",
-                            "/problems/unsupported-media-type");
-  const sweep::SweepSpec spec = sweep::parse_sweep_spec_text(req.body);  // ProblemError → 400/422
-  std::vector<sweep::Point> points = sweep::expand(spec);
-  if (points.size() > kMaxServerSweepPoints) {
-    api::Problem p = api::invalid_fields({{"axes", static_cast<double>(points.size()),
-                                           "at most " + std::to_string(kMaxServerSweepPoints) + " points per sweep"}});
-    p.title = "Sweep too large";
-    return problem_response(p);
+void SweepService::store_row(const std::string& sweep_id, const sweep::Point& p, const sweep::Row& row) {
+  db::NewRun nr;
+  nr.request_json = api::normalized_request(*p.spec).dump();
+  nr.normalized_request_json = nr.request_json;
+  nr.request_hash = p.hash;
+  nr.version = api::version_string();
+  nr.sweep_id = sweep_id;
+  const db::RunRecord run = store_.create_run(std::move(nr));
+  db::FinishRun f;
+  f.status = state_of(row.status);
+  f.message = row.message;
+  if (row.result) {
+    f.result_json = api::result_json(*p.spec, *row.result).dump();
+    if (!row.result->samples.empty())
+      f.samples = db::SampleTable{api::sample_columns(), api::sample_values(row.result->samples)};
   }
-  sweep::require_valid(points);  // every point must be a valid run request (422 otherwise)
-  db::NewSweep ns;
-  ns.spec_json = sweep::sweep_spec_json(spec).dump();
-  ns.total = static_cast<std::int64_t>(points.size());
-  ns.status = db::SweepState::running;
-  const db::SweepRecord rec = store_.create_sweep(std::move(ns));
+  store_.finish_run(run.id, std::move(f));
+  db::SweepUpdate u;
+  u.done_add = 1;
+  u.failed_add = sweep::row_failed(row.status) ? 1 : 0;
+  store_.update_sweep(sweep_id, u);
+}
 
+HttpResponse SweepService::start(const json& spec, std::size_t total, Work work) {
+  db::NewSweep ns;
+  ns.spec_json = spec.dump();
+  ns.total = static_cast<std::int64_t>(total);
+  ns.status = db::SweepState::running;
   auto live = std::make_shared<Live>();
   {
     std::lock_guard lock(mutex_);
@@ -101,45 +127,23 @@ HttpResponse SweepService::create(HttpRequest& req) {
         ++it;
       }
     }
-    live_[rec.id] = live;
   }
+  const db::SweepRecord rec = store_.create_sweep(std::move(ns));
   const std::string id = rec.id;
-  const unsigned jobs = static_cast<unsigned>(std::max(1, config_.workers));
-  live->thread = std::thread([this, id, live, jobs, points = std::move(points)] {
-    sweep::SweepOptions opt;
-    opt.jobs = jobs;
-    opt.cancel = &live->cancel;
-    opt.on_row = [&](const sweep::Row& row) {
-      const sweep::Point& p = points[row.index];
-      db::NewRun nr;
-      nr.request_json = api::normalized_request(*p.spec).dump();
-      nr.normalized_request_json = nr.request_json;
-      nr.request_hash = p.hash;
-      nr.version = api::version_string();
-      nr.sweep_id = id;
-      const db::RunRecord run = store_.create_run(std::move(nr));
-      db::FinishRun f;
-      f.status = state_of(row.status);
-      f.message = row.message;
-      if (row.result) {
-        f.result_json = api::result_json(*p.spec, *row.result).dump();
-        if (!row.result->samples.empty())
-          f.samples = db::SampleTable{api::sample_columns(), api::sample_values(row.result->samples)};
-      }
-      store_.finish_run(run.id, std::move(f));
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_) {  // shutdown() began while the sweep was being recorded
       db::SweepUpdate u;
-      u.done_add = 1;
-      u.failed_add = sweep::row_failed(row.status) ? 1 : 0;
-      store_.update_sweep(id, u);
-    };
-    opt.on_progress = [&](const sweep::Progress& pr) {
-      live->runs_per_s = pr.runs_per_s;
-      live->eta_s = pr.eta_s.value_or(-1.0);
-    };
+      u.status = db::SweepState::cancelled;
+      store_.update_sweep(id, u).get();
+      return problem_response(503, "Stopping", "the server is stopping");
+    }
+    live_[id] = live;
+  }
+  live->thread = std::thread([this, id, live, work = std::move(work)] {
     db::SweepUpdate fin;
     try {
-      const sweep::SweepSummary s = sweep::run_sweep(points, opt);
-      fin.status = s.cancelled ? db::SweepState::cancelled : db::SweepState::completed;
+      fin.status = work(id, *live) ? db::SweepState::cancelled : db::SweepState::completed;
     } catch (const std::exception&) {
       fin.status = db::SweepState::failed;
     }
@@ -153,9 +157,74 @@ HttpResponse SweepService::create(HttpRequest& req) {
   return resp;
 }
 
+HttpResponse SweepService::create(HttpRequest& req) {
+  if (!is_json_body(req)) return unsupported_media_type(req);
+  const sweep::SweepSpec spec = sweep::parse_sweep_spec_text(req.body);  // ProblemError → 400/422
+  std::vector<sweep::Point> points = sweep::expand(spec);
+  if (points.size() > kMaxServerSweepPoints) {
+    api::Problem p = api::invalid_fields({{"axes", static_cast<double>(points.size()),
+                                           "at most " + std::to_string(kMaxServerSweepPoints) + " points per sweep"}});
+    p.title = "Sweep too large";
+    return problem_response(p);
+  }
+  sweep::require_valid(points);  // every point must be a valid run request (422 otherwise)
+  const unsigned jobs = static_cast<unsigned>(std::max(1, config_.workers));
+  const std::size_t total = points.size();
+  return start(sweep::sweep_spec_json(spec), total, [this, jobs, points = std::move(points)](const std::string& id, Live& live) {
+    sweep::SweepOptions opt;
+    opt.jobs = jobs;
+    opt.cancel = &live.cancel;
+    opt.on_row = [&](const sweep::Row& row) { store_row(id, points[row.index], row); };
+    opt.on_progress = [&](const sweep::Progress& pr) {
+      live.runs_per_s = pr.runs_per_s;
+      live.eta_s = pr.eta_s.value_or(-1.0);
+    };
+    return sweep::run_sweep(points, opt).cancelled;
+  });
+}
+
+HttpResponse SweepService::create_paper(HttpRequest& req) {
+  bool quick = false;
+  if (!req.body.empty()) {  // the body is optional: none means the full studies
+    json body;
+    if (auto refused = read_json_body(req, body)) return *refused;
+    std::vector<api::FieldError> errors;
+    if (!body.is_object()) {
+      errors.push_back({"body", body, "a JSON object such as {\"quick\": true}"});
+    } else {
+      api::FieldReader r(&body, "", errors);
+      if (const json* q = r.raw("quick")) {
+        if (q->is_boolean()) quick = q->get<bool>();
+        else r.fail("quick", *q, "true or false");
+      }
+      r.finish();
+    }
+    if (!errors.empty()) return problem_response(api::invalid_fields(std::move(errors)));
+  }
+  const sweep::paper::Grids grids = sweep::paper::builtin_grids();
+  const std::size_t total = sweep::paper::build_plan(grids, quick).points.size();
+  const unsigned jobs = static_cast<unsigned>(std::max(1, config_.workers));
+  const json spec = {{"study", "paper"}, {"quick", quick}};
+  return start(spec, total, [this, grids, quick, jobs](const std::string& id, Live& live) {
+    sweep::paper::Options opt;
+    opt.quick = quick;
+    opt.jobs = jobs;
+    opt.cancel = &live.cancel;
+    opt.on_row = [&](const sweep::Point& p, const sweep::Row& row) { store_row(id, p, row); };
+    opt.on_progress = [&](const sweep::Progress& pr) {
+      live.runs_per_s = pr.runs_per_s;
+      live.eta_s = pr.eta_s.value_or(-1.0);
+    };
+    sweep::paper::Outcome outcome = sweep::paper::run(grids, opt);
+    outcome.command = std::string("POST /api/v1/paper {\"quick\": ") + (quick ? "true" : "false") + "}";
+    if (!outcome.summary.cancelled) store_.put_sweep_report(id, sweep::paper::report_json(outcome).dump()).get();
+    return outcome.summary.cancelled;
+  });
+}
+
 HttpResponse SweepService::get(HttpRequest& req) {
   const auto rec = store_.get_sweep(req.params["id"]);
-  if (!rec) return problem_response(404, "Not found", "no sweep with id \"" + req.params["id"] + "\"");
+  if (!rec) return no_sweep(req.params["id"]);
   return json_response(200, document(*rec));
 }
 
@@ -165,10 +234,60 @@ HttpResponse SweepService::list(HttpRequest&) {
   return json_response(200, {{"items", items}});
 }
 
+HttpResponse SweepService::results(HttpRequest& req) {
+  const std::string id = req.params["id"];
+  const auto rec = store_.get_sweep(id);
+  if (!rec) return no_sweep(id);
+  std::vector<sweep::Point> points;
+  try {
+    points = grid_of(json::parse(rec->spec_json));
+  } catch (const std::exception& e) {
+    return problem_response(409, "Grid not readable",
+                            "sweep " + id + " was stored with a spec this version cannot expand: " + e.what());
+  }
+  std::vector<db::RunRecord> runs;
+  db::RunQuery q;
+  q.sweep_id = id;
+  q.sort = "id";
+  q.limit = 500;
+  for (;;) {
+    db::RunPage page = store_.list_runs(q);
+    for (auto& r : page.items) runs.push_back(std::move(r));
+    if (!page.next_cursor) break;
+    q.cursor = page.next_cursor;
+  }
+  json doc = sweep_results_json(points, runs);
+  doc["sweep_id"] = id;
+  doc["status"] = db::to_string(rec->status);
+  doc["total"] = rec->total;
+  doc["done"] = rec->done;
+  return json_response(200, doc);
+}
+
+HttpResponse SweepService::report(HttpRequest& req) {
+  const std::string id = req.params["id"];
+  const auto rec = store_.get_sweep(id);
+  if (!rec) return no_sweep(id);
+  if (!is_paper(json::parse(rec->spec_json)))
+    return problem_response(404, "No report", "sweep " + id + " is not a paper study (POST /api/v1/paper); it has no report");
+  if (rec->status == db::SweepState::running || rec->status == db::SweepState::queued)
+    return problem_response(409, "Sweep still running",
+                            "sweep " + id + " has " + std::to_string(rec->done) + " of " + std::to_string(rec->total) +
+                                " runs done; its report is written when it completes");
+  auto text = store_.get_sweep_report(id);
+  if (!text)
+    return problem_response(404, "No report", "sweep " + id + " is " + db::to_string(rec->status) +
+                                                  ": a report is written only when every run has finished");
+  HttpResponse r;
+  r.status = 200;
+  r.body = std::move(*text);
+  return r;
+}
+
 HttpResponse SweepService::cancel(HttpRequest& req) {
   const std::string id = req.params["id"];
   const auto rec = store_.get_sweep(id);
-  if (!rec) return problem_response(404, "Not found", "no sweep with id \"" + id + "\"");
+  if (!rec) return no_sweep(id);
   std::shared_ptr<Live> live;
   {
     std::lock_guard lock(mutex_);

@@ -2,12 +2,16 @@
 // /api/v1/sweeps: a sweep (base request + axes, the sweep engine's JSON — sweep/grid.hpp) runs
 // in the background through the sweep engine; every finished point is stored as a run carrying
 // the sweep's id, and the sweep's counts are kept in the run store.
-//   POST   /api/v1/sweeps        201 with the sweep document (422 when any point is invalid)
-//   GET    /api/v1/sweeps        the newest sweeps
-//   GET    /api/v1/sweeps/{id}   progress: total, done, failed, runs/s, ETA
-//   DELETE /api/v1/sweeps/{id}   cancel a running sweep (finished points stay stored)
+//   POST   /api/v1/sweeps               201 with the sweep document (422 when any point is invalid)
+//   POST   /api/v1/paper                201: the paper's studies (sweep/paper.hpp) as a sweep
+//   GET    /api/v1/sweeps               the newest sweeps
+//   GET    /api/v1/sweeps/{id}          progress: total, done, failed, runs/s, ETA
+//   GET    /api/v1/sweeps/{id}/results  the stored runs on the sweep's grid (sweep_results.hpp)
+//   GET    /api/v1/sweeps/{id}/report   a completed paper study's report (paper::report_json)
+//   DELETE /api/v1/sweeps/{id}          cancel a running sweep (finished points stay stored)
 
 #include <atomic>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,6 +20,7 @@
 #include "db/run_store.hpp"
 #include "server/router.hpp"
 #include "server/server_config.hpp"
+#include "sweep/engine.hpp"
 
 namespace eelab::server {
 
@@ -27,8 +32,11 @@ class SweepService {
   void shutdown();
 
   HttpResponse create(HttpRequest& req);
+  HttpResponse create_paper(HttpRequest& req);
   HttpResponse get(HttpRequest& req);
   HttpResponse list(HttpRequest& req);
+  HttpResponse results(HttpRequest& req);
+  HttpResponse report(HttpRequest& req);
   HttpResponse cancel(HttpRequest& req);
 
  private:
@@ -38,7 +46,14 @@ class SweepService {
     std::atomic<bool> finished{false};
     std::thread thread;
   };
+  // What a sweep's thread does: runs the points, calling store_row for each finished one;
+  // returns whether it was cancelled (an exception marks the sweep failed).
+  using Work = std::function<bool(const std::string& id, Live& live)>;
+
   nlohmann::json document(const db::SweepRecord& rec) const;
+  // Records the sweep (status running), starts `work` on a thread of its own, answers 201.
+  HttpResponse start(const nlohmann::json& spec, std::size_t total, Work work);
+  void store_row(const std::string& sweep_id, const sweep::Point& point, const sweep::Row& row);
 
   db::RunStore& store_;
   const ServerConfig& config_;

@@ -309,7 +309,10 @@ Outcome run(const Grids& grids, const Options& options) {
   so.cancel = options.cancel;
   so.on_progress = options.on_progress;
   so.progress_interval_s = options.progress_interval_s;
-  so.on_row = [&](const Row& row) { out.rows[row.index] = row; };
+  so.on_row = [&](const Row& row) {
+    out.rows[row.index] = row;
+    if (options.on_row) options.on_row(out.plan.points[row.index], row);
+  };
   // Longest first, so that no long run is left alone at the end: the snake by decreasing n
   // (the cost of a step grows with n), the ROV (milliseconds a run) last.
   std::vector<Point> order = out.plan.points;
@@ -357,7 +360,10 @@ std::vector<std::string> write_outputs(const Outcome& o, const std::string& dir)
   put(study_file(Study::rov_paper_grid), study_csv(o, Study::rov_paper_grid));
   put(study_file(Study::rov_fine_grid), study_csv(o, Study::rov_fine_grid));
   for (const std::string& pattern : o.grids.patterns) put(study_file(Study::snake, pattern), study_csv(o, Study::snake, pattern));
-  if (!o.summary.cancelled) put("report.md", report_markdown(o));
+  if (!o.summary.cancelled) {
+    put("report.md", report_markdown(o));
+    put("report.json", report_json(o).dump(2) + "\n");
+  }
   return written;
 }
 

@@ -80,6 +80,9 @@ struct Options {
   const std::atomic<bool>* cancel = nullptr;
   std::function<void(const Progress&)> on_progress;
   double progress_interval_s = 0.5;
+  // Called with every finished row (one call at a time, from a worker) after it is recorded in
+  // the outcome; the server stores each run as it finishes.
+  std::function<void(const Point&, const Row&)> on_row;
 };
 
 struct Outcome {
@@ -94,9 +97,13 @@ struct Outcome {
 // Validates every point first (ProblemError on any invalid one), then runs them all.
 Outcome run(const Grids& grids, const Options& options);
 
-// DIR/report.md and one CSV per study; returns the paths written. Creates DIR.
+// DIR/report.md, DIR/report.json and one CSV per study; returns the paths written. Creates DIR.
 std::vector<std::string> write_outputs(const Outcome& outcome, const std::string& dir);
 std::string report_markdown(const Outcome& outcome);
+// The same report as data, for the dashboard and scripts: the ROV runs, Tables 2-3 (the paper's
+// entries beside eelab's extremes), every completed snake run, the verdicts of the claims and
+// the markdown text. Shape: api/openapi.yaml, schema PaperReport.
+nlohmann::json report_json(const Outcome& outcome);
 // The study's rows as CSV text (rows in grid order, index = position in the study).
 std::string study_csv(const Outcome& outcome, Study study, const std::string& pattern = "");
 

@@ -770,6 +770,25 @@ void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdict
   md << "\n";
 }
 
+// The rows of the summary of verdicts (markdown and JSON): the claim, which ROV reading it is
+// judged against (claims 3 and 5 compare with the ROV) and its key in ClaimVerdicts.
+struct ClaimLine {
+  const char* id;
+  const char* text;
+  const char* against;  // nullptr, "printed" or "physical"
+  const char* key;
+};
+constexpr ClaimLine kClaimLines[] = {
+    {"1", "(1) eel-like better for n > 10, lateral for n < 10", nullptr, "1"},
+    {"2", "(2) Es grows with n", nullptr, "2 energy"},
+    {"2", "(2) COT grows with n", nullptr, "2 cot"},
+    {"3", "(3) snake COT below the ROV's lowest", "printed", "3 printed"},
+    {"3", "(3) snake COT below the ROV's lowest", "physical", "3 physical"},
+    {"4", "(4) slower motion, lower COT (both robots)", nullptr, "4"},
+    {"5", "(5) snake energy below the ROV's", "printed", "5 printed"},
+    {"5", "(5) snake energy below the ROV's", "physical", "5 physical"},
+};
+
 }  // namespace
 
 std::string report_markdown(const Outcome& o) {
@@ -808,14 +827,10 @@ std::string report_markdown(const Outcome& o) {
   claims(md, d, rf, cv);
 
   md << "## Summary of verdicts\n\n| claim | verdict |\n|---|---|\n";
-  md << "| (1) eel-like better for n > 10, lateral for n < 10 | " << verdict(cv.v["1"]) << " |\n";
-  md << "| (2) Es grows with n | " << verdict(cv.v["2 energy"]) << " |\n";
-  md << "| (2) COT grows with n | " << verdict(cv.v["2 cot"]) << " |\n";
-  md << "| (3) snake COT below the ROV's lowest — printed ROV values | " << verdict(cv.v["3 printed"]) << " |\n";
-  md << "| (3) snake COT below the ROV's lowest — physical ROV values | " << verdict(cv.v["3 physical"]) << " |\n";
-  md << "| (4) slower motion, lower COT (both robots) | " << verdict(cv.v["4"]) << " |\n";
-  md << "| (5) snake energy below the ROV's — printed ROV values | " << verdict(cv.v["5 printed"]) << " |\n";
-  md << "| (5) snake energy below the ROV's — physical ROV values | " << verdict(cv.v["5 physical"]) << " |\n\n";
+  for (const ClaimLine& c : kClaimLines)
+    md << "| " << c.text << (c.against ? std::string(" — ") + c.against + " ROV values" : "") << " | " << verdict(cv.v[c.key])
+       << " |\n";
+  md << "\n";
 
   md << "## Files\n\n";
   md << "- `" << study_file(Study::rov_paper_grid) << "`, `" << study_file(Study::rov_fine_grid) << "`: one row per ROV run\n";
@@ -823,6 +838,122 @@ std::string report_markdown(const Outcome& o) {
   md << "\nColumns as for `eelab sweep` (docs/sweeps.md); max_forward_speed_m_s is the ROV's surge velocity u and the "
         "snake's forward velocity v̄ₜ. Each row's request_hash identifies its complete run request.\n";
   return md.str();
+}
+
+namespace {
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json rov_rows(const std::vector<Run>& runs) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const Run& r : runs)
+    rows.push_back({{"tau_x_n", r.info->tau_x_n},
+                    {"time_s", r.time()},
+                    {"max_surge_m_s", r.surge()},
+                    {"mean_speed_m_s", r.speed()},
+                    {"energy_j", r.e()},
+                    {"cot", number_or_null(r.cot())}});
+  return rows;
+}
+
+nlohmann::json entry_json(double max_es, double min_es, double max_cot, double min_cot) {
+  return {{"max_es_j", number_or_null(max_es)},
+          {"min_es_j", number_or_null(min_es)},
+          {"max_cot", number_or_null(max_cot)},
+          {"min_cot", number_or_null(min_cot)}};
+}
+
+}  // namespace
+
+nlohmann::json report_json(const Outcome& o) {
+  using nlohmann::json;
+  const Data d(o);
+  const Grids& g = o.grids;
+  const RovFindings rf = rov_findings(d);
+  // The verdicts and the agreement statistics come from the same code as the markdown report.
+  std::ostringstream discard;
+  TableStats ts;
+  snake_tables(discard, d, ts);
+  ClaimVerdicts cv;
+  claims(discard, d, rf, cv);
+
+  json statuses = json::object();
+  for (const auto& [status, count] : d.status_count) statuses[status] = count;
+
+  json rov = {{"paper",
+               {{"energy_min_j", g.rov_energy_min_j},
+                {"energy_max_j", g.rov_energy_max_j},
+                {"cot_min", g.rov_cot_min},
+                {"cot_max", g.rov_cot_max},
+                {"source", g.rov_source}}},
+              {"paper_grid", rov_rows(d.rov_paper)},
+              {"fine_grid", rov_rows(d.rov_fine)},
+              {"factor_at_min_tau", number_or_null(rf.factor_lo)},
+              {"factor_at_max_tau", number_or_null(rf.factor_hi)},
+              {"min_cot_physical", number_or_null(rf.min_cot_physical)}};
+
+  json tables = json::array();
+  int table_no = 2;
+  for (const std::string& pattern : g.patterns) {
+    const int number = pattern == "lateral" ? 2 : pattern == "eel" ? 3 : table_no;
+    ++table_no;
+    for (int n : g.links)
+      for (const Subfigure& sf : g.subfigures) {
+        const TableEntry& p = g.tables.at(pattern).at(n).at(sf.id);
+        const auto grp = d.group(pattern, n, sf.id);
+        json ours = nullptr;
+        if (!grp.empty()) {
+          auto e = [](const Run& r) { return r.e(); };
+          auto c = [](const Run& r) { return r.cot(); };
+          ours = entry_json(arg_best(grp, e, true)->e(), arg_best(grp, e, false)->e(), arg_best(grp, c, true)->cot(),
+                            arg_best(grp, c, false)->cot());
+        }
+        const std::string fig = pattern == "lateral" ? "3" + sf.id + "/4" + sf.id : "5" + sf.id + "/6" + sf.id;
+        tables.push_back({{"table", number},
+                          {"pattern", pattern},
+                          {"links", n},
+                          {"subfigure", sf.id},
+                          {"figure", fig},
+                          {"paper", entry_json(p.max_es_j, p.min_es_j, p.max_cot, p.min_cot)},
+                          {"eelab", ours}});
+      }
+  }
+
+  json snake_runs = json::array();
+  for (const Run& r : d.snake)
+    snake_runs.push_back({{"links", r.info->links},
+                          {"pattern", r.info->pattern},
+                          {"subfigure", r.info->subfigure},
+                          {"alpha_deg", r.info->alpha_deg},
+                          {"omega_deg_s", r.info->omega_deg_s},
+                          {"delta_deg", r.info->delta_deg},
+                          {"time_s", r.time()},
+                          {"energy_j", r.e()},
+                          {"cot", number_or_null(r.cot())},
+                          {"mean_speed_m_s", r.speed()}});
+
+  json claim_list = json::array();
+  for (const ClaimLine& c : kClaimLines)
+    claim_list.push_back({{"id", c.id},
+                          {"claim", c.text},
+                          {"against", c.against ? json(c.against) : json(nullptr)},
+                          {"pass", cv.v[c.key]}});
+
+  return {{"quick", o.quick},
+          {"version", api::version_string()},
+          {"generated_at", utc_now()},
+          {"grids_origin", g.origin},
+          {"solver", solver_text(o)},
+          {"runs", o.plan.points.size()},
+          {"statuses", statuses},
+          {"wall_time_s", o.summary.wall_time_s},
+          {"rov", rov},
+          {"tables", tables},
+          {"table_agreement",
+           {{"entries", ts.abs_rel.size()}, {"median_abs_rel", ts.abs_rel.empty() ? json(nullptr) : json(median(ts.abs_rel))}}},
+          {"snake_runs", snake_runs},
+          {"claims", claim_list},
+          {"markdown", report_markdown(o)}};
 }
 
 }  // namespace eelab::sweep::paper

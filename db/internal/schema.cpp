@@ -133,6 +133,15 @@ CREATE TRIGGER runs_text_delete AFTER DELETE ON runs BEGIN
 END;
 )sql";
 
+// Version 4: a sweep's report (the paper study's JSON report), written once when it completes.
+// Beside the sweeps rows, like run_documents beside runs, so that listing sweeps stays small.
+constexpr const char* kSchemaV4 = R"sql(
+CREATE TABLE sweep_reports (
+  sweep_id TEXT PRIMARY KEY REFERENCES sweeps(id) ON DELETE CASCADE,
+  report   TEXT NOT NULL CHECK (json_valid(report))
+);
+)sql";
+
 std::int64_t int_of(const sql::Value& v) { return v.index() == 1 ? std::get<std::int64_t>(v) : 0; }
 
 }  // namespace
@@ -142,6 +151,7 @@ const std::vector<Migration>& migrations() {
       {1, "tables: sweeps, runs, run_documents, run_tags, samples", kSchemaV1},
       {2, "indexes for list_runs", kSchemaV2},
       {3, "free text: runs.seq and the trigram index run_text", kSchemaV3},
+      {4, "sweep reports: sweep_reports", kSchemaV4},
   };
   return kSteps;
 }

@@ -456,6 +456,22 @@ TEST_F(RunStoreTest, Sweeps) {
   EXPECT_EQ(store->list_sweeps().front().id, sw.id);
 }
 
+TEST_F(RunStoreTest, SweepReportIsStoredReplacedAndSurvivesReopen) {
+  NewSweep in;
+  in.spec_json = R"({"study":"paper","quick":true})";
+  in.total = 1;
+  const auto sw = store->create_sweep(in);
+  EXPECT_FALSE(store->get_sweep_report(sw.id));  // none until one is put
+  store->put_sweep_report(sw.id, R"({"claims":[1]})").get();
+  store->put_sweep_report(sw.id, R"({"claims":[1,2]})").get();  // replaces
+  EXPECT_EQ(json::parse(*store->get_sweep_report(sw.id)), json::parse(R"({"claims":[1,2]})"));
+  EXPECT_THROW(store->put_sweep_report(sw.id, "{not json"), ValidationError);
+  EXPECT_THROW(store->put_sweep_report("nope", "{}").get(), NotFoundError);
+  EXPECT_EQ(raw_count("SELECT count(*) FROM sweep_reports"), 1);
+  reopen();
+  EXPECT_EQ(json::parse(*store->get_sweep_report(sw.id)), json::parse(R"({"claims":[1,2]})"));
+}
+
 TEST_F(RunStoreTest, QueryErrorsCarryFieldValueAndLimit) {
   store->create_run(new_run(snake_request()));
   auto error_of = [&](RunQuery q) -> std::optional<QueryError> {

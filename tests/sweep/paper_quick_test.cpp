@@ -10,6 +10,8 @@
 #include <regex>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "sweep/row_io.hpp"
 
 namespace fs = std::filesystem;
@@ -73,7 +75,7 @@ class PaperQuick : public ::testing::Test {
 // One test (ctest runs each test in its own process, and each would rerun `eelab paper`).
 TEST_F(PaperQuick, WritesTheReportAndCsvsFromThisRun) {
   ASSERT_EQ(code_, 0);
-  for (const char* f : {"report.md", "rov_paper_grid.csv", "rov_fine_grid.csv", "snake_lateral.csv", "snake_eel.csv"})
+  for (const char* f : {"report.md", "report.json", "rov_paper_grid.csv", "rov_fine_grid.csv", "snake_lateral.csv", "snake_eel.csv"})
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;
   EXPECT_EQ(rows("rov_paper_grid.csv").size(), 4u);
   EXPECT_EQ(rows("rov_fine_grid.csv").size(), 7u);
@@ -122,4 +124,46 @@ TEST_F(PaperQuick, WritesTheReportAndCsvsFromThisRun) {
       EXPECT_NEAR(std::stod(rov[3]), std::stod(r.at("energy_j")), 1e-5 * std::stod(r.at("energy_j")));
       EXPECT_NEAR(std::stod(rov[1]), std::stod(r.at("time_s")), 1e-3);
     }
+
+  // report.json: the same run as data. Every table entry of eelab is the exact extreme (CSV cells
+  // read back to the same double) of its group's rows; every claim's verdict is the markdown's.
+  const auto doc = nlohmann::json::parse(slurp(dir_ / "report.json"));
+  EXPECT_TRUE(doc.at("quick").get<bool>());
+  EXPECT_EQ(doc.at("runs").get<int>(), 83);
+  EXPECT_EQ(doc.at("rov").at("paper_grid").size(), 4u);
+  EXPECT_EQ(doc.at("rov").at("fine_grid").size(), 7u);
+  EXPECT_EQ(doc.at("snake_runs").size(), 72u);
+  ASSERT_EQ(doc.at("tables").size(), 18u);  // 2 patterns × 3 n × 3 sub-figures
+  for (const auto& t : doc.at("tables")) {
+    const std::string pattern = t.at("pattern");
+    const std::string file = "snake_" + pattern + ".csv";
+    double emax = -1e300, emin = 1e300, cmax = -1e300, cmin = 1e300;
+    for (const auto& r : rows(file)) {
+      if (r.at("links") != std::to_string(t.at("links").get<int>()) || r.at("subfigure") != t.at("subfigure").get<std::string>() ||
+          r.at("status") != "completed")
+        continue;
+      emax = std::max(emax, std::stod(r.at("energy_j")));
+      emin = std::min(emin, std::stod(r.at("energy_j")));
+      cmax = std::max(cmax, std::stod(r.at("cot")));
+      cmin = std::min(cmin, std::stod(r.at("cot")));
+    }
+    EXPECT_EQ(t.at("table").get<int>(), pattern == "lateral" ? 2 : 3);
+    EXPECT_EQ(t.at("eelab").at("max_es_j").get<double>(), emax) << t.dump();
+    EXPECT_EQ(t.at("eelab").at("min_es_j").get<double>(), emin) << t.dump();
+    EXPECT_EQ(t.at("eelab").at("max_cot").get<double>(), cmax) << t.dump();
+    EXPECT_EQ(t.at("eelab").at("min_cot").get<double>(), cmin) << t.dump();
+  }
+  EXPECT_EQ(doc.at("tables")[0].at("paper").at("max_es_j").get<double>(), 1.1967);  // the data file's Table 2, n = 5, (a)
+  ASSERT_EQ(doc.at("claims").size(), 8u);
+  for (const auto& c : doc.at("claims")) {
+    std::string line = "| " + c.at("claim").get<std::string>();
+    if (!c.at("against").is_null()) line += " — " + c.at("against").get<std::string>() + " ROV values";
+    line += std::string(" | ") + (c.at("pass").get<bool>() ? "**PASS**" : "**FAIL**") + " |";
+    EXPECT_NE(report_.find(line), std::string::npos) << line;
+  }
+  // The markdown is report.md's text, but for the clock time of the "generated" line.
+  const auto without_clock = [](std::string text) {
+    return std::regex_replace(text, std::regex("\\| generated \\| [^\\n]*"), "| generated |");
+  };
+  EXPECT_EQ(without_clock(doc.at("markdown").get<std::string>()), without_clock(report_));
 }

@@ -1,18 +1,25 @@
 // /api/v1/sweeps against the real server: create, progress, cancel, and a 50-run sweep that
 // reports exactly 50 results (counted independently through GET /api/v1/runs?sweep_id=).
 import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { readFileSync } from 'node:fs';
 import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 
-import { makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
+import { directClient, SpecValidator } from '../integration/lib/contract.mjs';
+import { closeAgents } from '../integration/lib/http.mjs';
+import { EELAB_BIN, integrityCheck, makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
 
-let server, dir;
+let server, dir, api; // api: every answer checked against api/openapi.yaml
 before(async () => {
   dir = makeTemp('eelab-sweeps-');
   server = await startServer({ db: path.join(dir, 'runs.db'), workers: 2 });
+  api = directClient(server.base, await SpecValidator.load());
 });
 after(async () => {
+  closeAgents();
   if (server) await server.stop();
+  integrityCheck(path.join(dir, 'runs.db'));
   rmTemp(dir);
 });
 
@@ -52,6 +59,27 @@ describe('sweeps', () => {
     // Every grid point once: the 50 (alpha, omega) pairs are distinct.
     assert.equal(new Set(runs.items.map((x) => `${x.alpha_deg}/${x.omega_deg_s}`)).size, 50);
     assert.ok(runs.items.every((x) => x.status === 'completed' && x.sweep_id === created.id));
+
+    // The results put each run on its grid point: 50 rows in grid order (alpha slowest), each
+    // with the gait values that the run's own summary (GET /api/v1/runs) records.
+    const res = (await api.get(`/api/v1/sweeps/${created.id}/results`)).json;
+    assert.deepEqual(res.axes, [{ path: 'gait.alpha_deg', values: [20, 30, 40, 50, 60] },
+      { path: 'gait.omega_deg_s', values: [60, 70, 80, 90, 100, 110, 120, 130, 140, 150] }]);
+    assert.equal(res.rows.length, 50);
+    const byId = new Map(runs.items.map((x) => [x.id, x]));
+    res.rows.forEach((row, i) => {
+      assert.equal(row.index, i);
+      assert.deepEqual(row.point, { 'gait.alpha_deg': 20 + 10 * Math.floor(i / 10), 'gait.omega_deg_s': 60 + 10 * (i % 10) });
+      const run = byId.get(row.run_id);
+      assert.equal(run.alpha_deg, row.point['gait.alpha_deg']);
+      assert.equal(run.omega_deg_s, row.point['gait.omega_deg_s']);
+      assert.equal(row.energy_j, run.energy_j);
+      assert.equal(row.cot, run.cot);
+    });
+    assert.equal(new Set(res.rows.map((r) => r.run_id)).size, 50);
+    const report = await api.get(`/api/v1/sweeps/${created.id}/report`);
+    assert.equal(report.status, 404); // only paper studies have a report
+    assert.equal(report.headers['content-type'], 'application/problem+json');
   });
 
   test('cancel stops a running sweep and keeps its finished runs', async () => {
@@ -83,5 +111,66 @@ describe('sweeps', () => {
     r = await fetch(`${server.base}/api/v1/sweeps`, { method: 'POST', headers: { 'content-type': 'text/plain' }, body: '{}' });
     assert.equal(r.status, 415);
     assert.equal((await fetch(`${server.base}/api/v1/sweeps/nope`)).status, 404);
+  });
+
+  test('the paper study as a server sweep gives the report of `eelab paper --quick`', async () => {
+    const r = await api.post('/api/v1/paper', { quick: true });
+    assert.equal(r.status, 201);
+    const created = r.json;
+    assert.deepEqual(created.spec, { study: 'paper', quick: true });
+    assert.equal(created.total, 83);
+    assert.equal(created.report, `/api/v1/sweeps/${created.id}/report`);
+    const early = await api.get(created.report);
+    if (early.status !== 200) assert.equal(early.status, 409); // still running
+    const done = await waitSweep(created.id, (s) => s.status !== 'running', 120000);
+    assert.equal(done.status, 'completed');
+    assert.equal(done.done, 83);
+    const report = (await api.get(created.report)).json;
+
+    // The same studies from the CLI, an independent path (no server, no database).
+    const out = path.join(dir, 'paper-cli');
+    execFileSync(EELAB_BIN, ['paper', '--quick', '--quiet', '--out', out]);
+    const cli = JSON.parse(readFileSync(path.join(out, 'report.json'), 'utf8'));
+    // Runs are deterministic whatever the threads (docs/sweeps.md), so every number is equal.
+    for (const key of ['quick', 'runs', 'statuses', 'rov', 'tables', 'table_agreement', 'claims', 'solver', 'grids_origin'])
+      assert.deepEqual(report[key], cli[key], key);
+    const order = (x) => `${x.pattern}/${x.links}/${x.subfigure}/${x.alpha_deg}/${x.omega_deg_s}/${x.delta_deg}`;
+    const sorted = (a) => [...a].sort((p, q) => order(p).localeCompare(order(q)));
+    assert.deepEqual(sorted(report.snake_runs), sorted(cli.snake_runs));
+    assert.equal(report.tables.length, 18);
+    assert.equal(report.claims.length, 8);
+    assert.match(report.markdown, /^# eelab paper/);
+
+    // Every run is stored under the sweep, and the results put them back on the plan.
+    const runs = await (await fetch(`${server.base}/api/v1/runs?sweep_id=${created.id}&limit=1`)).json();
+    assert.equal(runs.total, 83);
+    const res = (await api.get(`/api/v1/sweeps/${created.id}/results`)).json;
+    assert.equal(res.rows.length, 83);
+    const rovRow = res.rows.find((x) => x.point['thrust.tau[0]'] === 2000);
+    assert.equal(rovRow.energy_j, cli.rov.paper_grid.find((x) => x.tau_x_n === 2000).energy_j);
+  });
+
+  test('bad paper requests are problem documents; a cancelled study has no report', async () => {
+    let r = await api.post('/api/v1/paper', { quick: 'yes' });
+    assert.equal(r.status, 422);
+    assert.equal(r.headers['content-type'], 'application/problem+json');
+    assert.deepEqual(r.json.errors, [{ field: 'quick', value: 'yes', limit: 'true or false' }]);
+    r = await api.post('/api/v1/paper', { quick: true, fast: 1 });
+    assert.equal(r.status, 422);
+    assert.equal(r.json.errors[0].field, 'fast');
+    r = await api.post('/api/v1/paper', undefined, { body: '{}', headers: { 'content-type': 'text/plain' } });
+    assert.equal(r.status, 415);
+    assert.equal((await api.get('/api/v1/sweeps/nope/report')).status, 404);
+    assert.equal((await api.get('/api/v1/sweeps/nope/results')).status, 404);
+
+    const full = (await api.call('POST', '/api/v1/paper')).json; // no body: the full studies
+    assert.deepEqual(full.spec, { study: 'paper', quick: false });
+    assert.equal(full.total, 479);
+    assert.equal((await fetch(`${server.base}/api/v1/sweeps/${full.id}`, { method: 'DELETE' })).status, 200);
+    const s = await waitSweep(full.id, (x) => x.status !== 'running');
+    assert.equal(s.status, 'cancelled');
+    const rep = await api.get(`/api/v1/sweeps/${full.id}/report`);
+    assert.equal(rep.status, 404);
+    assert.match(rep.json.detail, /cancelled/);
   });
 });

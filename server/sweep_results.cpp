@@ -1,0 +1,64 @@
+#include "server/sweep_results.hpp"
+
+#include <algorithm>
+#include <deque>
+#include <map>
+#include <string>
+
+namespace eelab::server {
+
+using nlohmann::json;
+
+namespace {
+
+template <class T>
+json opt(const std::optional<T>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+bool finished(db::RunState s) { return s != db::RunState::queued && s != db::RunState::running; }
+
+}  // namespace
+
+json sweep_results_json(const std::vector<sweep::Point>& points, const std::vector<db::RunRecord>& runs) {
+  // The axes: every label in order of first appearance, with its distinct values likewise.
+  json axes = json::array();
+  std::map<std::string, std::size_t> axis_of;
+  for (const sweep::Point& p : points)
+    for (const auto& [name, value] : p.columns) {
+      auto [it, fresh] = axis_of.emplace(name, axes.size());
+      if (fresh) axes.push_back({{"path", name}, {"values", json::array()}});
+      json& values = axes[it->second]["values"];
+      if (std::find(values.begin(), values.end(), value) == values.end()) values.push_back(value);
+    }
+
+  std::map<std::string, std::deque<const db::RunRecord*>> by_hash;
+  for (const db::RunRecord& r : runs)
+    if (finished(r.status)) by_hash[r.request_hash].push_back(&r);
+
+  json rows = json::array();
+  for (const sweep::Point& p : points) {
+    auto it = by_hash.find(p.hash);
+    if (it == by_hash.end() || it->second.empty()) continue;
+    const db::RunRecord& r = *it->second.front();
+    it->second.pop_front();
+    json point = json::object();
+    for (const auto& [name, value] : p.columns) point[name] = value;
+    const db::RunSummary& s = r.summary;
+    rows.push_back({{"index", p.index},
+                    {"point", point},
+                    {"run_id", r.id},
+                    {"status", db::to_string(r.status)},
+                    {"message", r.message},
+                    {"time_s", opt(s.time_s)},
+                    {"distance_m", opt(s.distance_m)},
+                    {"energy_j", opt(s.energy_j)},
+                    {"cot", opt(s.cot)},
+                    {"mean_power_w", opt(s.mean_power_w)},
+                    {"mean_speed_m_s", opt(s.mean_speed_m_s)},
+                    {"energy_balance_residual", opt(s.energy_balance_residual)}});
+  }
+  return {{"axes", axes}, {"rows", rows}};
+}
+
+}  // namespace eelab::server
