@@ -412,7 +412,7 @@ paths:
     post:
       tags: [sweeps]
       operationId: createSweep
-      description: Expands the axes over the base request, validates every point first (422 naming the field), then runs them on the server's cores.
+      description: "Expands the axes over the base request, validates every point first (422 naming the field), then runs them on the server's cores. Sweeps run one at a time (--max-sweeps) in the order they came; the others are queued. 503 when --max-pending-sweeps sweeps are queued or running."
       summary: Run a sweep (base request + axes) in the background; every point is stored as a run
       requestBody:
         required: true
@@ -470,7 +470,7 @@ paths:
     delete:
       tags: [sweeps]
       operationId: cancelSweep
-      description: Stops taking points and interrupts the runs in flight; 409 when the sweep is not running.
+      description: Stops taking points and interrupts the runs in flight (a queued sweep never starts); 409 when the sweep is neither queued nor running.
       summary: Cancel a running sweep (its finished runs stay stored)
       responses:
         "200":

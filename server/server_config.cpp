@@ -28,6 +28,8 @@ environment variable (EELAB_HOST, EELAB_PORT, ...); the command line wins.
   --insecure              allow a non-loopback address without a token
   --finish-on-stop        on SIGINT/SIGTERM finish running runs instead of cancelling them
   --max-sessions N        paced (realtime_factor) sessions at once before 429 (256)
+  --max-sweeps N          sweeps running at once, each on --workers threads; later ones queue (1)
+  --max-pending-sweeps N  queued + running sweeps before 503 (32)
   --max-session-s S       a paced session is stopped after S seconds (3600)
   --max-paused-s S        a paused session is stopped after S seconds (600)
   --stall-timeout-s S     a stream client that reads nothing for S seconds is closed with 1008 (10)
@@ -68,6 +70,7 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
       {"--finish-on-stop", "EELAB_FINISH_ON_STOP", false},
       {"--max-sessions", "EELAB_MAX_SESSIONS", true},   {"--max-session-s", "EELAB_MAX_SESSION_S", true},
       {"--max-paused-s", "EELAB_MAX_PAUSED_S", true},    {"--stall-timeout-s", "EELAB_STALL_TIMEOUT_S", true},
+      {"--max-sweeps", "EELAB_MAX_SWEEPS", true},        {"--max-pending-sweeps", "EELAB_MAX_PENDING_SWEEPS", true},
   };
   auto apply = [&c](const std::string& flag, const std::string& v) {
     if (flag == "--host") c.host = v;
@@ -86,6 +89,8 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
     else if (flag == "--max-sessions") c.max_sessions = static_cast<int>(to_long(flag, v, 1, 100000));
     else if (flag == "--max-session-s") c.max_paced_lifetime_s = static_cast<int>(to_long(flag, v, 1, 86400 * 7));
     else if (flag == "--max-paused-s") c.max_paused_s = static_cast<int>(to_long(flag, v, 1, 86400));
+    else if (flag == "--max-sweeps") c.max_sweeps = static_cast<int>(to_long(flag, v, 1, 64));
+    else if (flag == "--max-pending-sweeps") c.max_pending_sweeps = static_cast<int>(to_long(flag, v, 1, 10000));
     else if (flag == "--stall-timeout-s") c.stall_timeout_s = static_cast<int>(to_long(flag, v, 1, 3600));
   };
   for (const auto& o : opts)

@@ -19,6 +19,8 @@ struct ServerConfig {
   int io_threads = 2;
   int max_queued = 256;  // queued runs before 503
   int max_sessions = 256;  // paced (realtime_factor) sessions at once before 429
+  int max_sweeps = 1;      // sweeps running at once; later ones wait, queued
+  int max_pending_sweeps = 32;  // queued + running sweeps before 503
   int max_paced_lifetime_s = 3600, max_paused_s = 600, stall_timeout_s = 10;
   std::string auth_token_file;
   bool insecure = false;    // allow a non-loopback bind without a token

@@ -1,5 +1,7 @@
 #include "server/sweep_service.hpp"
 
+#include <algorithm>
+
 #include "api/field_reader.hpp"
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
@@ -44,8 +46,9 @@ void SweepService::shutdown() {
     std::lock_guard lock(mutex_);
     stopping_ = true;
     live = live_;
+    for (auto& [id, l] : live) l->cancel = true;
   }
-  for (auto& [id, l] : live) l->cancel = true;
+  turn_.notify_all();
   for (auto& [id, l] : live)
     if (l->thread.joinable()) l->thread.join();
 }
@@ -113,7 +116,7 @@ HttpResponse SweepService::start(const json& spec, std::size_t total, Work work)
   db::NewSweep ns;
   ns.spec_json = spec.dump();
   ns.total = static_cast<std::int64_t>(total);
-  ns.status = db::SweepState::running;
+  ns.status = db::SweepState::queued;
   auto live = std::make_shared<Live>();
   {
     std::lock_guard lock(mutex_);
@@ -127,6 +130,13 @@ HttpResponse SweepService::start(const json& spec, std::size_t total, Work work)
         ++it;
       }
     }
+    if (live_.size() >= static_cast<std::size_t>(config_.max_pending_sweeps)) {
+      auto r = problem_response(503, "Too many sweeps",
+                                std::to_string(live_.size()) + " sweeps are queued or running (at most " +
+                                    std::to_string(config_.max_pending_sweeps) + ", --max-pending-sweeps)");
+      r.set_header("Retry-After", "10");
+      return r;
+    }
   }
   const db::SweepRecord rec = store_.create_sweep(std::move(ns));
   const std::string id = rec.id;
@@ -139,13 +149,40 @@ HttpResponse SweepService::start(const json& spec, std::size_t total, Work work)
       return problem_response(503, "Stopping", "the server is stopping");
     }
     live_[id] = live;
+    waiting_.push_back(id);
   }
   live->thread = std::thread([this, id, live, work = std::move(work)] {
+    bool go = false;
+    {
+      // Wait for this sweep's turn: the oldest queued one takes the next free slot.
+      std::unique_lock lock(mutex_);
+      turn_.wait(lock, [&] {
+        return live->cancel || (running_ < config_.max_sweeps && waiting_.front() == id);
+      });
+      waiting_.erase(std::find(waiting_.begin(), waiting_.end(), id));
+      if (!live->cancel) {
+        ++running_;
+        go = true;
+      }
+    }
+    turn_.notify_all();  // the next in line may be at the front now
     db::SweepUpdate fin;
-    try {
-      fin.status = work(id, *live) ? db::SweepState::cancelled : db::SweepState::completed;
-    } catch (const std::exception&) {
-      fin.status = db::SweepState::failed;
+    if (go) {
+      db::SweepUpdate started;
+      started.status = db::SweepState::running;
+      store_.update_sweep(id, started);
+      try {
+        fin.status = work(id, *live) ? db::SweepState::cancelled : db::SweepState::completed;
+      } catch (const std::exception&) {
+        fin.status = db::SweepState::failed;
+      }
+      {
+        std::lock_guard lock(mutex_);
+        --running_;
+      }
+      turn_.notify_all();
+    } else {
+      fin.status = db::SweepState::cancelled;  // before it started
     }
     store_.update_sweep(id, fin).get();
     live->finished = true;
@@ -294,7 +331,11 @@ HttpResponse SweepService::cancel(HttpRequest& req) {
     if (auto it = live_.find(id); it != live_.end() && !it->second->finished) live = it->second;
   }
   if (!live) return problem_response(409, "Sweep not running", "sweep " + id + " is " + db::to_string(rec->status));
-  live->cancel = true;
+  {
+    std::lock_guard lock(mutex_);
+    live->cancel = true;
+  }
+  turn_.notify_all();  // a queued sweep stops waiting
   return json_response(200, document(*rec));
 }
 

@@ -8,9 +8,15 @@
 //   GET    /api/v1/sweeps/{id}          progress: total, done, failed, runs/s, ETA
 //   GET    /api/v1/sweeps/{id}/results  the stored runs on the sweep's grid (sweep_results.hpp)
 //   GET    /api/v1/sweeps/{id}/report   a completed paper study's report (paper::report_json)
-//   DELETE /api/v1/sweeps/{id}          cancel a running sweep (finished points stay stored)
+//   DELETE /api/v1/sweeps/{id}          cancel a queued or running sweep (finished points stay stored)
+//
+// Sweeps run one at a time (--max-sweeps), each on --workers threads, in the order they were
+// created; the others wait with status queued. More than --max-pending-sweeps queued or
+// running sweeps get 503.
 
 #include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -59,6 +65,9 @@ class SweepService {
   const ServerConfig& config_;
   mutable std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Live>> live_;
+  std::deque<std::string> waiting_;  // queued sweeps, oldest first
+  int running_ = 0;
+  std::condition_variable turn_;     // a slot freed, a sweep was cancelled or the server stops
   bool stopping_ = false;
 };
 

@@ -24,6 +24,7 @@ after(async () => {
 });
 
 const json = (body) => ({ method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify(body) });
+const settled = (s) => s.status !== 'queued' && s.status !== 'running';
 async function waitSweep(id, pred, ms = 60000) {
   const t0 = Date.now();
   for (;;) {
@@ -47,7 +48,7 @@ describe('sweeps', () => {
     const seen = new Set();
     const done = await waitSweep(created.id, (s) => {
       seen.add(s.done);
-      return s.status !== 'running';
+      return settled(s);
     });
     assert.equal(done.status, 'completed');
     assert.equal(done.done, 50);
@@ -93,7 +94,7 @@ describe('sweeps', () => {
     await sleep(300);
     const c = await fetch(`${server.base}/api/v1/sweeps/${created.id}`, { method: 'DELETE' });
     assert.equal(c.status, 200);
-    const s = await waitSweep(created.id, (x) => x.status !== 'running');
+    const s = await waitSweep(created.id, settled);
     assert.equal(s.status, 'cancelled');
     assert.ok(s.done < s.total);
     const runs = await (await fetch(`${server.base}/api/v1/runs?sweep_id=${created.id}&limit=500`)).json();
@@ -122,7 +123,7 @@ describe('sweeps', () => {
     assert.equal(created.report, `/api/v1/sweeps/${created.id}/report`);
     const early = await api.get(created.report);
     if (early.status !== 200) assert.equal(early.status, 409); // still running
-    const done = await waitSweep(created.id, (s) => s.status !== 'running', 120000);
+    const done = await waitSweep(created.id, settled, 120000);
     assert.equal(done.status, 'completed');
     assert.equal(done.done, 83);
     const report = (await api.get(created.report)).json;
@@ -167,10 +168,38 @@ describe('sweeps', () => {
     assert.deepEqual(full.spec, { study: 'paper', quick: false });
     assert.equal(full.total, 479);
     assert.equal((await fetch(`${server.base}/api/v1/sweeps/${full.id}`, { method: 'DELETE' })).status, 200);
-    const s = await waitSweep(full.id, (x) => x.status !== 'running');
+    const s = await waitSweep(full.id, settled);
     assert.equal(s.status, 'cancelled');
     const rep = await api.get(`/api/v1/sweeps/${full.id}/report`);
     assert.equal(rep.status, 404);
     assert.match(rep.json.detail, /cancelled/);
+  });
+
+  test('sweeps run one at a time in the order they came; a queued sweep can be cancelled', async () => {
+    const body = (omegas, links = 4) => ({ base: { snake: { links }, stop: { distance_m: 1 }, solver: { rtol: 1e-6 } },
+      axes: [{ path: 'gait.omega_deg_s', values: omegas }] });
+    // The first: 20-link runs, seconds of work, so that it is still running when the others come.
+    const first = (await api.post('/api/v1/sweeps', body([60, 70, 80, 90, 100, 110, 120, 130], 20))).json;
+    const second = (await api.post('/api/v1/sweeps', body([60, 70]))).json;
+    const third = (await api.post('/api/v1/sweeps', body([80, 90]))).json;
+    // --max-sweeps 1 (the default): while the first runs, the others wait.
+    assert.equal(second.status, 'queued');
+    assert.equal(third.status, 'queued');
+    const c = await api.call('DELETE', `/api/v1/sweeps/${second.id}`);
+    assert.equal(c.status, 200);
+    const s2 = await waitSweep(second.id, settled);
+    assert.equal(s2.status, 'cancelled');
+    assert.equal(s2.done, 0);
+    const s1 = await waitSweep(first.id, settled);
+    const s3 = await waitSweep(third.id, settled);
+    assert.equal(s1.status, 'completed');
+    assert.equal(s3.status, 'completed');
+    assert.equal(s3.done, 2);
+    // FIFO: the third sweep's runs were all created after the first sweep's last run.
+    const runsOf = async (id) => (await api.get(`/api/v1/runs?sweep_id=${id}&limit=500`)).json.items;
+    const lastOfFirst = (await runsOf(first.id)).map((r) => r.created_at).sort().at(-1);
+    const firstOfThird = (await runsOf(third.id)).map((r) => r.created_at).sort()[0];
+    assert.ok(firstOfThird >= lastOfFirst, `${firstOfThird} >= ${lastOfFirst}`);
+    assert.equal((await runsOf(second.id)).length, 0);
   });
 });
