@@ -197,6 +197,12 @@ HttpResponse SweepService::start(const json& spec, std::size_t total, Work work)
 HttpResponse SweepService::create(HttpRequest& req) {
   if (!is_json_body(req)) return unsupported_media_type(req);
   const sweep::SweepSpec spec = sweep::parse_sweep_spec_text(req.body);  // ProblemError → 400/422
+  if (spec.axes.empty()) {
+    api::Problem p = api::invalid_fields({{"axes", json::array(), "at least one axis (POST /api/v1/runs runs a single request)"}});
+    p.title = "Invalid sweep";
+    p.type = "/problems/invalid-sweep";
+    return problem_response(p);
+  }
   std::vector<sweep::Point> points = sweep::expand(spec);
   if (points.size() > kMaxServerSweepPoints) {
     api::Problem p = api::invalid_fields({{"axes", static_cast<double>(points.size()),
