@@ -489,12 +489,20 @@ paths:
       operationId: getSweepResults
       description: "Each finished point of the grid with its run's summary, in grid order (first axis slowest). Runs are matched to points by request hash; points not finished yet are left out."
       summary: A sweep's runs on its grid (axis values, energy, COT, speed)
+      parameters:
+        - name: format
+          in: query
+          description: "json (default) or csv (also chosen by Accept: text/csv): index, one column per axis, run_id, status, message, then the numbers"
+          schema: {type: string, enum: [json, csv]}
       responses:
         "200":
           description: The results so far
           content:
             application/json:
               schema: {$ref: "#/components/schemas/SweepResults"}
+            text/csv:
+              schema: {type: string}
+        "422": {$ref: "#/components/responses/Invalid"}
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/Conflict"}

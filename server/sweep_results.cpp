@@ -1,5 +1,7 @@
 #include "server/sweep_results.hpp"
 
+#include "sweep/row_io.hpp"
+
 #include <algorithm>
 #include <deque>
 #include <map>
@@ -15,6 +17,10 @@ template <class T>
 json opt(const std::optional<T>& v) {
   return v ? json(*v) : json(nullptr);
 }
+
+constexpr const char* kNumberColumns[] = {"time_s",  "distance_m",     "energy_j",
+                                          "cot",     "mean_power_w",   "mean_speed_m_s",
+                                          "energy_balance_residual"};
 
 bool finished(db::RunState s) { return s != db::RunState::queued && s != db::RunState::running; }
 
@@ -59,6 +65,29 @@ json sweep_results_json(const std::vector<sweep::Point>& points, const std::vect
                     {"energy_balance_residual", opt(s.energy_balance_residual)}});
   }
   return {{"axes", axes}, {"rows", rows}};
+}
+
+std::string sweep_results_csv(const json& results) {
+  std::vector<std::string> header = {"index"};
+  for (const json& a : results.at("axes")) header.push_back(a.at("path").get<std::string>());
+  for (const char* c : {"run_id", "status", "message"}) header.emplace_back(c);
+  for (const char* c : kNumberColumns) header.emplace_back(c);
+  std::string out = sweep::csv_record(header);
+  for (const json& row : results.at("rows")) {
+    std::vector<std::string> cells = {std::to_string(row.at("index").get<std::size_t>())};
+    const json& point = row.at("point");
+    for (const json& a : results.at("axes")) {
+      const auto it = point.find(a.at("path").get<std::string>());
+      cells.push_back(it == point.end() ? "" : sweep::cell_text(*it));
+    }
+    for (const char* c : {"run_id", "status", "message"}) cells.push_back(row.at(c).get<std::string>());
+    for (const char* c : kNumberColumns) {
+      const json& v = row.at(c);
+      cells.push_back(v.is_number() ? sweep::number_text(v.get<double>()) : "");
+    }
+    out += sweep::csv_record(cells);
+  }
+  return out;
 }
 
 }  // namespace eelab::server

@@ -11,6 +11,7 @@
 //              "mean_power_w": ..., "mean_speed_m_s": ..., "energy_balance_residual": ...}]}
 
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "db/records.hpp"
@@ -19,5 +20,10 @@
 namespace eelab::server {
 
 nlohmann::json sweep_results_json(const std::vector<sweep::Point>& points, const std::vector<db::RunRecord>& runs);
+
+// The same rows as CSV: index, one column per axis, run_id, status, message, then the numbers
+// (shortest text that reads back to the same double; empty for null and for an axis a point
+// does not have).
+std::string sweep_results_csv(const nlohmann::json& results);
 
 }  // namespace eelab::server

@@ -279,6 +279,13 @@ HttpResponse SweepService::list(HttpRequest&) {
 
 HttpResponse SweepService::results(HttpRequest& req) {
   const std::string id = req.params["id"];
+  std::string format = req.query_value("format").value_or("");
+  if (!format.empty() && format != "json" && format != "csv") {
+    api::Problem p = api::invalid_fields({{"format", format, "one of \"json\" \"csv\""}});
+    p.title = "Invalid parameters";
+    return problem_response(p);
+  }
+  if (format.empty()) format = req.header("accept").find("text/csv") != std::string::npos ? "csv" : "json";
   const auto rec = store_.get_sweep(id);
   if (!rec) return no_sweep(id);
   std::vector<sweep::Point> points;
@@ -304,6 +311,13 @@ HttpResponse SweepService::results(HttpRequest& req) {
   doc["status"] = db::to_string(rec->status);
   doc["total"] = rec->total;
   doc["done"] = rec->done;
+  if (format == "csv") {
+    HttpResponse r;
+    r.content_type = "text/csv; charset=utf-8";
+    r.body = sweep_results_csv(doc);
+    r.set_header("Content-Disposition", "attachment; filename=\"sweep-" + id + ".csv\"");
+    return r;
+  }
   return json_response(200, doc);
 }
 

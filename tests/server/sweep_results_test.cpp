@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sweep/row_io.hpp"
+
 using eelab::db::RunRecord;
 using eelab::db::RunState;
 using nlohmann::json;
@@ -67,4 +69,42 @@ TEST(SweepResults, PointsWithTheSameRequestTakeOneRunEach) {
   EXPECT_EQ(two["rows"][0]["run_id"], "a");
   EXPECT_EQ(two["rows"][1]["run_id"], "b");
   EXPECT_EQ(two["rows"][1]["index"], 1);
+}
+
+TEST(SweepResults, CsvHasOneColumnPerAxisAndReadsBackToTheSameNumbers) {
+  const auto points = grid();
+  RunRecord r = run("r1", points[1].hash, RunState::completed, 0.1 + 0.2);  // 0.30000000000000004
+  r.message = "distance reached, \"quoted\"";
+  const json doc = eelab::server::sweep_results_json(points, {r});
+  const auto records = eelab::sweep::parse_csv(eelab::server::sweep_results_csv(doc));
+  ASSERT_EQ(records.size(), 2u);
+  const std::vector<std::string> header = {"index", "links", "gait.alpha_deg", "run_id", "status", "message", "time_s",
+                                           "distance_m", "energy_j", "cot", "mean_power_w", "mean_speed_m_s",
+                                           "energy_balance_residual"};
+  EXPECT_EQ(records[0], header);
+  const auto& row = records[1];
+  EXPECT_EQ(row[0], "1");
+  EXPECT_EQ(row[1], "3");
+  EXPECT_EQ(row[2], "20");
+  EXPECT_EQ(row[3], "r1");
+  EXPECT_EQ(row[5], r.message);  // quoting round-trips
+  EXPECT_EQ(row[6], "");         // null
+  EXPECT_EQ(std::stod(row[8]), 0.1 + 0.2);
+  EXPECT_EQ(std::stod(row[9]), (0.1 + 0.2) / 10);
+}
+
+TEST(SweepResults, CsvLeavesAnAxisEmptyWhereAPointHasNoSuchLabel) {
+  // The paper's plan labels ROV points by thrust and snake points by links, pattern, ...
+  eelab::sweep::Point rov = eelab::sweep::make_point(0, {{"thrust.tau[0]", 2000}}, json::parse(R"({"robot": "rov"})"));
+  eelab::sweep::Point snake = eelab::sweep::make_point(1, {{"links", 5}}, json::parse(R"({"robot": "snake"})"));
+  const json doc = eelab::server::sweep_results_json(
+      {rov, snake}, {run("a", rov.hash, RunState::completed, 1), run("b", snake.hash, RunState::completed, 2)});
+  const auto records = eelab::sweep::parse_csv(eelab::server::sweep_results_csv(doc));
+  ASSERT_EQ(records.size(), 3u);
+  EXPECT_EQ(records[0][1], "thrust.tau[0]");
+  EXPECT_EQ(records[0][2], "links");
+  EXPECT_EQ(records[1][1], "2000");
+  EXPECT_EQ(records[1][2], "");
+  EXPECT_EQ(records[2][1], "");
+  EXPECT_EQ(records[2][2], "5");
 }

@@ -7,6 +7,7 @@ import path from 'node:path';
 import { after, before, describe, test } from 'node:test';
 
 import { directClient, SpecValidator } from '../integration/lib/contract.mjs';
+import { csvObjects } from '../integration/lib/csv.mjs';
 import { closeAgents } from '../integration/lib/http.mjs';
 import { EELAB_BIN, integrityCheck, makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
 
@@ -78,6 +79,21 @@ describe('sweeps', () => {
       assert.equal(row.cot, run.cot);
     });
     assert.equal(new Set(res.rows.map((r) => r.run_id)).size, 50);
+    // The CSV form: the same rows, the same numbers.
+    const csv = await api.get(`/api/v1/sweeps/${created.id}/results`, { headers: { Accept: 'text/csv' } });
+    assert.equal(csv.headers['content-type'], 'text/csv; charset=utf-8');
+    const table = csvObjects(csv.text).objects;
+    assert.equal(table.length, 50);
+    table.forEach((row, i) => {
+      assert.equal(Number(row.index), res.rows[i].index);
+      assert.equal(Number(row['gait.alpha_deg']), res.rows[i].point['gait.alpha_deg']);
+      assert.equal(row.run_id, res.rows[i].run_id);
+      assert.equal(Number(row.energy_j), res.rows[i].energy_j);
+      assert.equal(Number(row.cot), res.rows[i].cot);
+    });
+    const badFormat = await api.get(`/api/v1/sweeps/${created.id}/results?format=xml`);
+    assert.equal(badFormat.status, 422);
+    assert.equal(badFormat.json.errors[0].field, 'format');
     const report = await api.get(`/api/v1/sweeps/${created.id}/report`);
     assert.equal(report.status, 404); // only paper studies have a report
     assert.equal(report.headers['content-type'], 'application/problem+json');
