@@ -506,6 +506,24 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/Conflict"}
+  /api/v1/sweeps/{id}/resume:
+    parameters:
+      - {$ref: "#/components/parameters/id"}
+    post:
+      tags: [sweeps]
+      operationId: resumeSweep
+      description: "Queues a stopped sweep (cancelled, failed, or cut off by a server stop) again to run the points that have no run yet (matched by request hash); its stored runs stay. 409 when it is queued or running, when every point has its run, or for a paper study (start a new one)."
+      summary: Resume a stopped sweep
+      responses:
+        "200":
+          description: Queued again
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Sweep"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
+        "503": {$ref: "#/components/responses/Busy"}
   /api/v1/sweeps/{id}/report:
     parameters:
       - {$ref: "#/components/parameters/id"}

@@ -22,9 +22,11 @@ constexpr const char* kNumberColumns[] = {"time_s",  "distance_m",     "energy_j
                                           "cot",     "mean_power_w",   "mean_speed_m_s",
                                           "energy_balance_residual"};
 
-bool finished(db::RunState s) { return s != db::RunState::queued && s != db::RunState::running; }
-
 }  // namespace
+
+bool has_outcome(db::RunState s) {
+  return s != db::RunState::queued && s != db::RunState::running && s != db::RunState::cancelled;
+}
 
 json sweep_results_json(const std::vector<sweep::Point>& points, const std::vector<db::RunRecord>& runs) {
   // The axes: every label in order of first appearance, with its distinct values likewise.
@@ -40,7 +42,7 @@ json sweep_results_json(const std::vector<sweep::Point>& points, const std::vect
 
   std::map<std::string, std::deque<const db::RunRecord*>> by_hash;
   for (const db::RunRecord& r : runs)
-    if (finished(r.status)) by_hash[r.request_hash].push_back(&r);
+    if (has_outcome(r.status)) by_hash[r.request_hash].push_back(&r);
 
   json rows = json::array();
   for (const sweep::Point& p : points) {

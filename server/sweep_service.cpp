@@ -60,6 +60,7 @@ void SweepService::add_routes(Router& r) {
   r.add("GET", "/api/v1/sweeps/{id}", [this](HttpRequest& q) { return get(q); });
   r.add("GET", "/api/v1/sweeps/{id}/results", [this](HttpRequest& q) { return results(q); });
   r.add("GET", "/api/v1/sweeps/{id}/report", [this](HttpRequest& q) { return report(q); });
+  r.add("POST", "/api/v1/sweeps/{id}/resume", [this](HttpRequest& q) { return resume(q); });
   r.add("DELETE", "/api/v1/sweeps/{id}", [this](HttpRequest& q) { return cancel(q); });
 }
 
@@ -112,41 +113,60 @@ void SweepService::store_row(const std::string& sweep_id, const sweep::Point& p,
   store_.update_sweep(sweep_id, u);
 }
 
+std::optional<HttpResponse> SweepService::admit() {
+  std::lock_guard lock(mutex_);
+  if (stopping_) return problem_response(503, "Stopping", "the server is stopping");
+  // Join the threads of sweeps that have ended.
+  for (auto it = live_.begin(); it != live_.end();) {
+    if (it->second->finished) {
+      it->second->thread.join();
+      it = live_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (live_.size() >= static_cast<std::size_t>(config_.max_pending_sweeps)) {
+    auto r = problem_response(503, "Too many sweeps",
+                              std::to_string(live_.size()) + " sweeps are queued or running (at most " +
+                                  std::to_string(config_.max_pending_sweeps) + ", --max-pending-sweeps)");
+    r.set_header("Retry-After", "10");
+    return r;
+  }
+  return std::nullopt;
+}
+
 HttpResponse SweepService::start(const json& spec, std::size_t total, Work work) {
+  if (auto refused = admit()) return *refused;
   db::NewSweep ns;
   ns.spec_json = spec.dump();
   ns.total = static_cast<std::int64_t>(total);
   ns.status = db::SweepState::queued;
+  return launch(store_.create_sweep(std::move(ns)), std::move(work), false);
+}
+
+HttpResponse SweepService::launch(const db::SweepRecord& rec, Work work, bool resumed) {
+  const std::string id = rec.id;
   auto live = std::make_shared<Live>();
   {
     std::lock_guard lock(mutex_);
-    if (stopping_) return problem_response(503, "Stopping", "the server is stopping");
-    // Join the threads of sweeps that have ended.
-    for (auto it = live_.begin(); it != live_.end();) {
-      if (it->second->finished) {
-        it->second->thread.join();
-        it = live_.erase(it);
-      } else {
-        ++it;
+    if (stopping_) {  // shutdown() began meanwhile
+      if (!resumed) {
+        db::SweepUpdate u;
+        u.status = db::SweepState::cancelled;
+        store_.update_sweep(id, u).get();
       }
-    }
-    if (live_.size() >= static_cast<std::size_t>(config_.max_pending_sweeps)) {
-      auto r = problem_response(503, "Too many sweeps",
-                                std::to_string(live_.size()) + " sweeps are queued or running (at most " +
-                                    std::to_string(config_.max_pending_sweeps) + ", --max-pending-sweeps)");
-      r.set_header("Retry-After", "10");
-      return r;
-    }
-  }
-  const db::SweepRecord rec = store_.create_sweep(std::move(ns));
-  const std::string id = rec.id;
-  {
-    std::lock_guard lock(mutex_);
-    if (stopping_) {  // shutdown() began while the sweep was being recorded
-      db::SweepUpdate u;
-      u.status = db::SweepState::cancelled;
-      store_.update_sweep(id, u).get();
       return problem_response(503, "Stopping", "the server is stopping");
+    }
+    if (auto it = live_.find(id); it != live_.end() && !it->second->finished)
+      return problem_response(409, "Sweep already queued", "sweep " + id + " is already queued or running");
+    if (resumed) {
+      db::SweepUpdate u;
+      u.status = db::SweepState::queued;
+      store_.update_sweep(id, u).get();
+    }
+    if (auto it = live_.find(id); it != live_.end()) {  // the thread of its earlier run has ended
+      it->second->thread.join();
+      live_.erase(it);
     }
     live_[id] = live;
     waiting_.push_back(id);
@@ -189,8 +209,8 @@ HttpResponse SweepService::start(const json& spec, std::size_t total, Work work)
   });
   store_.flush();
   const auto now = store_.get_sweep(id);
-  auto resp = json_response(201, document(now ? *now : rec));
-  resp.set_header("Location", "/api/v1/sweeps/" + id);
+  auto resp = json_response(resumed ? 200 : 201, document(now ? *now : rec));
+  if (!resumed) resp.set_header("Location", "/api/v1/sweeps/" + id);
   return resp;
 }
 
@@ -211,19 +231,67 @@ HttpResponse SweepService::create(HttpRequest& req) {
     return problem_response(p);
   }
   sweep::require_valid(points);  // every point must be a valid run request (422 otherwise)
-  const unsigned jobs = static_cast<unsigned>(std::max(1, config_.workers));
   const std::size_t total = points.size();
-  return start(sweep::sweep_spec_json(spec), total, [this, jobs, points = std::move(points)](const std::string& id, Live& live) {
+  return start(sweep::sweep_spec_json(spec), total, grid_work(std::move(points), {}));
+}
+
+SweepService::Work SweepService::grid_work(std::vector<sweep::Point> points, std::unordered_set<std::string> skip) {
+  const unsigned jobs = static_cast<unsigned>(std::max(1, config_.workers));
+  return [this, jobs, points = std::move(points), skip = std::move(skip)](const std::string& id, Live& live) {
     sweep::SweepOptions opt;
     opt.jobs = jobs;
     opt.cancel = &live.cancel;
+    opt.skip_hashes = skip;
     opt.on_row = [&](const sweep::Row& row) { store_row(id, points[row.index], row); };
     opt.on_progress = [&](const sweep::Progress& pr) {
       live.runs_per_s = pr.runs_per_s;
       live.eta_s = pr.eta_s.value_or(-1.0);
     };
     return sweep::run_sweep(points, opt).cancelled;
-  });
+  };
+}
+
+HttpResponse SweepService::resume(HttpRequest& req) {
+  const std::string id = req.params["id"];
+  const auto rec = store_.get_sweep(id);
+  if (!rec) return no_sweep(id);
+  const json spec = json::parse(rec->spec_json);
+  if (is_paper(spec))
+    return problem_response(409, "Not resumable",
+                            "sweep " + id + " is a paper study: its report needs every run of one go; start a new one (POST /api/v1/paper)");
+  if (rec->status == db::SweepState::queued || rec->status == db::SweepState::running)
+    return problem_response(409, "Sweep not stopped", "sweep " + id + " is " + db::to_string(rec->status));
+  if (auto refused = admit()) return *refused;
+  std::vector<sweep::Point> points;
+  try {
+    points = grid_of(spec);
+  } catch (const std::exception& e) {
+    return problem_response(409, "Grid not readable",
+                            "sweep " + id + " was stored with a spec this version cannot expand: " + e.what());
+  }
+  // The points that have a finished run are not run again (matched by request hash).
+  std::unordered_set<std::string> done;
+  for (const db::RunRecord& r : sweep_runs(id))
+    if (has_outcome(r.status)) done.insert(r.request_hash);
+  const auto left = std::count_if(points.begin(), points.end(), [&](const sweep::Point& p) { return !done.count(p.hash); });
+  if (left == 0)
+    return problem_response(409, "Nothing to resume", "every point of sweep " + id + " has its run");
+  return launch(*rec, grid_work(std::move(points), std::move(done)), true);
+}
+
+std::vector<db::RunRecord> SweepService::sweep_runs(const std::string& id) const {
+  std::vector<db::RunRecord> runs;
+  db::RunQuery q;
+  q.sweep_id = id;
+  q.sort = "id";
+  q.limit = 500;
+  for (;;) {
+    db::RunPage page = store_.list_runs(q);
+    for (auto& r : page.items) runs.push_back(std::move(r));
+    if (!page.next_cursor) break;
+    q.cursor = page.next_cursor;
+  }
+  return runs;
 }
 
 HttpResponse SweepService::create_paper(HttpRequest& req) {
@@ -295,18 +363,7 @@ HttpResponse SweepService::results(HttpRequest& req) {
     return problem_response(409, "Grid not readable",
                             "sweep " + id + " was stored with a spec this version cannot expand: " + e.what());
   }
-  std::vector<db::RunRecord> runs;
-  db::RunQuery q;
-  q.sweep_id = id;
-  q.sort = "id";
-  q.limit = 500;
-  for (;;) {
-    db::RunPage page = store_.list_runs(q);
-    for (auto& r : page.items) runs.push_back(std::move(r));
-    if (!page.next_cursor) break;
-    q.cursor = page.next_cursor;
-  }
-  json doc = sweep_results_json(points, runs);
+  json doc = sweep_results_json(points, sweep_runs(id));
   doc["sweep_id"] = id;
   doc["status"] = db::to_string(rec->status);
   doc["total"] = rec->total;

@@ -8,6 +8,7 @@
 //   GET    /api/v1/sweeps/{id}          progress: total, done, failed, runs/s, ETA
 //   GET    /api/v1/sweeps/{id}/results  the stored runs on the sweep's grid (sweep_results.hpp)
 //   GET    /api/v1/sweeps/{id}/report   a completed paper study's report (paper::report_json)
+//   POST   /api/v1/sweeps/{id}/resume   run again the points of a stopped sweep that have no run
 //   DELETE /api/v1/sweeps/{id}          cancel a queued or running sweep (finished points stay stored)
 //
 // Sweeps run one at a time (--max-sweeps), each on --workers threads, in the order they were
@@ -21,6 +22,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <unordered_set>
 #include <thread>
 
 #include "db/run_store.hpp"
@@ -44,6 +47,7 @@ class SweepService {
   HttpResponse results(HttpRequest& req);
   HttpResponse report(HttpRequest& req);
   HttpResponse cancel(HttpRequest& req);
+  HttpResponse resume(HttpRequest& req);
 
  private:
   struct Live {
@@ -57,8 +61,16 @@ class SweepService {
   using Work = std::function<bool(const std::string& id, Live& live)>;
 
   nlohmann::json document(const db::SweepRecord& rec) const;
-  // Records the sweep (status running), starts `work` on a thread of its own, answers 201.
+  // 503 while the server stops or when --max-pending-sweeps are queued or running.
+  std::optional<HttpResponse> admit();
+  // Records a new sweep (queued) and launches it: 201.
   HttpResponse start(const nlohmann::json& spec, std::size_t total, Work work);
+  // Queues the recorded sweep and starts `work` on a thread of its own that waits for its turn:
+  // 201 with the sweep's document, 200 when `resumed`.
+  HttpResponse launch(const db::SweepRecord& rec, Work work, bool resumed);
+  // Runs the grid's points but those in `skip`, storing each finished one.
+  Work grid_work(std::vector<sweep::Point> points, std::unordered_set<std::string> skip);
+  std::vector<db::RunRecord> sweep_runs(const std::string& id) const;  // every run of the sweep
   void store_row(const std::string& sweep_id, const sweep::Point& point, const sweep::Row& row);
 
   db::RunStore& store_;

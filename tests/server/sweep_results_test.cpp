@@ -33,11 +33,12 @@ RunRecord run(const std::string& id, const std::string& hash, RunState status, d
 TEST(SweepResults, MatchesRunsToPointsByHashInGridOrder) {
   const auto points = grid();
   ASSERT_EQ(points.size(), 4u);
-  // Runs in another order than the grid's, one point without a run, one still running, one
+  // Runs in another order than the grid's, one still running, one cancelled (no outcome), one
   // from another grid.
   const std::vector<RunRecord> runs = {run("r3", points[3].hash, RunState::completed, 3),
                                        run("r0", points[0].hash, RunState::diverged, 0),
                                        run("r2", points[2].hash, RunState::running, 2),
+                                       run("r1", points[1].hash, RunState::cancelled, 1),
                                        run("rx", "0123456789abcdef", RunState::completed, 9)};
   const json doc = eelab::server::sweep_results_json(points, runs);
   EXPECT_EQ(doc["axes"], json::parse(R"([{"path": "links", "values": [3, 4]}, {"path": "gait.alpha_deg", "values": [10, 20]}])"));

@@ -218,4 +218,63 @@ describe('sweeps', () => {
     assert.ok(firstOfThird >= lastOfFirst, `${firstOfThird} >= ${lastOfFirst}`);
     assert.equal((await runsOf(second.id)).length, 0);
   });
+
+  test('a sweep cut off by a server stop is resumed after the restart: every point once, none run twice', { timeout: 180000 }, async () => {
+    const db = path.join(dir, 'resume.db');
+    let srv = await startServer({ db, workers: 2 });
+    let c = directClient(srv.base, api.validator ?? (await SpecValidator.load()));
+    // 40 runs of a 20-link snake: seconds of work, so the stop lands mid-sweep.
+    const created = (await c.post('/api/v1/sweeps', {
+      base: { snake: { links: 20 }, stop: { distance_m: 1 }, solver: { rtol: 1e-6 }, output: { rate_hz: 0 } },
+      axes: [{ path: 'gait.omega_deg_s', range: { from: 60, to: 138, step: 2 } }],
+    })).json;
+    assert.equal(created.total, 40);
+    const t0 = Date.now();
+    for (;;) { // until a few runs are stored
+      const s = (await c.get(`/api/v1/sweeps/${created.id}`)).json;
+      if (s.done >= 3 || Date.now() - t0 > 60000) break;
+      await sleep(20);
+    }
+    const stopped = await srv.stop();
+    assert.equal(stopped.code, 0);
+    closeAgents();
+    srv = await startServer({ db, workers: 2 });
+    c = directClient(srv.base, await SpecValidator.load());
+    try {
+      const before = (await c.get(`/api/v1/sweeps/${created.id}`)).json;
+      assert.equal(before.status, 'cancelled');
+      assert.ok(before.done > 0 && before.done < 40, `done ${before.done}`);
+      const kept = (await c.get(`/api/v1/sweeps/${created.id}/results`)).json.rows;
+      const r = await c.post(`/api/v1/sweeps/${created.id}/resume`);
+      assert.equal(r.status, 200, r.text);
+      const t1 = Date.now();
+      let s;
+      for (;;) {
+        s = (await c.get(`/api/v1/sweeps/${created.id}`)).json;
+        if (settled(s) || Date.now() - t1 > 120000) break;
+        await sleep(50);
+      }
+      assert.equal(s.status, 'completed');
+      assert.equal(s.done, 40);
+      const res = (await c.get(`/api/v1/sweeps/${created.id}/results`)).json;
+      assert.deepEqual(res.rows.map((x) => x.index), [...Array(40).keys()]);
+      // The runs from before the stop are kept as they were, and no point was run twice.
+      for (const k of kept) assert.equal(res.rows[k.index].run_id, k.run_id);
+      const runs = (await c.get(`/api/v1/runs?sweep_id=${created.id}&limit=500`)).json;
+      assert.equal(runs.total, 40);
+      assert.equal(new Set(runs.items.map((x) => x.omega_deg_s)).size, 40);
+      // Nothing left: 409; a running or unknown sweep cannot be resumed either.
+      const again = await c.post(`/api/v1/sweeps/${created.id}/resume`);
+      assert.equal(again.status, 409);
+      assert.match(again.json.detail, /every point/);
+      assert.equal((await c.post('/api/v1/sweeps/nope/resume')).status, 404);
+      const paper = (await c.post('/api/v1/paper', { quick: true })).json;
+      assert.equal((await c.post(`/api/v1/sweeps/${paper.id}/resume`)).status, 409);
+      await c.call('DELETE', `/api/v1/sweeps/${paper.id}`, { unchecked: true });
+    } finally {
+      closeAgents();
+      await srv.stop();
+      integrityCheck(db);
+    }
+  });
 });
