@@ -1277,7 +1277,7 @@ components:
       properties:
         quick: {type: boolean}
         version: {type: string}
-        generated_at: {type: string}
+        generated_at: {type: string, format: date-time}
         grids_origin: {type: string}
         solver: {type: string}
         runs: {type: integer, minimum: 0}

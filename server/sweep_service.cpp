@@ -310,7 +310,11 @@ HttpResponse SweepService::create_paper(HttpRequest& req) {
       }
       r.finish();
     }
-    if (!errors.empty()) return problem_response(api::invalid_fields(std::move(errors)));
+    if (!errors.empty()) {
+      api::Problem p = api::invalid_fields(std::move(errors));
+      p.title = "Invalid paper study request";
+      return problem_response(p);
+    }
   }
   const sweep::paper::Grids grids = sweep::paper::builtin_grids();
   const std::size_t total = sweep::paper::build_plan(grids, quick).points.size();

@@ -144,12 +144,13 @@ std::string solver_text(const Outcome& o) {
   return out;
 }
 
-std::string utc_now() {
+// The clock time: "2026-12-12 16:08:12 UTC" for people (the markdown), RFC 3339 for the JSON.
+std::string utc_now(const char* format = "%Y-%m-%d %H:%M:%S UTC") {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
+  std::strftime(buf, sizeof buf, format, &tm);
   return buf;
 }
 
@@ -941,7 +942,7 @@ nlohmann::json report_json(const Outcome& o) {
 
   return {{"quick", o.quick},
           {"version", api::version_string()},
-          {"generated_at", utc_now()},
+          {"generated_at", utc_now("%Y-%m-%dT%H:%M:%SZ")},
           {"grids_origin", g.origin},
           {"solver", solver_text(o)},
           {"runs", o.plan.points.size()},
