@@ -15,7 +15,7 @@ export const test = base.extend({
     const origin = new URL(process.env.EELAB_URL);
     page.on('request', (req) => {
       const u = new URL(req.url());
-      if (u.host !== origin.host && u.protocol !== 'data:') problems.push(`request outside the server: ${req.url()}`);
+      if (u.host !== origin.host && u.protocol !== 'data:' && !(u.protocol === 'blob:' && u.pathname.startsWith(origin.origin))) problems.push(`request outside the server: ${req.url()}`);
     });
     page.on('console', (msg) => {
       if (msg.type() !== 'error') return;

@@ -67,3 +67,36 @@ test('every control has a label, and the form works from the keyboard', async ({
   await expect(page).toHaveURL(/#\/live\//);
   await expect(page.getByTestId('live-status')).toHaveText('completed');
 });
+
+test('a custom gait: the profile field appears with links − 1 factors, a wrong length is the server\'s error beside it', async ({ page }) => {
+  await page.goto('/#/new');
+  const form = page.getByTestId('run-form');
+  const profile = form.getByLabel('Amplitude profile');
+  await expect(profile).toBeHidden();
+  await form.getByLabel('Links').fill('4');
+  await form.getByLabel('Gait pattern').selectOption('custom');
+  await expect(profile).toBeVisible();
+  await expect(profile).toHaveValue('1, 1, 1'); // links − 1 ones: lateral undulation
+  // Two numbers for three joints: the server names gait.profile and its length.
+  await profile.fill('1, 0.5');
+  await page.getByTestId('start-run').click();
+  const err = form.locator('.field', { has: page.locator('#f-profile') }).locator('.field-error');
+  await expect(err).toContainText('3');
+  await expect(profile).toHaveAttribute('aria-invalid', 'true');
+  await expect(page).toHaveURL(/#\/new/);
+  // A tapering profile runs; the stored request carries it.
+  await profile.fill('1, 0.75, 0.5');
+  await form.getByLabel('Distance to travel').fill('0.3');
+  await form.getByLabel('Realtime factor').fill('');
+  await page.getByTestId('start-run').click();
+  await expect(page).toHaveURL(/#\/live\//);
+  await expect(page.getByTestId('run-result')).toBeVisible();
+  const id = decodeURIComponent(page.url().split('#/live/')[1]);
+  const run = await (await page.request.get(`/api/v1/runs/${id}`)).json();
+  expect(run.request.gait.pattern).toBe('custom');
+  expect(run.request.gait.profile).toEqual([1, 0.75, 0.5]);
+  // Back to lateral undulation: the profile is neither shown nor sent.
+  await page.goto('/#/new');
+  await form.getByLabel('Gait pattern').selectOption('lateral');
+  await expect(profile).toBeHidden();
+});

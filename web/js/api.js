@@ -49,3 +49,15 @@ export async function waitRun(id, pred, { intervalMs = 200, timeoutMs = 600000, 
     await sleep(intervalMs);
   }
 }
+
+// Sweeps (docs/sweeps.md) and the paper's studies, which run as a sweep.
+const sweepPath = (id) => `/api/v1/sweeps/${encodeURIComponent(id)}`;
+export const createSweep = (spec) => api('/api/v1/sweeps', { method: 'POST', body: spec });
+export const getSweep = (id) => api(sweepPath(id));
+export const listSweeps = () => api('/api/v1/sweeps');
+export const cancelSweep = (id) => api(sweepPath(id), { method: 'DELETE' });
+export const sweepResults = (id) => api(`${sweepPath(id)}/results`);
+export const startPaper = (quick) => api('/api/v1/paper', { method: 'POST', body: { quick } });
+export const paperReport = (id) => api(`${sweepPath(id)}/report`);
+/** A sweep that may still change: its progress is worth polling. */
+export const SWEEP_ACTIVE = new Set(['queued', 'running']);

@@ -1,17 +1,20 @@
-// The dashboard's entry point: hash routes #/new, #/live/ID, #/runs, #/compare/ID,ID, #/versus.
+// The dashboard's entry point: hash routes #/new, #/live/ID, #/runs, #/compare/ID,ID, #/versus,
+// #/sweeps[/ID], #/paper[/ID].
 import { api } from './api.js';
 import { initNewRun } from './newrun.js';
 import { initLive, openLive, closeLive } from './live.js';
 import { initRuns, load as loadRuns, leaveRuns } from './runs.js';
 import { openCompare, leaveCompare } from './compare.js';
 import { initVersus } from './versus.js';
+import { initSweeps, openSweeps, leaveSweeps } from './sweeps.js';
+import { initPaper, openPaper, leavePaper } from './paper.js';
 import { $, $$ } from './util.js';
 
 let current = null;
 
 function route() {
   const [view = 'new', arg = ''] = location.hash.replace(/^#\/?/, '').split('/');
-  const name = ['new', 'live', 'runs', 'compare', 'versus'].includes(view) ? view : 'new';
+  const name = ['new', 'live', 'runs', 'compare', 'versus', 'sweeps', 'paper'].includes(view) ? view : 'new';
   for (const s of $$('main > .view')) s.hidden = s.dataset.view !== name;
   for (const a of $$('.tabs a')) {
     const on = a.dataset.view === name || (name === 'compare' && a.dataset.view === 'runs');
@@ -20,11 +23,15 @@ function route() {
   if (current === 'live' && name !== 'live') closeLive();
   if (current === 'runs' && name !== 'runs') leaveRuns();
   if (current === 'compare' && name !== 'compare') leaveCompare();
+  if (current === 'sweeps' && name !== 'sweeps') leaveSweeps();
+  if (current === 'paper' && name !== 'paper') leavePaper();
   if (name === 'live') {
     openLive(decodeURIComponent(arg));
     if (arg) $('.tabs a[data-view="live"]').href = `#/live/${arg}`; // the tab returns to the last run shown
   }
   if (name === 'runs') loadRuns();
+  if (name === 'sweeps') openSweeps(decodeURIComponent(arg));
+  if (name === 'paper') openPaper(decodeURIComponent(arg));
   if (name === 'compare') openCompare(arg.split(',').filter(Boolean).map(decodeURIComponent));
   if (current !== name) document.title = `eelab — ${$(`.tabs a[data-view="${name === 'compare' ? 'runs' : name}"]`).textContent}`;
   current = name;
@@ -43,6 +50,8 @@ initNewRun();
 initLive();
 initRuns();
 initVersus();
+initSweeps();
+initPaper();
 window.addEventListener('hashchange', route);
 route();
 serverInfo();

@@ -1,7 +1,7 @@
 // View 3b: several finished runs side by side — overlaid P(t) and E(t) from their stored samples,
 // COT against mean speed on log axes, and a table of their parameters and results.
 import { getRun, samples } from './api.js';
-import { linePlot, uPlot, PALETTE } from './plot.js';
+import { linePlot, uPlot, PALETTE, logSplits, logValues, logRange } from './plot.js';
 import { $, h, fmt, shortId, getPath, showErrors } from './util.js';
 
 let plots = [];
@@ -32,17 +32,6 @@ function overlay(el, runs, tables, col, yLabel) {
   u.setData(data);
   el.dataset.series = String(runs.length);
   plots.push(u);
-}
-
-// A handful of geometrically spaced ticks across the range, so a narrow log range still gets labels.
-const logSplits = (u, axisIdx, min, max) => Array.from({ length: 5 }, (_, i) => min * (max / min) ** (i / 4));
-const logValues = (u, splits) => splits.map((v) => fmt(v, 2));
-
-function logRange(vals) {
-  return (u, min, max) => {
-    const lo = Math.min(...vals, min), hi = Math.max(...vals, max);
-    return Number.isFinite(lo) && lo > 0 ? [lo / 1.6, hi * 1.6] : [0.01, 1];
-  };
 }
 
 function scatter(el, runs) {

@@ -38,6 +38,17 @@ function syncRobot() {
   }
 }
 
+/** The profile field is there only for the custom pattern; it starts as links − 1 ones (= lateral undulation). */
+function syncPattern() {
+  const custom = $('#f-pattern').value === 'custom';
+  const box = $('#field-profile'), input = $('#f-profile');
+  box.hidden = !custom;
+  input.disabled = !custom;
+  const links = Number($('#f-links').value);
+  if (custom && input.value.trim() === '' && Number.isInteger(links) && links >= 2)
+    input.value = Array(links - 1).fill(1).join(', ');
+}
+
 const activeControls = () => $$('[data-path]', form).filter((el) => !el.matches(':disabled'));
 
 /** The run request from the enabled controls; empty fields are left to the server's defaults. */
@@ -47,7 +58,9 @@ export function buildRequest() {
     const raw = el.value.trim();
     if (raw === '') continue;
     const type = el.dataset.type;
-    const v = type === 'string' ? raw : Number(raw);
+    // A list is sent as typed: a word that is not a number reaches the server (and its error) as a string.
+    const number = (x) => (x !== '' && Number.isFinite(Number(x)) ? Number(x) : x);
+    const v = type === 'string' ? raw : type === 'list' ? raw.split(',').map((x) => number(x.trim())) : Number(raw);
     setPath(req, el.dataset.path, v);
   }
   // A partly filled vector is an error the server reports per index; unset indices become null.
@@ -67,7 +80,8 @@ function clearErrors() {
 function placeErrors(err) {
   const orphans = [];
   for (const e of err.errors) {
-    const el = activeControls().find((c) => c.dataset.path === e.field);
+    // gait.profile[3] belongs to the gait.profile control.
+    const el = activeControls().find((c) => c.dataset.path === e.field || e.field.startsWith(`${c.dataset.path}[`));
     const text = `${e.limit}${e.value !== undefined ? ` (got ${JSON.stringify(e.value)})` : ''}`;
     if (!el) { orphans.push(`${e.field || 'request'}: ${text}`); continue; }
     const id = `err-${el.id}`;
@@ -108,8 +122,9 @@ async function loadPreset() {
     const p = (await presets())[robot()];
     for (const el of activeControls()) {
       const v = getPath(p, el.dataset.path);
-      if (v !== undefined && v !== null) el.value = String(v);
+      if (v !== undefined && v !== null) el.value = Array.isArray(v) ? v.join(', ') : String(v);
     }
+    syncPattern();
     clearErrors();
     status.textContent = `Loaded the paper's ${robot() === 'rov' ? 'ROV' : 'snake'} preset`;
   } catch (err) {
@@ -122,6 +137,8 @@ export function initNewRun() {
   buildVectors();
   syncRobot();
   for (const r of form.elements.robot) r.addEventListener('change', () => { syncRobot(); clearErrors(); });
+  $('#f-pattern').addEventListener('change', syncPattern);
+  syncPattern();
   form.addEventListener('submit', submit);
   $('#load-preset').addEventListener('click', loadPreset);
 }

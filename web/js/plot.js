@@ -1,10 +1,11 @@
 // uPlot helpers: plots that follow their container's width and batch updates per frame.
 import uPlot from '../vendor/uplot-1.6.32/uPlot.esm.js';
+import { fmt } from './util.js';
 
 export { uPlot };
 export const PALETTE = ['#0b6e99', '#d1495b', '#2a9d4b', '#e69f00', '#7b4fb3', '#3d5a80', '#b5651d', '#009e9e'];
 
-const AXIS = { stroke: '#44505c', grid: { stroke: '#e3e8ee', width: 1 }, ticks: { stroke: '#cfd6de', width: 1 } };
+export const AXIS = { stroke: '#44505c', grid: { stroke: '#e3e8ee', width: 1 }, ticks: { stroke: '#cfd6de', width: 1 } };
 
 function widthOf(el) {
   return Math.max(200, Math.floor(el.clientWidth || el.getBoundingClientRect().width || 400));
@@ -33,6 +34,33 @@ export function linePlot(el, { xLabel = 't (s)', yLabel = '', series, height = 1
   const destroy = u.destroy.bind(u);
   u.destroy = () => { ro.disconnect(); destroy(); };
   return u;
+}
+
+// Log axes: a handful of geometrically spaced ticks across the range, so a narrow log range still
+// gets labels, and a range padded around the data (uPlot's default would widen it to whole decades).
+export const logSplits = (u, axisIdx, min, max) => Array.from({ length: 5 }, (_, i) => min * (max / min) ** (i / 4));
+export const logValues = (u, splits) => splits.map((v) => fmt(v, 2));
+export function logRange(vals) {
+  return (u, min, max) => {
+    const lo = Math.min(...vals, min), hi = Math.max(...vals, max);
+    return Number.isFinite(lo) && lo > 0 ? [lo / 1.6, hi * 1.6] : [0.01, 1];
+  };
+}
+/** uPlot axes options for a log axis with the ticks above. */
+export const logAxis = (label, size) => ({ ...AXIS, label, size, splits: logSplits, values: logValues, filter: (u, splits) => splits });
+
+/**
+ * Point sets of several series ([[x, y], ...] each) on one sorted x array, null where a series has
+ * no point: uPlot's data for a scatter plot.
+ */
+export function joinPoints(sets) {
+  const xs = [...new Set(sets.flatMap((s) => s.map((p) => p[0])))].sort((a, b) => a - b);
+  const at = new Map(xs.map((x, i) => [x, i]));
+  return [xs, ...sets.map((s) => {
+    const y = new Array(xs.length).fill(null);
+    for (const [x, v] of s) y[at.get(x)] = v;
+    return y;
+  })];
 }
 
 /**

@@ -107,11 +107,17 @@ function syncPager(total) {
   $('#export-csv').href = `/api/v1/runs/export?format=csv&${ex}`;
 }
 
+let loadSeq = 0; // only the newest request's answer is shown (quick clicks can overtake each other)
+
 export async function load() {
   clearTimeout(refreshTimer);
-  renderHead();
+  const my = ++loadSeq;
   try {
     const page = await api(`/api/v1/runs?${listQuery()}`);
+    if (my !== loadSeq) return;
+    // The header (sort marks) is redrawn with the rows, not before the fetch: one layout, not two
+    // (scripts/bench-dashboard.mjs, docs/benchmarks.md).
+    renderHead();
     state.items = page.items;
     state.nextCursor = page.next_cursor;
     showErrors($('#runs-errors'), []);
@@ -120,6 +126,7 @@ export async function load() {
     // Keep unfinished runs fresh while the view is open.
     if (page.items.some((r) => !TERMINAL.has(r.status)) && !$('#view-runs').hidden) refreshTimer = setTimeout(load, 1500);
   } catch (err) {
+    if (my !== loadSeq) return;
     const msgs = err instanceof ApiError && err.errors.length ? err.errors.map((e) => `${e.field}: ${e.limit} (got ${JSON.stringify(e.value)})`) : [err.message];
     showErrors($('#runs-errors'), msgs);
     for (const e of err.errors || []) $(`#runs-filters [name="${e.field}"]`)?.setAttribute('aria-invalid', 'true');
