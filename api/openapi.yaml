@@ -474,7 +474,7 @@ paths:
       summary: Cancel a running sweep (its finished runs stay stored)
       responses:
         "200":
-          description: Cancellation requested
+          description: Cancellation requested; the sweep as it was (its status changes once the runs in flight have stopped)
           content:
             application/json:
               schema: {$ref: "#/components/schemas/Sweep"}
@@ -1196,7 +1196,7 @@ components:
                   count: {type: integer}
     Sweep:
       type: object
-      required: [id, status, created_at, total, done, failed, progress, spec, runs]
+      required: [id, status, created_at, updated_at, total, done, failed, progress, spec, message, runs, results]
       properties:
         id: {type: string}
         status: {type: string, enum: [queued, running, completed, cancelled, failed]}
@@ -1209,6 +1209,7 @@ components:
         runs_per_s: {type: [number, "null"]}
         eta_s: {type: [number, "null"]}
         spec: {type: object, description: "The sweep spec (axes as value lists), or {study: paper, quick} for a paper study"}
+        message: {type: string, description: "Why it failed or was cancelled (empty otherwise)"}
         runs: {type: string, description: "The sweep's runs: /api/v1/runs?sweep_id=..."}
         results: {type: string, description: "The runs on the grid: /api/v1/sweeps/{id}/results"}
         report: {type: string, description: "Paper studies only: /api/v1/sweeps/{id}/report"}

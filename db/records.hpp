@@ -122,6 +122,7 @@ struct SweepUpdate {
   std::optional<SweepState> status;
   std::optional<std::int64_t> done, failed;
   std::int64_t done_add = 0, failed_add = 0;
+  std::optional<std::string> message;  // why it failed or stopped
 };
 
 struct SweepRecord {
@@ -130,6 +131,7 @@ struct SweepRecord {
   SweepState status = SweepState::queued;
   std::string spec_json;
   std::int64_t total = 0, done = 0, failed = 0;
+  std::string message;
 };
 
 }  // namespace eelab::db

@@ -95,9 +95,10 @@ SweepRecord read_sweep(const sql::Statement& s) {
   r.total = s.int64(5);
   r.done = s.int64(6);
   r.failed = s.int64(7);
+  r.message = s.text(8);
   return r;
 }
-constexpr const char* kSweepColumns = "id, created_at, updated_at, status, spec, total, done, failed";
+constexpr const char* kSweepColumns = "id, created_at, updated_at, status, spec, total, done, failed, message";
 
 // The index of a sortable field: (field, id), created by schema version 2; the primary key's for id.
 std::string index_of(const detail::FieldInfo& f) {
@@ -243,13 +244,14 @@ struct Writer {
                     "message = CASE WHEN message = '' THEN ? ELSE message END "
                     "WHERE status IN ('queued', 'running')"),
         cancel_sweeps(c,
-                      "UPDATE sweeps SET status = 'cancelled', updated_at = ? WHERE status IN ('queued', 'running')"),
+                      "UPDATE sweeps SET status = 'cancelled', updated_at = ?, message = ? "
+                      "WHERE status IN ('queued', 'running')"),
         insert_sweep(c,
                      "INSERT INTO sweeps (id, created_at, updated_at, status, spec, total, done, failed) "
                      "VALUES (?, ?, ?, ?, ?, ?, 0, 0)"),
         update_sweep(c,
                      "UPDATE sweeps SET status = coalesce(?, status), done = coalesce(?, done) + ?, "
-                     "failed = coalesce(?, failed) + ?, updated_at = ? WHERE id = ?"),
+                     "failed = coalesce(?, failed) + ?, message = coalesce(?, message), updated_at = ? WHERE id = ?"),
         get_sweep(c, std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = ?"),
         put_report(c, "INSERT OR REPLACE INTO sweep_reports (sweep_id, report) VALUES (?, ?)") {}
 
@@ -844,7 +846,7 @@ CancelledCounts RunStore::mark_unfinished_as_cancelled(Timestamp now) {
     CancelledCounts n;
     w.cancel_runs.bind(1, at).bind(2, "cancelled: the server stopped before the run finished").run();
     n.runs = w.conn.changes();
-    w.cancel_sweeps.bind(1, at).run();
+    w.cancel_sweeps.bind(1, at).bind(2, "cancelled: the server stopped before the sweep finished; POST .../resume runs the rest").run();
     n.sweeps = w.conn.changes();
     return n;
   }).get();
@@ -882,8 +884,9 @@ std::future<void> RunStore::update_sweep(const std::string& id, SweepUpdate u) {
         .bind(3, u.done_add)
         .bind(4, u.failed)
         .bind(5, u.failed_add)
-        .bind(6, at)
-        .bind(7, id)
+        .bind(6, u.message)
+        .bind(7, at)
+        .bind(8, id)
         .run();
     if (w.conn.changes() == 0) throw NotFoundError("sweep", id);
   });

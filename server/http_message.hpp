@@ -34,6 +34,11 @@ struct HttpResponse {
 };
 
 HttpResponse json_response(int status, const nlohmann::json& body);
+// An optional value in a response document: the value, or null.
+template <class T>
+nlohmann::json json_or_null(const std::optional<T>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
 HttpResponse problem_response(const api::Problem& problem);
 // A problem with just a status, a title and a detail.
 HttpResponse problem_response(int status, const std::string& title, const std::string& detail,

@@ -29,11 +29,6 @@ json version_document(const std::string& v) {
   return {{"release", v.substr(0, plus)}, {"commit", plus == std::string::npos ? "unknown" : v.substr(plus + 1)}};
 }
 
-template <class T>
-json opt(const std::optional<T>& v) {
-  return v ? json(*v) : json(nullptr);
-}
-
 HttpResponse invalid(const std::string& field, const json& value, const std::string& limit) {
   api::Problem p = api::invalid_fields({{field, value, limit}});
   p.title = "Invalid parameters";
@@ -149,15 +144,15 @@ json RunService::run_document(const db::RunRecord& rec) const {
               {"status", db::to_string(rec.status)},
               {"robot", rec.robot},
               {"created_at", rec.created_at},
-              {"started_at", opt(rec.started_at)},
-              {"finished_at", opt(rec.finished_at)},
+              {"started_at", json_or_null(rec.started_at)},
+              {"finished_at", json_or_null(rec.finished_at)},
               {"request", json::parse(rec.request_json)},
               {"normalized_request", json::parse(rec.normalized_request_json)},
               {"request_hash", rec.request_hash},
               {"version", version_document(rec.version)},
               {"result", rec.result_json && !rec.result_json->empty() ? json::parse(*rec.result_json) : json(nullptr)},
               {"message", rec.message.empty() ? json(nullptr) : json(rec.message)},
-              {"sweep_id", opt(rec.sweep_id)},
+              {"sweep_id", json_or_null(rec.sweep_id)},
               {"tags", rec.tags},
               {"note", rec.note},
               {"links", {{"self", "/api/v1/runs/" + rec.id}, {"samples", "/api/v1/runs/" + rec.id + "/samples"}}}};
@@ -175,27 +170,27 @@ json RunService::summary_document(const db::RunRecord& r) {
           {"status", db::to_string(r.status)},
           {"robot", r.robot},
           {"created_at", r.created_at},
-          {"started_at", opt(r.started_at)},
-          {"finished_at", opt(r.finished_at)},
-          {"sweep_id", opt(r.sweep_id)},
+          {"started_at", json_or_null(r.started_at)},
+          {"finished_at", json_or_null(r.finished_at)},
+          {"sweep_id", json_or_null(r.sweep_id)},
           {"tags", r.tags},
           {"note", r.note},
-          {"links", opt(s.links)},
-          {"pattern", opt(s.pattern)},
-          {"alpha_deg", opt(s.alpha_deg)},
-          {"omega_deg_s", opt(s.omega_deg_s)},
-          {"delta_deg", opt(s.delta_deg)},
-          {"gamma_deg", opt(s.gamma_deg)},
-          {"tau_x_n", opt(s.tau_x_n)},
-          {"solver_method", opt(s.solver_method)},
-          {"rtol", opt(s.rtol)},
-          {"distance_m", opt(s.distance_m)},
-          {"time_s", opt(s.time_s)},
-          {"energy_j", opt(s.energy_j)},
-          {"cot", opt(s.cot)},
-          {"mean_power_w", opt(s.mean_power_w)},
-          {"mean_speed_m_s", opt(s.mean_speed_m_s)},
-          {"energy_balance_residual", opt(s.energy_balance_residual)},
+          {"links", json_or_null(s.links)},
+          {"pattern", json_or_null(s.pattern)},
+          {"alpha_deg", json_or_null(s.alpha_deg)},
+          {"omega_deg_s", json_or_null(s.omega_deg_s)},
+          {"delta_deg", json_or_null(s.delta_deg)},
+          {"gamma_deg", json_or_null(s.gamma_deg)},
+          {"tau_x_n", json_or_null(s.tau_x_n)},
+          {"solver_method", json_or_null(s.solver_method)},
+          {"rtol", json_or_null(s.rtol)},
+          {"distance_m", json_or_null(s.distance_m)},
+          {"time_s", json_or_null(s.time_s)},
+          {"energy_j", json_or_null(s.energy_j)},
+          {"cot", json_or_null(s.cot)},
+          {"mean_power_w", json_or_null(s.mean_power_w)},
+          {"mean_speed_m_s", json_or_null(s.mean_speed_m_s)},
+          {"energy_balance_residual", json_or_null(s.energy_balance_residual)},
           {"request_hash", r.request_hash},
           {"version", r.version}};
 }
@@ -274,7 +269,7 @@ HttpResponse RunService::list(HttpRequest& req) {
   json items = json::array();
   for (const auto& r : page.items) items.push_back(summary_document(r));
   return json_response(200, {{"items", std::move(items)}, {"total", page.total}, {"limit", q.limit},
-                             {"next_cursor", opt(page.next_cursor)}});
+                             {"next_cursor", json_or_null(page.next_cursor)}});
 }
 
 HttpResponse RunService::export_runs(HttpRequest& req) {

@@ -1,22 +1,18 @@
 #include "server/sweep_results.hpp"
 
-#include "sweep/row_io.hpp"
-
 #include <algorithm>
 #include <deque>
 #include <map>
 #include <string>
+
+#include "server/http_message.hpp"
+#include "sweep/row_io.hpp"
 
 namespace eelab::server {
 
 using nlohmann::json;
 
 namespace {
-
-template <class T>
-json opt(const std::optional<T>& v) {
-  return v ? json(*v) : json(nullptr);
-}
 
 constexpr const char* kNumberColumns[] = {"time_s",  "distance_m",     "energy_j",
                                           "cot",     "mean_power_w",   "mean_speed_m_s",
@@ -58,13 +54,13 @@ json sweep_results_json(const std::vector<sweep::Point>& points, const std::vect
                     {"run_id", r.id},
                     {"status", db::to_string(r.status)},
                     {"message", r.message},
-                    {"time_s", opt(s.time_s)},
-                    {"distance_m", opt(s.distance_m)},
-                    {"energy_j", opt(s.energy_j)},
-                    {"cot", opt(s.cot)},
-                    {"mean_power_w", opt(s.mean_power_w)},
-                    {"mean_speed_m_s", opt(s.mean_speed_m_s)},
-                    {"energy_balance_residual", opt(s.energy_balance_residual)}});
+                    {"time_s", json_or_null(s.time_s)},
+                    {"distance_m", json_or_null(s.distance_m)},
+                    {"energy_j", json_or_null(s.energy_j)},
+                    {"cot", json_or_null(s.cot)},
+                    {"mean_power_w", json_or_null(s.mean_power_w)},
+                    {"mean_speed_m_s", json_or_null(s.mean_speed_m_s)},
+                    {"energy_balance_residual", json_or_null(s.energy_balance_residual)}});
   }
   return {{"axes", axes}, {"rows", rows}};
 }

@@ -1,6 +1,9 @@
 #include "server/sweep_service.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <map>
+#include <system_error>
 
 #include "api/field_reader.hpp"
 #include "api/run_request_json.hpp"
@@ -75,6 +78,7 @@ json SweepService::document(const db::SweepRecord& rec) const {
               {"failed", rec.failed},
               {"progress", rec.total > 0 ? double(rec.done) / double(rec.total) : 1.0},
               {"spec", spec},
+              {"message", rec.message},
               {"runs", "/api/v1/runs?sweep_id=" + rec.id},
               {"results", "/api/v1/sweeps/" + rec.id + "/results"}};
   if (is_paper(spec)) doc["report"] = "/api/v1/sweeps/" + rec.id + "/report";
@@ -125,9 +129,9 @@ std::optional<HttpResponse> SweepService::admit() {
       ++it;
     }
   }
-  if (live_.size() >= static_cast<std::size_t>(config_.max_pending_sweeps)) {
+  if (pending() >= static_cast<std::size_t>(config_.max_pending_sweeps)) {
     auto r = problem_response(503, "Too many sweeps",
-                              std::to_string(live_.size()) + " sweeps are queued or running (at most " +
+                              std::to_string(pending()) + " sweeps are queued or running (at most " +
                                   std::to_string(config_.max_pending_sweeps) + ", --max-pending-sweeps)");
     r.set_header("Retry-After", "10");
     return r;
@@ -141,29 +145,31 @@ HttpResponse SweepService::start(const json& spec, std::size_t total, Work work)
   ns.spec_json = spec.dump();
   ns.total = static_cast<std::int64_t>(total);
   ns.status = db::SweepState::queued;
-  return launch(store_.create_sweep(std::move(ns)), std::move(work), false);
+  return launch(store_.create_sweep(std::move(ns)), std::move(work), std::nullopt);
 }
 
-HttpResponse SweepService::launch(const db::SweepRecord& rec, Work work, bool resumed) {
+HttpResponse SweepService::launch(const db::SweepRecord& rec, Work work, std::optional<db::SweepUpdate> requeue) {
   const std::string id = rec.id;
+  const bool resumed = requeue.has_value();
   auto live = std::make_shared<Live>();
   {
     std::lock_guard lock(mutex_);
-    if (stopping_) {  // shutdown() began meanwhile
-      if (!resumed) {
+    std::optional<HttpResponse> refused;
+    if (stopping_) refused = problem_response(503, "Stopping", "the server is stopping");
+    else if (auto it = live_.find(id); it != live_.end() && !it->second->finished)
+      refused = problem_response(409, "Sweep already queued", "sweep " + id + " is already queued or running");
+    else if (pending() >= static_cast<std::size_t>(config_.max_pending_sweeps))  // admit() raced with another POST
+      refused = problem_response(503, "Too many sweeps", "--max-pending-sweeps sweeps are queued or running");
+    if (refused) {
+      if (!resumed) {  // the new record must not stay queued
         db::SweepUpdate u;
         u.status = db::SweepState::cancelled;
+        u.message = "not started: the server refused it (HTTP " + std::to_string(refused->status) + ")";
         store_.update_sweep(id, u).get();
       }
-      return problem_response(503, "Stopping", "the server is stopping");
+      return *refused;
     }
-    if (auto it = live_.find(id); it != live_.end() && !it->second->finished)
-      return problem_response(409, "Sweep already queued", "sweep " + id + " is already queued or running");
-    if (resumed) {
-      db::SweepUpdate u;
-      u.status = db::SweepState::queued;
-      store_.update_sweep(id, u).get();
-    }
+    if (resumed) store_.update_sweep(id, *requeue).get();  // status queued, counts from the stored runs
     if (auto it = live_.find(id); it != live_.end()) {  // the thread of its earlier run has ended
       it->second->thread.join();
       live_.erase(it);
@@ -171,48 +177,84 @@ HttpResponse SweepService::launch(const db::SweepRecord& rec, Work work, bool re
     live_[id] = live;
     waiting_.push_back(id);
   }
-  live->thread = std::thread([this, id, live, work = std::move(work)] {
-    bool go = false;
+  try {
+    live->thread = std::thread([this, id, live, work = std::move(work)] { run_queued(id, *live, work); });
+  } catch (const std::system_error& e) {  // no thread: take it out of the queue again
     {
-      // Wait for this sweep's turn: the oldest queued one takes the next free slot.
-      std::unique_lock lock(mutex_);
-      turn_.wait(lock, [&] {
-        return live->cancel || (running_ < config_.max_sweeps && waiting_.front() == id);
-      });
+      std::lock_guard lock(mutex_);
       waiting_.erase(std::find(waiting_.begin(), waiting_.end(), id));
-      if (!live->cancel) {
-        ++running_;
-        go = true;
-      }
+      live_.erase(id);
     }
-    turn_.notify_all();  // the next in line may be at the front now
-    db::SweepUpdate fin;
-    if (go) {
-      db::SweepUpdate started;
-      started.status = db::SweepState::running;
-      store_.update_sweep(id, started);
-      try {
-        fin.status = work(id, *live) ? db::SweepState::cancelled : db::SweepState::completed;
-      } catch (const std::exception&) {
-        fin.status = db::SweepState::failed;
-      }
-      {
-        std::lock_guard lock(mutex_);
-        --running_;
-      }
-      turn_.notify_all();
-    } else {
-      fin.status = db::SweepState::cancelled;  // before it started
-    }
-    store_.update_sweep(id, fin).get();
-    live->finished = true;
-  });
+    turn_.notify_all();
+    db::SweepUpdate u;
+    u.status = db::SweepState::failed;
+    u.message = std::string("no thread to run it: ") + e.what();
+    store_.update_sweep(id, u).get();
+    return problem_response(503, "Busy", "sweep " + id + " could not be started: " + e.what());
+  }
   store_.flush();
   const auto now = store_.get_sweep(id);
   auto resp = json_response(resumed ? 200 : 201, document(now ? *now : rec));
   if (!resumed) resp.set_header("Location", "/api/v1/sweeps/" + id);
   return resp;
 }
+
+void SweepService::run_queued(const std::string& id, Live& live, const Work& work) {
+  bool go = false;
+  {
+    // Wait for this sweep's turn: the oldest queued one takes the next free slot.
+    std::unique_lock lock(mutex_);
+    turn_.wait(lock, [&] { return live.cancel || (running_ < config_.max_sweeps && waiting_.front() == id); });
+    waiting_.erase(std::find(waiting_.begin(), waiting_.end(), id));
+    if (!live.cancel) {
+      ++running_;
+      go = true;
+    }
+  }
+  turn_.notify_all();  // the next in line may be at the front now
+  db::SweepUpdate fin;
+  fin.status = db::SweepState::cancelled;  // before it started, unless it runs below
+  if (go) {
+    try {
+      db::SweepUpdate started;
+      started.status = db::SweepState::running;
+      store_.update_sweep(id, started);
+      fin.status = work(id, live) ? db::SweepState::cancelled : db::SweepState::completed;
+    } catch (const std::exception& e) {  // a store error, a run that threw past the engine
+      fin.status = db::SweepState::failed;
+      fin.message = std::string("failed: ") + e.what();
+    }
+    {
+      std::lock_guard lock(mutex_);
+      --running_;
+    }
+    turn_.notify_all();
+  }
+  if (fin.status == db::SweepState::cancelled) {
+    std::lock_guard lock(mutex_);
+    fin.message = stopping_ ? "cancelled: the server stopped; POST /api/v1/sweeps/" + id + "/resume runs the rest"
+                            : std::string("cancelled on request");
+  }
+  try {
+    store_.update_sweep(id, fin).get();
+  } catch (const std::exception& e) {  // the store is failing: say so, never take the server down
+    std::fprintf(stderr, "eelab serve: sweep %s: its final status was not stored: %s\n", id.c_str(), e.what());
+  }
+  live.finished = true;
+}
+
+std::size_t SweepService::pending() const {
+  return static_cast<std::size_t>(std::count_if(live_.begin(), live_.end(), [](const auto& kv) { return !kv.second->finished; }));
+}
+
+SweepService::ProgressHook SweepService::progress_hook(Live& live) {
+  return [&live](const sweep::Progress& pr) {
+    live.runs_per_s = pr.runs_per_s;
+    live.eta_s = pr.eta_s.value_or(-1.0);
+  };
+}
+
+unsigned SweepService::jobs() const { return static_cast<unsigned>(std::max(1, config_.workers)); }
 
 HttpResponse SweepService::create(HttpRequest& req) {
   if (!is_json_body(req)) return unsupported_media_type(req);
@@ -232,51 +274,79 @@ HttpResponse SweepService::create(HttpRequest& req) {
   }
   sweep::require_valid(points);  // every point must be a valid run request (422 otherwise)
   const std::size_t total = points.size();
-  return start(sweep::sweep_spec_json(spec), total, grid_work(std::move(points), {}));
+  std::vector<std::size_t> all(total);
+  for (std::size_t i = 0; i < total; ++i) all[i] = i;
+  return start(sweep::sweep_spec_json(spec), total, grid_work(std::move(points), std::move(all)));
 }
 
-SweepService::Work SweepService::grid_work(std::vector<sweep::Point> points, std::unordered_set<std::string> skip) {
-  const unsigned jobs = static_cast<unsigned>(std::max(1, config_.workers));
-  return [this, jobs, points = std::move(points), skip = std::move(skip)](const std::string& id, Live& live) {
+SweepService::Work SweepService::grid_work(std::vector<sweep::Point> points, std::vector<std::size_t> todo) {
+  return [this, points = std::move(points), todo = std::move(todo)](const std::string& id, Live& live) {
+    std::vector<sweep::Point> subset;
+    subset.reserve(todo.size());
+    for (std::size_t i : todo) subset.push_back(points[i]);  // each keeps its grid index
     sweep::SweepOptions opt;
-    opt.jobs = jobs;
+    opt.jobs = jobs();
     opt.cancel = &live.cancel;
-    opt.skip_hashes = skip;
     opt.on_row = [&](const sweep::Row& row) { store_row(id, points[row.index], row); };
-    opt.on_progress = [&](const sweep::Progress& pr) {
-      live.runs_per_s = pr.runs_per_s;
-      live.eta_s = pr.eta_s.value_or(-1.0);
-    };
-    return sweep::run_sweep(points, opt).cancelled;
+    opt.on_progress = progress_hook(live);
+    return sweep::run_sweep(subset, opt).cancelled;
   };
 }
 
+std::optional<HttpResponse> SweepService::load_grid(const db::SweepRecord& rec, std::vector<sweep::Point>& points) const {
+  try {
+    points = grid_of(json::parse(rec.spec_json));
+  } catch (const std::exception& e) {
+    return problem_response(409, "Grid not readable",
+                            "sweep " + rec.id + " was stored with a spec this version cannot expand: " + e.what());
+  }
+  return std::nullopt;
+}
+
 HttpResponse SweepService::resume(HttpRequest& req) {
+  // One resume at a time: a second one reads the state the first has left (queued, or its runs).
+  std::lock_guard serial(resume_mutex_);
   const std::string id = req.params["id"];
   const auto rec = store_.get_sweep(id);
   if (!rec) return no_sweep(id);
-  const json spec = json::parse(rec->spec_json);
-  if (is_paper(spec))
+  if (is_paper(json::parse(rec->spec_json)))
     return problem_response(409, "Not resumable",
                             "sweep " + id + " is a paper study: its report needs every run of one go; start a new one (POST /api/v1/paper)");
   if (rec->status == db::SweepState::queued || rec->status == db::SweepState::running)
     return problem_response(409, "Sweep not stopped", "sweep " + id + " is " + db::to_string(rec->status));
   if (auto refused = admit()) return *refused;
   std::vector<sweep::Point> points;
-  try {
-    points = grid_of(spec);
-  } catch (const std::exception& e) {
-    return problem_response(409, "Grid not readable",
-                            "sweep " + id + " was stored with a spec this version cannot expand: " + e.what());
-  }
-  // The points that have a finished run are not run again (matched by request hash).
-  std::unordered_set<std::string> done;
+  if (auto refused = load_grid(*rec, points)) return *refused;
+  // Each stored outcome stands for one point with its request hash (in grid order, as the
+  // results match them); the points left over run. The counts are set from what is stored.
+  std::map<std::string, std::pair<std::int64_t, std::int64_t>> stored;  // hash → (outcomes, failed ones)
   for (const db::RunRecord& r : sweep_runs(id))
-    if (has_outcome(r.status)) done.insert(r.request_hash);
-  const auto left = std::count_if(points.begin(), points.end(), [&](const sweep::Point& p) { return !done.count(p.hash); });
-  if (left == 0)
-    return problem_response(409, "Nothing to resume", "every point of sweep " + id + " has its run");
-  return launch(*rec, grid_work(std::move(points), std::move(done)), true);
+    if (has_outcome(r.status)) {
+      auto& [n, failed] = stored[r.request_hash];
+      ++n;
+      failed += r.status == db::RunState::diverged || r.status == db::RunState::failed;
+    }
+  std::vector<std::size_t> todo;
+  db::SweepUpdate requeue;
+  requeue.status = db::SweepState::queued;
+  requeue.done = 0;
+  requeue.failed = 0;
+  requeue.message = "";
+  for (const sweep::Point& p : points) {
+    auto it = stored.find(p.hash);
+    if (it == stored.end() || it->second.first == 0) {
+      todo.push_back(p.index);
+      continue;
+    }
+    --it->second.first;
+    ++*requeue.done;
+    if (it->second.second > 0) {
+      --it->second.second;
+      ++*requeue.failed;
+    }
+  }
+  if (todo.empty()) return problem_response(409, "Nothing to resume", "every point of sweep " + id + " has its run");
+  return launch(*rec, grid_work(std::move(points), std::move(todo)), requeue);
 }
 
 std::vector<db::RunRecord> SweepService::sweep_runs(const std::string& id) const {
@@ -318,18 +388,14 @@ HttpResponse SweepService::create_paper(HttpRequest& req) {
   }
   const sweep::paper::Grids grids = sweep::paper::builtin_grids();
   const std::size_t total = sweep::paper::build_plan(grids, quick).points.size();
-  const unsigned jobs = static_cast<unsigned>(std::max(1, config_.workers));
   const json spec = {{"study", "paper"}, {"quick", quick}};
-  return start(spec, total, [this, grids, quick, jobs](const std::string& id, Live& live) {
+  return start(spec, total, [this, grids, quick](const std::string& id, Live& live) {
     sweep::paper::Options opt;
     opt.quick = quick;
-    opt.jobs = jobs;
+    opt.jobs = jobs();
     opt.cancel = &live.cancel;
     opt.on_row = [&](const sweep::Point& p, const sweep::Row& row) { store_row(id, p, row); };
-    opt.on_progress = [&](const sweep::Progress& pr) {
-      live.runs_per_s = pr.runs_per_s;
-      live.eta_s = pr.eta_s.value_or(-1.0);
-    };
+    opt.on_progress = progress_hook(live);
     sweep::paper::Outcome outcome = sweep::paper::run(grids, opt);
     outcome.command = std::string("POST /api/v1/paper {\"quick\": ") + (quick ? "true" : "false") + "}";
     if (!outcome.summary.cancelled) store_.put_sweep_report(id, sweep::paper::report_json(outcome).dump()).get();
@@ -361,12 +427,7 @@ HttpResponse SweepService::results(HttpRequest& req) {
   const auto rec = store_.get_sweep(id);
   if (!rec) return no_sweep(id);
   std::vector<sweep::Point> points;
-  try {
-    points = grid_of(json::parse(rec->spec_json));
-  } catch (const std::exception& e) {
-    return problem_response(409, "Grid not readable",
-                            "sweep " + id + " was stored with a spec this version cannot expand: " + e.what());
-  }
+  if (auto refused = load_grid(*rec, points)) return *refused;
   json doc = sweep_results_json(points, sweep_runs(id));
   doc["sweep_id"] = id;
   doc["status"] = db::to_string(rec->status);

@@ -23,7 +23,6 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <unordered_set>
 #include <thread>
 
 #include "db/run_store.hpp"
@@ -60,22 +59,31 @@ class SweepService {
   // returns whether it was cancelled (an exception marks the sweep failed).
   using Work = std::function<bool(const std::string& id, Live& live)>;
 
+  using ProgressHook = std::function<void(const sweep::Progress&)>;
+
   nlohmann::json document(const db::SweepRecord& rec) const;
   // 503 while the server stops or when --max-pending-sweeps are queued or running.
   std::optional<HttpResponse> admit();
   // Records a new sweep (queued) and launches it: 201.
   HttpResponse start(const nlohmann::json& spec, std::size_t total, Work work);
-  // Queues the recorded sweep and starts `work` on a thread of its own that waits for its turn:
-  // 201 with the sweep's document, 200 when `resumed`.
-  HttpResponse launch(const db::SweepRecord& rec, Work work, bool resumed);
-  // Runs the grid's points but those in `skip`, storing each finished one.
-  Work grid_work(std::vector<sweep::Point> points, std::unordered_set<std::string> skip);
+  // Queues the recorded sweep and starts its thread (run_queued): 201 with the sweep's document,
+  // or 200 for a resumed one, whose `requeue` update (status queued, counts) is applied first.
+  HttpResponse launch(const db::SweepRecord& rec, Work work, std::optional<db::SweepUpdate> requeue);
+  // The sweep's thread: waits for its turn, runs `work`, stores the final status.
+  void run_queued(const std::string& id, Live& live, const Work& work);
+  // Runs the grid's points at the indices `todo`, storing each finished one.
+  Work grid_work(std::vector<sweep::Point> points, std::vector<std::size_t> todo);
+  std::optional<HttpResponse> load_grid(const db::SweepRecord& rec, std::vector<sweep::Point>& points) const;  // 409 if unreadable
   std::vector<db::RunRecord> sweep_runs(const std::string& id) const;  // every run of the sweep
   void store_row(const std::string& sweep_id, const sweep::Point& point, const sweep::Row& row);
+  ProgressHook progress_hook(Live& live);  // runs/s and ETA into `live`
+  unsigned jobs() const;                   // threads of one sweep (--workers)
+  std::size_t pending() const;             // queued or running sweeps; call with mutex_ held
 
   db::RunStore& store_;
   const ServerConfig& config_;
   mutable std::mutex mutex_;
+  std::mutex resume_mutex_;  // resumes one at a time
   std::map<std::string, std::shared_ptr<Live>> live_;
   std::deque<std::string> waiting_;  // queued sweeps, oldest first
   int running_ = 0;

@@ -133,9 +133,11 @@ CREATE TRIGGER runs_text_delete AFTER DELETE ON runs BEGIN
 END;
 )sql";
 
-// Version 4: a sweep's report (the paper study's JSON report), written once when it completes.
-// Beside the sweeps rows, like run_documents beside runs, so that listing sweeps stays small.
+// Version 4: a sweep's message (why it failed or stopped), and its report (the paper study's
+// JSON report, written once when it completes) beside the sweeps rows, like run_documents
+// beside runs, so that listing sweeps stays small.
 constexpr const char* kSchemaV4 = R"sql(
+ALTER TABLE sweeps ADD COLUMN message TEXT NOT NULL DEFAULT '';
 CREATE TABLE sweep_reports (
   sweep_id TEXT PRIMARY KEY REFERENCES sweeps(id) ON DELETE CASCADE,
   report   TEXT NOT NULL CHECK (json_valid(report))
@@ -151,7 +153,7 @@ const std::vector<Migration>& migrations() {
       {1, "tables: sweeps, runs, run_documents, run_tags, samples", kSchemaV1},
       {2, "indexes for list_runs", kSchemaV2},
       {3, "free text: runs.seq and the trigram index run_text", kSchemaV3},
-      {4, "sweep reports: sweep_reports", kSchemaV4},
+      {4, "sweeps.message and the sweep reports (sweep_reports)", kSchemaV4},
   };
   return kSteps;
 }

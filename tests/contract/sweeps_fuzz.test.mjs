@@ -36,7 +36,8 @@ const word = fc.stringMatching(/^[a-z_]{1,10}$/);
 const notObject = fc.oneof(fc.integer(), fc.string({ maxLength: 6 }), fc.boolean(), fc.constant([1, 2]));
 const axisDefect = (make, field) => ({ make, field });
 const defects = fc.oneof(
-  word.filter((k) => k !== 'base' && k !== 'axes').map((k) => ({ top: (b) => { b[k] = 1; }, field: k })),
+  // (b[k] = 1 with k = '__proto__' would set the prototype, not a key: defineProperty makes it a key.)
+  word.filter((k) => k !== 'base' && k !== 'axes').map((k) => ({ top: (b) => { Object.defineProperty(b, k, { value: 1, enumerable: true }); }, field: k })),
   notObject.map((v) => ({ top: (b) => { b.base = v; }, field: 'base' })),
   fc.oneof(fc.string({ maxLength: 5 }), fc.integer(), fc.constant({ path: 'links' })).map((v) => ({ top: (b) => { b.axes = v; }, field: 'axes' })),
   fc.constant({ top: (b) => { b.axes = []; }, field: 'axes' }),

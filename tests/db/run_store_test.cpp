@@ -468,6 +468,24 @@ TEST_F(RunStoreTest, SweepReportIsStoredReplacedAndSurvivesReopen) {
   EXPECT_THROW(store->put_sweep_report(sw.id, "{not json"), ValidationError);
   EXPECT_THROW(store->put_sweep_report("nope", "{}").get(), NotFoundError);
   EXPECT_EQ(raw_count("SELECT count(*) FROM sweep_reports"), 1);
+  // The message: empty until set, kept by updates that do not set it.
+  EXPECT_EQ(store->get_sweep(sw.id)->message, "");
+  SweepUpdate why;
+  why.status = SweepState::failed;
+  why.message = "the disk is full";
+  store->update_sweep(sw.id, why).get();
+  SweepUpdate count;
+  count.done_add = 1;
+  store->update_sweep(sw.id, count).get();
+  EXPECT_EQ(store->get_sweep(sw.id)->message, "the disk is full");
+  // A sweep left running by a crash is cancelled at the next start, saying so.
+  NewSweep running;
+  running.spec_json = "{}";
+  running.status = SweepState::running;
+  const auto left = store->create_sweep(running);
+  EXPECT_EQ(store->mark_unfinished_as_cancelled().sweeps, 1);
+  EXPECT_EQ(store->get_sweep(left.id)->status, SweepState::cancelled);
+  EXPECT_NE(store->get_sweep(left.id)->message.find("server stopped"), std::string::npos);
   reopen();
   EXPECT_EQ(json::parse(*store->get_sweep_report(sw.id)), json::parse(R"({"claims":[1,2]})"));
 }

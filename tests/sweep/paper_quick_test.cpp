@@ -161,6 +161,36 @@ TEST_F(PaperQuick, WritesTheReportAndCsvsFromThisRun) {
     line += std::string(" | ") + (c.at("pass").get<bool>() ? "**PASS**" : "**FAIL**") + " |";
     EXPECT_NE(report_.find(line), std::string::npos) << line;
   }
+  // Claims (3) and (5) recomputed here from the CSV rows and the data file's printed values
+  // (an independent path to the verdict): the highest snake COT / energy against the ROV's
+  // lowest, printed (Sect. 5.3: 1.8068, 2.2574e5 J) and physical (every ROV run of both grids).
+  double snake_cot = -1, snake_e = -1, rov_cot = 1e300, rov_e = 1e300;
+  for (const char* f : {"snake_lateral.csv", "snake_eel.csv"})
+    for (const auto& r : rows(f))
+      if (r.at("status") == "completed") {
+        snake_cot = std::max(snake_cot, std::stod(r.at("cot")));
+        snake_e = std::max(snake_e, std::stod(r.at("energy_j")));
+      }
+  for (const char* f : {"rov_paper_grid.csv", "rov_fine_grid.csv"})
+    for (const auto& r : rows(f))
+      if (r.at("status") == "completed") {
+        rov_cot = std::min(rov_cot, std::stod(r.at("cot")));
+        rov_e = std::min(rov_e, std::stod(r.at("energy_j")));
+      }
+  const auto verdict = [&](const std::string& claim, const char* against) {
+    for (const auto& c : doc.at("claims"))
+      if (c.at("claim").get<std::string>().find(claim) != std::string::npos && !c.at("against").is_null() &&
+          c.at("against").get<std::string>() == against)
+        return c.at("pass").get<bool>();
+    ADD_FAILURE() << "no claim " << claim << " against " << against;
+    return false;
+  };
+  EXPECT_EQ(verdict("(3)", "printed"), snake_cot < 1.8068);
+  EXPECT_EQ(verdict("(3)", "physical"), snake_cot < rov_cot);
+  EXPECT_EQ(verdict("(5)", "printed"), snake_e < 2.2574e5);
+  EXPECT_EQ(verdict("(5)", "physical"), snake_e < rov_e);
+  EXPECT_EQ(doc.at("rov").at("min_cot_physical").get<double>(), rov_cot);
+
   // The markdown is report.md's text, but for the clock time of the "generated" line.
   const auto without_clock = [](std::string text) {
     return std::regex_replace(text, std::regex("\\| generated \\| [^\\n]*"), "| generated |");

@@ -9,6 +9,7 @@ import { after, before, describe, test } from 'node:test';
 import { directClient, SpecValidator } from '../integration/lib/contract.mjs';
 import { csvObjects } from '../integration/lib/csv.mjs';
 import { closeAgents } from '../integration/lib/http.mjs';
+import { waitFor } from '../integration/lib/util.mjs';
 import { EELAB_BIN, integrityCheck, makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
 
 let server, dir, api; // api: every answer checked against api/openapi.yaml
@@ -192,10 +193,11 @@ describe('sweeps', () => {
   });
 
   test('sweeps run one at a time in the order they came; a queued sweep can be cancelled', async () => {
-    const body = (omegas, links = 4) => ({ base: { snake: { links }, stop: { distance_m: 1 }, solver: { rtol: 1e-6 } },
+    const body = (omegas, links = 4, distance = 1) => ({ base: { snake: { links }, stop: { distance_m: distance }, solver: { rtol: 1e-6 } },
       axes: [{ path: 'gait.omega_deg_s', values: omegas }] });
-    // The first: 20-link runs, seconds of work, so that it is still running when the others come.
-    const first = (await api.post('/api/v1/sweeps', body([60, 70, 80, 90, 100, 110, 120, 130], 20))).json;
+    // The first: 40 runs of a 20-link snake over 4 m (~80 ms each, measured with eelab sweep):
+    // over a second of work, so that it is still running when the others come a few ms later.
+    const first = (await api.post('/api/v1/sweeps', body(Array.from({ length: 40 }, (_, i) => 60 + 2 * i), 20, 4))).json;
     const second = (await api.post('/api/v1/sweeps', body([60, 70]))).json;
     const third = (await api.post('/api/v1/sweeps', body([80, 90]))).json;
     // --max-sweeps 1 (the default): while the first runs, the others wait.
@@ -223,12 +225,13 @@ describe('sweeps', () => {
     const db = path.join(dir, 'resume.db');
     let srv = await startServer({ db, workers: 2 });
     let c = directClient(srv.base, api.validator ?? (await SpecValidator.load()));
-    // 40 runs of a 20-link snake: seconds of work, so the stop lands mid-sweep.
+    // 60 runs of a 20-link snake over 4 m at rtol 1e-8 (~80 ms each with eelab sweep): over two
+    // seconds of work on two threads, so the stop lands mid-sweep.
     const created = (await c.post('/api/v1/sweeps', {
-      base: { snake: { links: 20 }, stop: { distance_m: 1 }, solver: { rtol: 1e-6 }, output: { rate_hz: 0 } },
-      axes: [{ path: 'gait.omega_deg_s', range: { from: 60, to: 138, step: 2 } }],
+      base: { snake: { links: 20 }, stop: { distance_m: 4 }, output: { rate_hz: 0 } },
+      axes: [{ path: 'gait.omega_deg_s', range: { from: 60, to: 178, step: 2 } }],
     })).json;
-    assert.equal(created.total, 40);
+    assert.equal(created.total, 60);
     const t0 = Date.now();
     for (;;) { // until a few runs are stored
       const s = (await c.get(`/api/v1/sweeps/${created.id}`)).json;
@@ -243,7 +246,8 @@ describe('sweeps', () => {
     try {
       const before = (await c.get(`/api/v1/sweeps/${created.id}`)).json;
       assert.equal(before.status, 'cancelled');
-      assert.ok(before.done > 0 && before.done < 40, `done ${before.done}`);
+      assert.ok(before.done > 0 && before.done < 60, `done ${before.done}`);
+      assert.match(before.message, /server stopped/);
       const kept = (await c.get(`/api/v1/sweeps/${created.id}/results`)).json.rows;
       const r = await c.post(`/api/v1/sweeps/${created.id}/resume`);
       assert.equal(r.status, 200, r.text);
@@ -255,19 +259,53 @@ describe('sweeps', () => {
         await sleep(50);
       }
       assert.equal(s.status, 'completed');
-      assert.equal(s.done, 40);
+      assert.equal(s.done, 60);
+      assert.equal(s.message, '');
       const res = (await c.get(`/api/v1/sweeps/${created.id}/results`)).json;
-      assert.deepEqual(res.rows.map((x) => x.index), [...Array(40).keys()]);
+      assert.deepEqual(res.rows.map((x) => x.index), [...Array(60).keys()]);
       // The runs from before the stop are kept as they were, and no point was run twice.
       for (const k of kept) assert.equal(res.rows[k.index].run_id, k.run_id);
       const runs = (await c.get(`/api/v1/runs?sweep_id=${created.id}&limit=500`)).json;
-      assert.equal(runs.total, 40);
-      assert.equal(new Set(runs.items.map((x) => x.omega_deg_s)).size, 40);
+      assert.equal(runs.total, 60);
+      assert.equal(new Set(runs.items.map((x) => x.omega_deg_s)).size, 60);
       // Nothing left: 409; a running or unknown sweep cannot be resumed either.
       const again = await c.post(`/api/v1/sweeps/${created.id}/resume`);
       assert.equal(again.status, 409);
       assert.match(again.json.detail, /every point/);
       assert.equal((await c.post('/api/v1/sweeps/nope/resume')).status, 404);
+
+      // A purged run's point runs again; the counts come from what is stored, never above total.
+      const gone = res.rows[17].run_id;
+      assert.equal((await c.call('DELETE', `/api/v1/runs/${gone}?purge=true`)).status, 204);
+      assert.equal((await c.post(`/api/v1/sweeps/${created.id}/resume`)).status, 200);
+      const s4 = await waitFor(async () => {
+        const x = (await c.get(`/api/v1/sweeps/${created.id}`)).json;
+        return settled(x) ? x : null;
+      });
+      assert.equal(s4.status, 'completed');
+      assert.equal(s4.done, 60);
+      assert.equal(s4.progress, 1);
+      const res2 = (await c.get(`/api/v1/sweeps/${created.id}/results`)).json;
+      assert.equal(res2.rows.length, 60);
+      assert.notEqual(res2.rows[17].run_id, gone);
+      assert.equal(res2.rows[16].run_id, res.rows[16].run_id);
+
+      // Two points with one request take a run each: purging one of them reruns exactly one.
+      const dup = (await c.post('/api/v1/sweeps', {
+        base: { snake: { links: 3 }, stop: { distance_m: 0.05 }, solver: { rtol: 1e-4, atol: 1e-4 }, output: { rate_hz: 0 } },
+        axes: [{ path: 'gait.alpha_deg', values: [20, 20, 30] }],
+      })).json;
+      await waitFor(async () => settled((await c.get(`/api/v1/sweeps/${dup.id}`)).json));
+      const dupRows = (await c.get(`/api/v1/sweeps/${dup.id}/results`)).json.rows;
+      assert.equal(dupRows.length, 3);
+      assert.equal((await c.call('DELETE', `/api/v1/runs/${dupRows[1].run_id}?purge=true`)).status, 204);
+      assert.equal((await c.post(`/api/v1/sweeps/${dup.id}/resume`)).status, 200);
+      const d2 = await waitFor(async () => {
+        const x = (await c.get(`/api/v1/sweeps/${dup.id}`)).json;
+        return settled(x) ? x : null;
+      });
+      assert.equal(d2.done, 3);
+      assert.equal((await c.get(`/api/v1/runs?sweep_id=${dup.id}&limit=10`)).json.total, 3);
       const paper = (await c.post('/api/v1/paper', { quick: true })).json;
       assert.equal((await c.post(`/api/v1/sweeps/${paper.id}/resume`)).status, 409);
       await c.call('DELETE', `/api/v1/sweeps/${paper.id}`, { unchecked: true });

@@ -322,10 +322,14 @@ function describeSpec(spec) {
 
 const sweepHref = (s) => (s.spec?.study === 'paper' ? `#/paper/${s.id}` : `#/sweeps/${s.id}`);
 
+let listSeq = 0; // only the newest list request's answer is shown
+
 async function loadList() {
   const body = $('#sw-list-body');
+  const my = ++listSeq;
   try {
     const { items } = await listSweeps();
+    if (my !== listSeq) return;
     const rows = items.map((s) => h('tr', { 'data-testid': 'sweep-list-row', 'data-id': s.id, 'data-status': s.status, class: cur?.id === s.id ? 'current' : undefined },
       h('td', {}, h('a', { href: sweepHref(s), title: s.id, 'aria-label': `Open sweep ${s.id}: ${describeSpec(s.spec)}` }, describeSpec(s.spec)),
         h('div', { class: 'muted small' }, new Date(s.created_at).toLocaleString(undefined, { dateStyle: 'short', timeStyle: 'medium' }), ' · ', shortId(s.id))),
@@ -334,6 +338,7 @@ async function loadList() {
     if (!rows.length) rows.push(h('tr', {}, h('td', { colspan: 3, class: 'empty' }, 'No sweeps yet.')));
     body.replaceChildren(...rows);
   } catch (err) {
+    if (my !== listSeq) return;
     body.replaceChildren(h('tr', {}, h('td', { colspan: 3, class: 'empty' }, `Could not list the sweeps: ${err.message}`)));
   }
 }
