@@ -226,7 +226,9 @@ async function show(id, my, first) {
 async function showNewest(my) {
   try {
     const { items } = await listSweeps();
-    if (my !== token) return;
+    // Also when the user has navigated on and the hashchange is still queued: replaceState
+    // below would otherwise overwrite the newer URL.
+    if (my !== token || !/^#\/paper\/?$/.test(location.hash)) return;
     const papers = items.filter(isPaper);
     const done = papers.find((s) => s.status === 'completed');
     const running = papers.find((s) => SWEEP_ACTIVE.has(s.status));
