@@ -315,8 +315,8 @@ paths:
     post:
       tags: [runs]
       operationId: controlRun
-      summary: Pause, resume or stop a running run
-      description: Stop also cancels a queued run. Answers the run after the session took the action.
+      summary: Pause, resume, stop or change the speed of a running run
+      description: "Stop also cancels a queued run. Rate sets a paced session's realtime_factor from now on (the simulated time stays continuous; a `rate` event is streamed); 409 for a run that is not paced. Answers the run after the session took the action."
       requestBody:
         required: true
         content:
@@ -326,7 +326,8 @@ paths:
               additionalProperties: false
               required: [action]
               properties:
-                action: {type: string, enum: [pause, resume, stop]}
+                action: {type: string, enum: [pause, resume, stop, rate]}
+                realtime_factor: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "Only with rate (required there): simulated seconds per wall-clock second"}
       responses:
         "200":
           description: The run after the action

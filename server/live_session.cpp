@@ -67,9 +67,18 @@ void LiveSession::start() {
       return;
     }
     self->wall_start_ = Clock::now();
+    self->rate_ = self->spec_.realtime_factor.value_or(0.0);
     self->send_event({{"event", "status"}, {"status", "running"}, {"t_s", 0.0}});
     self->tick();
   });
+}
+
+double LiveSession::paced_wall_s(Clock::time_point at) const {
+  return std::chrono::duration<double>(at - wall_start_ - paused_total_).count();
+}
+
+double LiveSession::paced_target(Clock::time_point at) const {
+  return anchor_sim_ + (paced_wall_s(at) - anchor_wall_s_) * rate_;
 }
 
 void LiveSession::tick() {
@@ -82,8 +91,7 @@ void LiveSession::tick() {
       finish();
       return;
     }
-    const double wall = std::chrono::duration<double>(now - wall_start_ - paused_total_).count();
-    target = wall * *spec_.realtime_factor;
+    target = paced_target(now);
   } else {
     target = driver_->now() + 1.0;  // one second of sim time per slice
   }
@@ -103,8 +111,7 @@ void LiveSession::tick() {
   {
     std::lock_guard lock(progress_mutex_);
     if (spec_.realtime_factor) {
-      const double wall = std::chrono::duration<double>(Clock::now() - wall_start_ - paused_total_).count();
-      progress_.behind_s = std::max(0.0, wall * *spec_.realtime_factor - driver_->now());
+      progress_.behind_s = std::max(0.0, paced_target(Clock::now()) - driver_->now());
     }
   }
   if (done) return finish();
@@ -120,7 +127,8 @@ void LiveSession::schedule_next() {
   const double rate = spec_.output.rate_hz > 0 ? spec_.output.rate_hz : 50.0;
   const double t_next = (std::floor(driver_->now() * rate + 1e-9) + 1.0) / rate;
   const auto wake = wall_start_ + paused_total_ +
-                    std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(t_next / *spec_.realtime_factor));
+                    std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(anchor_wall_s_ + (t_next - anchor_sim_) / rate_));
   timer_.expires_at(wake);
   timer_.async_wait([self = shared_from_this()](const boost::system::error_code& ec) {
     if (!ec) self->tick();
@@ -231,7 +239,7 @@ json LiveSession::hello() const {
             {"run_id", id_},
             {"robot", to_string(spec_.robot)},
             {"output_rate_hz", spec_.output.rate_hz},
-            {"realtime_factor", spec_.realtime_factor ? json(*spec_.realtime_factor) : json(nullptr)},
+            {"realtime_factor", spec_.realtime_factor ? json(rate_ > 0 ? rate_ : *spec_.realtime_factor) : json(nullptr)},
             {"last_seq", next_seq_ - 1},
             {"status", ended_ ? "ended" : paused_ ? "paused" : "running"}};
   if (spec_.robot == RobotKind::snake) {
@@ -314,6 +322,25 @@ void LiveSession::control(Action action, std::function<void(std::string)> done) 
       self->driver_->cancel();
       self->finish();
     } else if (action == Action::resume) {
+      self->tick();
+    }
+  });
+}
+
+void LiveSession::set_rate(double factor, std::function<void(std::string error)> done) {
+  asio::post(strand_, [self = shared_from_this(), factor, done] {
+    if (self->ended_) return done("the run has already ended");
+    if (!self->driver_) return done("the run has not started yet");
+    if (!self->spec_.realtime_factor) return done("only a paced session (realtime_factor in the request) has a rate");
+    // Re-anchor at the present (while paused: at the pause), so no simulated time jumps.
+    const auto at = self->paused_ ? self->pause_start_ : Clock::now();
+    self->anchor_sim_ = self->paced_target(at);
+    self->anchor_wall_s_ = self->paced_wall_s(at);
+    self->rate_ = factor;
+    self->send_event({{"event", "rate"}, {"t_s", self->driver_->now()}, {"realtime_factor", factor}});
+    done("");
+    if (!self->paused_) {
+      self->timer_.cancel();  // its wait ends with operation_aborted and does not tick
       self->tick();
     }
   });

@@ -70,6 +70,9 @@ class LiveSession : public std::enable_shared_from_this<LiveSession> {
   // Control (thread-safe; done is called on the session's strand with "" or an error).
   enum class Action { pause, resume, stop };
   void control(Action action, std::function<void(std::string error)> done);
+  // A paced session's realtime factor from now on (0 < factor <= 1000, checked by the caller);
+  // the simulated time stays continuous. done("") or an error (not paced, not started, ended).
+  void set_rate(double factor, std::function<void(std::string error)> done);
   // New inputs from the next step. `body` is the PATCH body; done gets the event or a problem.
   void change_inputs(nlohmann::json body, std::function<void(nlohmann::json event, std::optional<api::Problem>)> done);
   void subscribe(std::shared_ptr<Subscriber> subscriber);
@@ -115,6 +118,11 @@ class LiveSession : public std::enable_shared_from_this<LiveSession> {
   bool paused_ = false, ended_ = false;
   std::chrono::steady_clock::time_point wall_start_, pause_start_;
   std::chrono::steady_clock::duration paused_total_{};
+  // Paced time: the simulated time due at paced (pause-free) wall time w is
+  // anchor_sim_ + (w − anchor_wall_s_) · rate_; set_rate moves the anchor to the present.
+  double rate_ = 0, anchor_sim_ = 0, anchor_wall_s_ = 0;
+  double paced_wall_s(std::chrono::steady_clock::time_point at) const;  // since start, pauses excluded
+  double paced_target(std::chrono::steady_clock::time_point at) const;
   mutable std::mutex progress_mutex_;
   RunProgress progress_;
   std::optional<nlohmann::json> summary_;

@@ -440,10 +440,19 @@ HttpResponse RunService::control(HttpRequest& req) {
   json body;
   if (auto refused = read_json_body(req, body)) return *refused;
   const json* action = body.is_object() && body.contains("action") ? &body["action"] : nullptr;
-  if (!action || !action->is_string() || (*action != "pause" && *action != "resume" && *action != "stop"))
-    return invalid("action", action ? *action : json(nullptr), "one of \"pause\" \"resume\" \"stop\"");
+  if (!action || !action->is_string() ||
+      (*action != "pause" && *action != "resume" && *action != "stop" && *action != "rate"))
+    return invalid("action", action ? *action : json(nullptr), "one of \"pause\" \"resume\" \"stop\" \"rate\"");
+  double rate = 0;
+  if (*action == "rate") {  // {"action": "rate", "realtime_factor": x}: a paced session's speed
+    const json* f = body.contains("realtime_factor") ? &body["realtime_factor"] : nullptr;
+    if (!f || !f->is_number() || !(f->get<double>() > 0 && f->get<double>() <= 1000))
+      return invalid("realtime_factor", f ? *f : json(nullptr), "0 < realtime_factor <= 1000, required for \"rate\"");
+    rate = f->get<double>();
+  }
   for (auto it = body.begin(); it != body.end(); ++it)
-    if (it.key() != "action") return invalid(it.key(), *it, "unknown field");
+    if (it.key() != "action" && (it.key() != "realtime_factor" || *action != "rate"))
+      return invalid(it.key(), *it, "unknown field");
   const std::string id = req.params["id"];
   const auto rec = store_.get_run(id);
   if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
@@ -458,8 +467,11 @@ HttpResponse RunService::control(HttpRequest& req) {
   }
   std::promise<std::string> done;
   auto fut = done.get_future();
-  session->control(a == "pause" ? LiveSession::Action::pause : a == "resume" ? LiveSession::Action::resume : LiveSession::Action::stop,
-                   [&done](std::string err) { done.set_value(std::move(err)); });
+  auto answer = [&done](std::string err) { done.set_value(std::move(err)); };
+  if (a == "rate") session->set_rate(rate, answer);
+  else
+    session->control(a == "pause" ? LiveSession::Action::pause : a == "resume" ? LiveSession::Action::resume : LiveSession::Action::stop,
+                     answer);
   if (fut.wait_for(std::chrono::seconds(10)) != std::future_status::ready)
     return problem_response(503, "Session busy", "the session did not answer in time");
   const std::string err = fut.get();

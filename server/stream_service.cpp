@@ -154,17 +154,27 @@ void StreamService::on_message(const std::string& run_id, const std::shared_ptr<
   }
   if (msg.is_object() && msg.contains("action") && msg["action"].is_string()) {
     const std::string a = msg["action"];
+    auto answer = [ws, a](std::string err) {
+      ws->send_text(json{{"type", "control"}, {"action", a}, {"ok", err.empty()}, {"detail", err}}.dump());
+    };
+    if (a == "rate") {
+      const json f = msg.value("realtime_factor", json(nullptr));
+      if (!f.is_number() || !(f.get<double>() > 0 && f.get<double>() <= 1000)) {
+        ws->send_text(json{{"type", "error"}, {"detail", "rate needs 0 < realtime_factor <= 1000"}, {"value", f}}.dump());
+        return;
+      }
+      session->set_rate(f.get<double>(), answer);
+      return;
+    }
     LiveSession::Action action;
     if (a == "pause") action = LiveSession::Action::pause;
     else if (a == "resume") action = LiveSession::Action::resume;
     else if (a == "stop") action = LiveSession::Action::stop;
     else {
-      ws->send_text(json{{"type", "error"}, {"detail", "action must be pause, resume or stop"}, {"value", a}}.dump());
+      ws->send_text(json{{"type", "error"}, {"detail", "action must be pause, resume, stop or rate"}, {"value", a}}.dump());
       return;
     }
-    session->control(action, [ws, a](std::string err) {
-      ws->send_text(json{{"type", "control"}, {"action", a}, {"ok", err.empty()}, {"detail", err}}.dump());
-    });
+    session->control(action, answer);
   } else if (msg.is_object() && msg.contains("inputs")) {
     session->change_inputs(msg["inputs"], [ws](json event, std::optional<api::Problem> p) {
       if (p) ws->send_text(json{{"type", "error"}, {"problem", p->to_json()}}.dump());

@@ -83,6 +83,22 @@ test('pause, resume, α changed mid-run, a dropped stream reconnecting with sinc
   await expect(log.locator('li[data-event="inputs"]')).toContainText('α = 45°');
   await screenshot(page, '04-live-snake-inputs');
 
+  // Speed ×3: the rate event comes back and the simulated time runs about 3 times as fast
+  // (the progress' t over 1.5 s of wall time; a wide band for a loaded machine).
+  await expect(page.getByTestId('live-rate')).toBeEnabled();
+  await page.getByTestId('live-rate').fill('3');
+  await page.getByTestId('set-rate').click();
+  await expect(log.locator('li[data-event="rate"]')).toContainText('×3');
+  const simTime = async () => (await (await page.request.get(`/api/v1/runs/${id}`)).json()).progress.sim_time_s;
+  const t1 = await simTime(), w1 = Date.now();
+  await page.waitForTimeout(1500);
+  const rate = (await simTime() - t1) / ((Date.now() - w1) / 1000);
+  expect(rate).toBeGreaterThan(1.5);
+  expect(rate).toBeLessThan(6);
+  await page.getByTestId('live-rate').fill('1'); // back to real time, so the run is still going below
+  await page.getByTestId('set-rate').click();
+  await expect(log.locator('li[data-event="rate"]')).toHaveCount(2);
+
   // The connection drops; the page reconnects by itself with since=<last seq> and frames go on.
   const before = await points(page, 'power-plot');
   const wsUrls = [];

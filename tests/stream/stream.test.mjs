@@ -133,6 +133,40 @@ describe('stream', () => {
     assert.ok(evs.includes('pause') && evs.includes('resume'), JSON.stringify(evs));
   });
 
+  test('rate changes a paced session\'s speed with no jump in simulated time; bad rates are refused', async () => {
+    // At 1x for ~0.8 s, then 8x to the end. The frames carry wall_ms: the slope of t against
+    // wall time is the rate (tolerance: a factor 2 around 1 and 8, wide for a loaded machine).
+    const run = await post({ realtime_factor: 1, stop: { distance_m: 1.2 } });
+    await waitRunning(run.id);
+    const s = stream(run.id, '?rate_hz=20');
+    await sleep(800);
+    const set = async (body) => {
+      const r = await fetch(`${server.base}/api/v1/runs/${run.id}/control`, { method: 'POST', headers: { 'content-type': 'application/json' }, body: JSON.stringify(body) });
+      return { status: r.status, body: await r.json() };
+    };
+    assert.equal((await set({ action: 'rate' })).status, 422); // realtime_factor required
+    assert.equal((await set({ action: 'rate', realtime_factor: 0 })).status, 422);
+    assert.equal((await set({ action: 'rate', realtime_factor: 5000 })).status, 422);
+    assert.equal((await set({ action: 'pause', realtime_factor: 2 })).status, 422); // only with rate
+    const ok = await set({ action: 'rate', realtime_factor: 8 });
+    assert.equal(ok.status, 200, JSON.stringify(ok.body));
+    const { messages } = await s.done;
+    const ev = messages.find((m) => m.type === 'event' && m.event === 'rate');
+    assert.ok(ev, 'a rate event');
+    assert.equal(ev.realtime_factor, 8);
+    const st = states(messages).filter((f) => !f.replayed && typeof f.wall_ms === 'number');
+    const slope = (fs) => (fs.at(-1).t - fs[0].t) / ((fs.at(-1).wall_ms - fs[0].wall_ms) / 1000);
+    const before = st.filter((f) => f.t < ev.t_s - 0.1), after = st.filter((f) => f.t > ev.t_s + 0.3);
+    assert.ok(before.length > 5 && after.length > 5, `${before.length} frames before, ${after.length} after`);
+    const r1 = slope(before), r8 = slope(after);
+    assert.ok(r1 > 0.5 && r1 < 2, `rate before ${r1}`);
+    assert.ok(r8 > 4 && r8 < 16, `rate after ${r8}`);
+    // Continuity: at 20 Hz no gap between frames is much more than 1/20 s of simulated time.
+    for (let i = 1; i < st.length; ++i) assert.ok(st[i].t - st[i - 1].t < 0.2, `jump ${st[i - 1].t} -> ${st[i].t}`);
+    // An unpaced run has no rate; neither has a finished one.
+    assert.equal((await set({ action: 'rate', realtime_factor: 2 })).status, 409);
+  });
+
   test('a gait change mid-run shows in the frames and the stored events, and replays', async () => {
     const request = { realtime_factor: 6, stop: { distance_m: 2 } };
     const run = await post(request);

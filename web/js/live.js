@@ -31,6 +31,10 @@ function syncButtons() {
   $('#btn-resume').disabled = !live || cur.status !== 'paused';
   $('#btn-stop').disabled = !live;
   for (const s of $$('#view-live input[type=range]')) s.disabled = !live;
+  // The speed of a paced run (hello.realtime_factor); an unpaced one runs as fast as it can.
+  const paced = live && cur.rate !== null && cur.rate !== undefined;
+  $('#live-rate').disabled = !paced;
+  $('#btn-rate').disabled = !paced;
 }
 
 function message(text, isError = false) {
@@ -44,6 +48,7 @@ function logEvent(ev) {
   let what = ev.event;
   if (ev.event === 'status') what = `status: ${ev.status}`;
   if (ev.event === 'stop' && ev.reason) what = `stop (${ev.reason})`;
+  if (ev.event === 'rate') what = `speed ×${fmt(ev.realtime_factor)}`;
   if (ev.event === 'inputs') {
     const parts = [];
     const g = ev.gait || {};
@@ -70,6 +75,10 @@ function onEvent(ev) {
   if (ev.event === 'pause') setStatus('paused');
   else if (ev.event === 'resume') setStatus('running');
   else if (ev.event === 'status') setStatus(ev.status);
+  else if (ev.event === 'rate') {
+    cur.rate = ev.realtime_factor;
+    $('#live-rate').value = String(ev.realtime_factor);
+  }
 }
 
 function normalize(f) {
@@ -146,7 +155,10 @@ function onMessage(cur0, ev) {
     case 'hello':
       if (m.links) cur.nLinks = m.links;
       if (m.link_length_m) cur.linkLength = m.link_length_m;
+      cur.rate = m.realtime_factor;
+      if (typeof m.realtime_factor === 'number') $('#live-rate').value = String(m.realtime_factor);
       if (m.status === 'paused') setStatus('paused');
+      syncButtons();
       break;
     case 'state': onState(m); break;
     case 'event': onEvent(m); break;
@@ -322,6 +334,19 @@ export function initLive() {
   $('#btn-pause').addEventListener('click', () => doControl('pause'));
   $('#btn-resume').addEventListener('click', () => doControl('resume'));
   $('#btn-stop').addEventListener('click', () => doControl('stop'));
+  $('#rate-form').addEventListener('submit', async (ev) => {
+    ev.preventDefault();
+    if (!cur || cur.ended) return;
+    const c = cur, x = Number($('#live-rate').value);
+    try {
+      await control(c.id, 'rate', { realtime_factor: x });
+      message(`speed ×${fmt(x)} sent`);
+    } catch (err) {
+      if (cur !== c) return;
+      const detail = err instanceof ApiError && err.errors.length ? err.errors.map((e) => `${e.field}: ${e.limit}`).join('; ') : err.message;
+      message(`speed refused: ${detail}`, true);
+    }
+  });
   for (const s of $$('#sliders-snake input[type=range]')) {
     const send = debounce(() => sendInputs({ gait: { [s.dataset.gait]: Number(s.value) }, blend_s: 0.5 }, `${s.labels[0].textContent.split(' (')[0]} = ${s.value}`), 200);
     s.addEventListener('input', () => { s.nextElementSibling.value = s.value; });
