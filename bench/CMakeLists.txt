@@ -9,8 +9,8 @@ endfunction()
 
 eelab_bench(eelab_bench_rhs bench_rhs.cpp)            # snake RHS, closed form vs Newton-Euler
 eelab_bench(eelab_bench_run bench_run.cpp)            # full snake and ROV runs
-eelab_bench(eelab_bench_alt bench_alt.cpp)            # experimental faster RHS, measured vs production
-eelab_bench(eelab_bench_cvodes bench_cvodes.cpp)      # experimental: bare CVODES loop, solver variants
+eelab_bench(eelab_bench_alt bench_alt.cpp)            # experiment: M_θ factorisation (Cholesky / LLT / LU)
+eelab_bench(eelab_bench_cvodes bench_cvodes.cpp)      # experiment: bare CVODES loop, solver variants
 
 add_custom_target(eelab_benchmarks DEPENDS eelab_bench_rhs eelab_bench_run eelab_bench_alt eelab_bench_cvodes)
 

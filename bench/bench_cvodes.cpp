@@ -2,11 +2,13 @@
 // A bare CVODES loop (same settings as sim/cvodes_integrator.cpp: BDF, dense DQ Jacobian,
 // Newton, quadratures with error control, CV_ONE_STEP with a stop time, dense output read
 // after every step) integrates the n = 10 snake to the end time of the reference run.
-// Variants: the linear solver (SUNDIALS dense, a hand-written LU, Eigen's PartialPivLU),
-// quadrature error control, the maximum BDF order, and the RHS implementation.
+// Variants: the linear solver (SUNDIALS dense, eelab's LU of sim/cvodes_dense_lu.hpp = "hand",
+// Eigen's PartialPivLU),
+// quadrature error control and the maximum BDF order. The robot is the production SnakeSystem
+// (<impl> = ref; the experimental fast RHS this was also run with is now SnakeModel itself).
 //
-//   BM_Simulate/<impl>                        eelab::simulate() for comparison (rate 0)
-//   BM_Cvodes/<impl>/ls:<ls>/qerr:<0|1>/maxord:<q>
+//   BM_Simulate/ref                           eelab::simulate() for comparison (rate 0)
+//   BM_Cvodes/ref/ls:<ls>/qerr:<0|1>/maxord:<q>
 
 #include <benchmark/benchmark.h>
 #include <cvodes/cvodes.h>
@@ -23,73 +25,28 @@
 #include <vector>
 
 #include "bench/bench_common.hpp"
-#include "bench/snake_fast_system.hpp"
+#include "sim/cvodes_dense_lu.hpp"
 #include "sim/simulate.hpp"
 
 namespace eelab::bench {
 namespace {
 
-// ---- a SUNLinearSolver on a dense SUNMatrix: hand-written LU or Eigen's PartialPivLU ----
+// ---- the linear solver: SUNDIALS' dense, eelab's (sim/cvodes_dense_lu.hpp, the same LU with
+// vectorisable loops; what make_cvodes_integrator uses), or Eigen's PartialPivLU ----
 
 enum class Ls { sundials, hand, eigen };
 
 struct LsContent {
   int n = 0;
-  bool use_eigen = false;
-  Eigen::MatrixXd a;
-  std::vector<int> piv;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
 };
 
 LsContent* content(SUNLinearSolver S) { return static_cast<LsContent*>(S->content); }
 
-// In-place LU with partial pivoting, column-major, right-looking (inner loops contiguous).
-bool hand_lu(double* a, int n, int* piv) {
-  for (int k = 0; k < n; ++k) {
-    double* ck = a + k * n;
-    int p = k;
-    double best = std::abs(ck[k]);
-    for (int i = k + 1; i < n; ++i)
-      if (std::abs(ck[i]) > best) best = std::abs(ck[i]), p = i;
-    piv[k] = p;
-    if (best == 0.0) return false;
-    if (p != k)
-      for (int j = 0; j < n; ++j) std::swap(a[j * n + k], a[j * n + p]);
-    const double inv = 1.0 / ck[k];
-    for (int i = k + 1; i < n; ++i) ck[i] *= inv;
-    for (int j = k + 1; j < n; ++j) {
-      double* cj = a + j * n;
-      const double f = cj[k];
-      if (f != 0.0)
-        for (int i = k + 1; i < n; ++i) cj[i] -= ck[i] * f;
-    }
-  }
-  return true;
-}
-
-void hand_solve(const double* a, int n, const int* piv, double* x) {
-  for (int k = 0; k < n; ++k)
-    if (piv[k] != k) std::swap(x[k], x[piv[k]]);
-  for (int k = 0; k < n; ++k) {  // L (unit) forward, column oriented
-    const double* ck = a + k * n;
-    const double xk = x[k];
-    for (int i = k + 1; i < n; ++i) x[i] -= ck[i] * xk;
-  }
-  for (int k = n - 1; k >= 0; --k) {  // U backward, column oriented
-    const double* ck = a + k * n;
-    x[k] /= ck[k];
-    const double xk = x[k];
-    for (int i = 0; i < k; ++i) x[i] -= ck[i] * xk;
-  }
-}
-
-SUNLinearSolver make_custom_ls(SUNContext ctx, int n, bool use_eigen) {
+SUNLinearSolver make_eigen_ls(SUNContext ctx, int n) {
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
   auto* c = new LsContent;
   c->n = n;
-  c->use_eigen = use_eigen;
-  c->a.resize(n, n);
-  c->piv.resize(n);
   c->lu = Eigen::PartialPivLU<Eigen::MatrixXd>(n);
   S->content = c;
   S->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
@@ -97,24 +54,14 @@ SUNLinearSolver make_custom_ls(SUNContext ctx, int n, bool use_eigen) {
   S->ops->initialize = [](SUNLinearSolver) { return 0; };
   S->ops->setup = [](SUNLinearSolver S, SUNMatrix A) {
     LsContent* c = content(S);
-    const Eigen::Map<const Eigen::MatrixXd> m(SUNDenseMatrix_Data(A), c->n, c->n);
-    if (c->use_eigen) {
-      c->lu.compute(m);
-      return 0;
-    }
-    c->a = m;
-    return hand_lu(c->a.data(), c->n, c->piv.data()) ? 0 : 1;  // > 0: recoverable
+    c->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), c->n, c->n));
+    return 0;
   };
   S->ops->solve = [](SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
     LsContent* c = content(S);
     const Eigen::Map<const Eigen::VectorXd> bv(N_VGetArrayPointer(b), c->n);
     Eigen::Map<Eigen::VectorXd> xv(N_VGetArrayPointer(x), c->n);
-    if (c->use_eigen) {
-      xv = c->lu.solve(bv);
-    } else {
-      xv = bv;
-      hand_solve(c->a.data(), c->n, c->piv.data(), xv.data());
-    }
+    xv = c->lu.solve(bv);
     return 0;
   };
   S->ops->lastflag = [](SUNLinearSolver) -> sunindextype { return 0; };
@@ -125,6 +72,15 @@ SUNLinearSolver make_custom_ls(SUNContext ctx, int n, bool use_eigen) {
     return 0;
   };
   return S;
+}
+
+SUNLinearSolver make_ls(Ls ls, N_Vector y, SUNMatrix A, SUNContext ctx, int n) {
+  switch (ls) {
+    case Ls::sundials: return SUNLinSol_Dense(y, A, ctx);
+    case Ls::hand: return make_dense_lu_solver(ctx, n);
+    case Ls::eigen: return make_eigen_ls(ctx, n);
+  }
+  return nullptr;
 }
 
 // ---- the bare CVODES loop ----
@@ -163,7 +119,7 @@ CvStats cvodes_run(RobotSystem& sys, double t_end, double tol, const CvOptions& 
   CVodeSetMaxNumSteps(mem, 20'000'000);
   CVodeSetMaxOrd(mem, o.max_order);
   SUNMatrix A = SUNDenseMatrix(n, n, ctx);
-  SUNLinearSolver LS = o.ls == Ls::sundials ? SUNLinSol_Dense(y, A, ctx) : make_custom_ls(ctx, n, o.ls == Ls::eigen);
+  SUNLinearSolver LS = make_ls(o.ls, y, A, ctx, n);
   CVodeSetLinearSolver(mem, LS, A);
   CVodeQuadInit(mem, f_quad, q);
   CVodeQuadSStolerances(mem, tol, tol);
@@ -192,11 +148,10 @@ CvStats cvodes_run(RobotSystem& sys, double t_end, double tol, const CvOptions& 
   return s;
 }
 
-enum class Impl { ref, fast };
+enum class Impl { ref };
 
-std::unique_ptr<RobotSystem> make_system(Impl impl, const RunSpec& spec) {
-  if (impl == Impl::ref) return std::make_unique<SnakeSystem>(spec.snake);
-  return std::make_unique<FastSnakeSystem<Eigen::Dynamic>>(spec.snake);
+std::unique_ptr<RobotSystem> make_system(Impl, const RunSpec& spec) {
+  return std::make_unique<SnakeSystem>(spec.snake);
 }
 
 constexpr double kTol = 1e-8;
@@ -239,7 +194,7 @@ void bm_simulate(benchmark::State& state, Impl impl) {
 
 void register_all() {
   using benchmark::RegisterBenchmark;
-  const std::pair<Impl, const char*> impls[] = {{Impl::ref, "ref"}, {Impl::fast, "fast"}};
+  const std::pair<Impl, const char*> impls[] = {{Impl::ref, "ref"}};
   const std::pair<Ls, const char*> solvers[] = {{Ls::sundials, "sundials"}, {Ls::hand, "hand"}, {Ls::eigen, "eigen"}};
   for (const auto& [impl, iname] : impls) {
     RegisterBenchmark((std::string("BM_Simulate/") + iname).c_str(), bm_simulate, impl)->Unit(benchmark::kMillisecond);

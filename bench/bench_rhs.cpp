@@ -3,6 +3,9 @@
 //   BM_SnakeRhs/n            SnakeSystem::rhs: gait reference + PD control + closed-form
 //                            accelerations (the function the integrators call)
 //   BM_SnakeAccelerations/n  SnakeModel::accelerations alone (closed form, u given)
+//   BM_SnakeAccelerationsAndFluidPower/n  the same with the fluid power as a by-product (what
+//                            quadrature_rhs calls on a cache miss)
+//   BM_SnakeFluidPower/n     SnakeModel::fluid_power alone (accelerations given)
 //   BM_NewtonEuler/n         newton_euler_accelerations (the reference formulation, u given)
 //   BM_SnakeControl/n        SnakeSystem::control (gait reference + PD law) alone
 //   BM_SnakeQuadrature/n/hit SnakeSystem::quadrature_rhs, hit = 1: same (t, x) as the last
@@ -47,6 +50,37 @@ void BM_SnakeAccelerations(benchmark::State& state) {
   for (auto _ : state) {
     sys.model().accelerations(x, u, ws, acc);
     benchmark::DoNotOptimize(acc.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["n"] = n;
+}
+
+void BM_SnakeAccelerationsAndFluidPower(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  SnakeSystem sys(snake_spec(n));
+  const std::vector<double> xv = snake_state(sys);
+  const Eigen::Map<const Eigen::VectorXd> x(xv.data(), xv.size());
+  const Eigen::VectorXd u = sys.control(kRhsTime, xv.data());
+  SnakeWorkspace ws(n);
+  Eigen::VectorXd acc(n + 2);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sys.model().accelerations_and_fluid_power(x, u, ws, acc));
+    benchmark::ClobberMemory();
+  }
+  state.counters["n"] = n;
+}
+
+void BM_SnakeFluidPower(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  SnakeSystem sys(snake_spec(n));
+  const std::vector<double> xv = snake_state(sys);
+  const Eigen::Map<const Eigen::VectorXd> x(xv.data(), xv.size());
+  const Eigen::VectorXd u = sys.control(kRhsTime, xv.data());
+  SnakeWorkspace ws(n);
+  Eigen::VectorXd acc(n + 2);
+  sys.model().accelerations(x, u, ws, acc);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(sys.model().fluid_power(x, acc, ws));
     benchmark::ClobberMemory();
   }
   state.counters["n"] = n;
@@ -104,6 +138,8 @@ void BM_SnakeQuadrature(benchmark::State& state) {
 
 BENCHMARK(BM_SnakeRhs)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(200);
 BENCHMARK(BM_SnakeAccelerations)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(200);
+BENCHMARK(BM_SnakeAccelerationsAndFluidPower)->Arg(10);
+BENCHMARK(BM_SnakeFluidPower)->Arg(10);
 BENCHMARK(BM_NewtonEuler)->Arg(5)->Arg(10)->Arg(20);
 BENCHMARK(BM_SnakeControl)->Arg(10);
 BENCHMARK(BM_SnakeQuadrature)->ArgsProduct({{10}, {0, 1}})->ArgNames({"n", "hit"});

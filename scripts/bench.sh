@@ -4,7 +4,7 @@
 #
 #   scripts/bench.sh            eelab_bench_rhs + eelab_bench_run (the documented benchmarks)
 #   scripts/bench.sh --alt      also eelab_bench_alt and eelab_bench_cvodes (experiments:
-#                               faster RHS vs production, CVODES solver variants)
+#                               mass-matrix solvers, CVODES linear-solver variants)
 #   scripts/bench.sh --no-build run the already built binaries
 #   scripts/bench.sh --report   only print the table from the JSON of the last runs
 #
@@ -132,19 +132,13 @@ if bdf8 in med:
     print(f"  n=10 run bdf 1e-8 vs the 2.5 s SciPy run: {2.5e9 / med[bdf8][0]:.0f}x wall, "
           f"{2.5e9 / med[bdf8][1]:.0f}x cpu (goal >= 200x)")
 
-# Experiments (scripts/bench.sh --alt): production vs the bench/ alternatives.
-for kind in ("Accel", "Rhs"):
-    for n in (5, 10, 20, 50, 200):
-        line(f"{kind} n={n}: production / fast", f"BM_{kind}/ref/{n}", f"BM_{kind}/fast/{n}")
-for case in ("bdf/tol:1e-04/rate:0", "bdf/tol:1e-08/rate:0", "rk45/tol:1e-08/rate:0", "bdf/tol:1e-08/rate:50"):
-    b = f"BM_Run/fast/{case}"
-    note = f"   fast: {fmt_t(med[b][0]).strip()} wall = {2.5e9 / med[b][0]:.0f}x vs SciPy" if b in med else ""
-    line(f"run {case}: production / fast", f"BM_Run/ref/{case}", b, note)
-for impl in ("ref", "fast"):
-    for v in ("ls:hand/qerr:1/maxord:5", "ls:eigen/qerr:1/maxord:5", "ls:sundials/qerr:0/maxord:5",
-              "ls:sundials/qerr:1/maxord:3"):
-        line(f"bare CVODES {impl}: {v} / sundials dense", f"BM_Cvodes/{impl}/{v}",
-             f"BM_Cvodes/{impl}/ls:sundials/qerr:1/maxord:5")
+# Experiments (scripts/bench.sh --alt): the mass-matrix solvers, and CVODES variants of the run.
+for n in (5, 10, 20, 32, 33, 50, 200):
+    for alt in ("eigen_llt", "lu"):
+        line(f"mass solve n={n}: {alt} / hand-written Cholesky", f"BM_MassSolve/{alt}/{n}", f"BM_MassSolve/hand/{n}")
+for v in ("ls:hand/qerr:1/maxord:5", "ls:eigen/qerr:1/maxord:5", "ls:sundials/qerr:0/maxord:5",
+          "ls:sundials/qerr:1/maxord:3"):
+    line(f"bare CVODES: {v} / sundials dense", f"BM_Cvodes/ref/{v}", "BM_Cvodes/ref/ls:sundials/qerr:1/maxord:5")
 
 print("\ntargets (wall / cpu medians):")
 def target(label, name, limit_ns):

@@ -176,7 +176,7 @@ void StreamService::on_message(const std::string& run_id, const std::shared_ptr<
     }
     session->control(action, answer);
   } else if (msg.is_object() && msg.contains("inputs")) {
-    session->change_inputs(msg["inputs"], [ws](json event, std::optional<api::Problem> p) {
+    session->change_inputs(msg["inputs"], [ws](json /*event: streamed to every subscriber*/, std::optional<api::Problem> p) {
       if (p) ws->send_text(json{{"type", "error"}, {"problem", p->to_json()}}.dump());
     });
   } else {

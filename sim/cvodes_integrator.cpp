@@ -1,17 +1,119 @@
 #include "sim/cvodes_integrator.hpp"
 
+#include "sim/cvodes_dense_lu.hpp"
+
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace eelab {
+
+// ---- the dense LU linear solver (sim/cvodes_dense_lu.hpp) ----
+namespace {
+
+struct DenseLuContent {
+  sunindextype n = 0;
+  std::vector<sunindextype> piv;
+  sunindextype last_flag = 0;
+};
+
+DenseLuContent* dense_lu(SUNLinearSolver S) { return static_cast<DenseLuContent*>(S->content); }
+
+// In place, column-major, right-looking; returns 0 or k+1 for a zero pivot in column k (denseGETRF).
+sunindextype dense_lu_factor(double* a, sunindextype n, sunindextype* piv) {
+  for (sunindextype k = 0; k < n; ++k) {
+    double* ck = a + k * n;
+    sunindextype p = k;
+    double best = std::abs(ck[k]);
+    for (sunindextype i = k + 1; i < n; ++i)
+      if (std::abs(ck[i]) > best) best = std::abs(ck[i]), p = i;
+    piv[k] = p;
+    if (ck[p] == 0.0) return k + 1;
+    if (p != k)
+      for (sunindextype j = 0; j < n; ++j) std::swap(a[j * n + k], a[j * n + p]);
+    const double inv = 1.0 / ck[k];
+    for (sunindextype i = k + 1; i < n; ++i) ck[i] *= inv;
+    for (sunindextype j = k + 1; j < n; ++j) {
+      double* cj = a + j * n;
+      const double f = cj[k];
+      if (f != 0.0)
+        for (sunindextype i = k + 1; i < n; ++i) cj[i] -= f * ck[i];
+    }
+  }
+  return 0;
+}
+
+// x ← A⁻¹ x with the factors above (denseGETRS).
+void dense_lu_solve(const double* a, sunindextype n, const sunindextype* piv, double* x) {
+  for (sunindextype k = 0; k < n; ++k)
+    if (piv[k] != k) std::swap(x[k], x[piv[k]]);
+  for (sunindextype k = 0; k + 1 < n; ++k) {  // unit lower triangle, column oriented
+    const double* ck = a + k * n;
+    const double xk = x[k];
+    for (sunindextype i = k + 1; i < n; ++i) x[i] -= ck[i] * xk;
+  }
+  for (sunindextype k = n - 1; k > 0; --k) {  // upper triangle, column oriented
+    const double* ck = a + k * n;
+    x[k] /= ck[k];
+    const double xk = x[k];
+    for (sunindextype i = 0; i < k; ++i) x[i] -= ck[i] * xk;
+  }
+  x[0] /= a[0];
+}
+
+}  // namespace
+
+SUNLinearSolver make_dense_lu_solver(SUNContext ctx, sunindextype n) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S) throw std::runtime_error("SUNLinSolNewEmpty failed");
+  auto* c = new DenseLuContent;
+  c->n = n;
+  c->piv.resize(static_cast<std::size_t>(n));
+  S->content = c;
+  S->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+  S->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+  S->ops->initialize = [](SUNLinearSolver S) {
+    dense_lu(S)->last_flag = 0;
+    return SUNLS_SUCCESS;
+  };
+  S->ops->setup = [](SUNLinearSolver S, SUNMatrix A) {
+    DenseLuContent* c = dense_lu(S);
+    if (SUNDenseMatrix_Rows(A) != c->n || SUNDenseMatrix_Columns(A) != c->n) {
+      c->last_flag = SUNLS_ILL_INPUT;
+      return SUNLS_ILL_INPUT;
+    }
+    c->last_flag = dense_lu_factor(SUNDenseMatrix_Data(A), c->n, c->piv.data());
+    return c->last_flag > 0 ? SUNLS_LUFACT_FAIL : SUNLS_SUCCESS;
+  };
+  S->ops->solve = [](SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, sunrealtype) {
+    DenseLuContent* c = dense_lu(S);
+    double* xd = N_VGetArrayPointer(x);
+    const double* bd = N_VGetArrayPointer(b);
+    if (xd != bd) std::copy(bd, bd + c->n, xd);
+    dense_lu_solve(SUNDenseMatrix_Data(A), c->n, c->piv.data(), xd);
+    c->last_flag = 0;
+    return SUNLS_SUCCESS;
+  };
+  S->ops->lastflag = [](SUNLinearSolver S) { return dense_lu(S)->last_flag; };
+  S->ops->free = [](SUNLinearSolver S) {
+    if (!S) return SUNLS_SUCCESS;
+    delete dense_lu(S);
+    S->content = nullptr;
+    SUNLinSolFreeEmpty(S);
+    return SUNLS_SUCCESS;
+  };
+  return S;
+}
+
 namespace {
 
 class CvodesIntegrator final : public Integrator {
@@ -52,7 +154,7 @@ class CvodesIntegrator final : public Integrator {
     if (settings_.max_step_s > 0) check(CVodeSetMaxStep(mem_, settings_.max_step_s), "CVodeSetMaxStep");
     if (bdf) {
       if (!A_) A_ = SUNDenseMatrix(n_, n_, ctx_);
-      if (!ls_) ls_ = SUNLinSol_Dense(y_, A_, ctx_);
+      if (!ls_) ls_ = make_dense_lu_solver(ctx_, n_);  // SUNLinSol_Dense's algorithm, vectorised
       check(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
     } else {
       if (nls_) SUNNonlinSolFree(nls_);

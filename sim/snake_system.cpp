@@ -31,9 +31,9 @@ bool SnakeSystem::rhs(double t, const double* x, double* xdot) {
   const Eigen::Map<const Eigen::VectorXd> xs(x, ns);
   Eigen::Map<Eigen::VectorXd> dx(xdot, ns);
   control(t, x);
-  model_.derivative(xs, u_, ws_, dx);
-  // Keep the accelerations for the quadrature at the same (t, x).
-  acc_ = dx.segment(n + 2, n + 2);
+  dx.head(n + 2) = xs.segment(n + 2, n + 2);
+  // Keep the fluid power (one O(n) loop more) for a quadrature at the same (t, x).
+  fluid_cache_ = model_.accelerations_and_fluid_power(xs, u_, ws_, dx.segment(n + 2, n + 2));
   xcache_ = xs;
   tcache_ = t;
   cache_valid_ = true;
@@ -45,9 +45,9 @@ bool SnakeSystem::quadrature_rhs(double t, const double* x, double* qdot) {
   const Eigen::Map<const Eigen::VectorXd> xs(x, ns);
   control(t, x);
   if (!(cache_valid_ && t == tcache_ && xs == xcache_)) {
-    model_.accelerations(xs, u_, ws_, acc_);
-    // acc_ now belongs to (t, x): update the key too (without this, a later call at the previous
-    // rhs() point reused these accelerations of another state).
+    fluid_cache_ = model_.accelerations_and_fluid_power(xs, u_, ws_, acc_);
+    // fluid_cache_ now belongs to (t, x): update the key too (without this, a later call at the
+    // previous rhs() point reused the value of another state).
     xcache_ = xs;
     tcache_ = t;
     cache_valid_ = true;
@@ -61,7 +61,7 @@ bool SnakeSystem::quadrature_rhs(double t, const double* x, double* qdot) {
   qdot[kEnergy] = p;
   qdot[kEnergyAbs] = std::abs(p);
   qdot[kEnergyPos] = std::max(p, 0.0);
-  qdot[kFluid] = model_.fluid_power(xs, acc_, ws_);
+  qdot[kFluid] = fluid_cache_;
   qdot[kPath] = std::hypot(x[2 * n + 2], x[2 * n + 3]);
   for (int i = 0; i < quadrature_size(); ++i)
     if (!std::isfinite(qdot[i])) return false;

@@ -3,6 +3,8 @@
 //   u_i = φ̈*_i + kp (φ*_i − φ_i) + kd (φ̇*_i − φ̇_i),
 // with the energy integrals of model-notes §1 as quadratures:
 //   P = Σ u_i φ̇_i (eq. 24 integrand), kFluid = ∫ −(Σ f·v + Σ τ θ̇) dt (power to the fluid).
+// The fluid power comes out of the accelerations (SnakeModel::accelerations_and_fluid_power), so a
+// quadrature evaluation costs at most one accelerations call.
 
 #include <Eigen/Dense>
 
@@ -46,6 +48,10 @@ class SnakeSystem final : public RobotSystem {
   double kp_, kd_;
   SnakeWorkspace ws_;
   Eigen::VectorXd phi_ref_, phid_ref_, phidd_ref_, phi_, phid_, u_, acc_, xcache_;
+  // The accelerations' by-product, the fluid power, of the last (t, x) they were evaluated at
+  // (by rhs or by quadrature_rhs): a quadrature at the same (t, x) reuses it (always with rk45;
+  // CVODES evaluates the quadratures at the corrected state, which no rhs call has seen).
+  double fluid_cache_ = 0.0;
   double tcache_ = -1.0;
   bool cache_valid_ = false;
 };

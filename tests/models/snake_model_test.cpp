@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -67,6 +68,88 @@ TEST(SnakeModel, KAnnihilatesOnesAndVEqualsKKt) {
     EXPECT_LT(max_abs(V - K * K.transpose()), 1e-12 * scale) << "n = " << n;
     EXPECT_LT(max_abs(model.D() * K.transpose() - model.A()), 1e-12 * scale) << "n = " << n;
     EXPECT_LT(max_abs(V - V.transpose()), 1e-12 * scale) << "n = " << n;
+  }
+}
+
+TEST(SnakeModel, TheLinearTimeKOperatorsEqualTheDenseProducts) {
+  // snake_apply_Kt / snake_apply_K (the O(n) recurrences the model evaluates K·, Kᵀ· with, from
+  // D Kᵀ = A and eᵀKᵀ = 0) against the dense K = Aᵀ(DDᵀ)⁻¹D on random vectors. Both are exact
+  // in exact arithmetic; tolerance 1e-12 relative to the scale of the dense product.
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int n : {2, 3, 5, 10, 32, 33, 50, 200}) {
+    const SnakeModel model(params_for(n));
+    for (int trial = 0; trial < 3; ++trial) {
+      Eigen::VectorXd v(n), y(n);
+      for (int i = 0; i < n; ++i) v[i] = U(rng);
+      const Eigen::VectorXd kt = model.K().transpose() * v, k = model.K() * v;
+      const double scale = std::max({1.0, kt.cwiseAbs().maxCoeff(), k.cwiseAbs().maxCoeff()});
+      snake_apply_Kt(n, v.data(), y.data());
+      EXPECT_LT((y - kt).cwiseAbs().maxCoeff(), 1e-12 * scale) << "Kᵀv, n = " << n;
+      snake_apply_K(n, v.data(), y.data());
+      EXPECT_LT((y - k).cwiseAbs().maxCoeff(), 1e-12 * scale) << "Kv, n = " << n;
+    }
+  }
+}
+
+TEST(SnakeModel, HandWrittenCholeskyEqualsEigenLlt) {
+  // snake_cholesky_solve (used for M_θ up to SnakeModel::kSmallCholesky links; Eigen's LLT above)
+  // against Eigen::LLT on random SPD matrices B Bᵀ + n I around the boundary and beyond, reading
+  // only the lower triangle (the upper one is filled with NaN). Both are backward stable on a
+  // well-conditioned matrix: solutions agree to 1e-12 relative. A matrix that is not positive
+  // definite is reported (false).
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int n : {1, 2, 5, 10, 31, SnakeModel::kSmallCholesky, SnakeModel::kSmallCholesky + 1, 40}) {
+    Eigen::MatrixXd B(n, n);
+    Eigen::VectorXd b(n);
+    for (int j = 0; j < n; ++j) {
+      b[j] = U(rng);
+      for (int i = 0; i < n; ++i) B(i, j) = U(rng);
+    }
+    const Eigen::MatrixXd M = B * B.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+    const Eigen::VectorXd x_ref = M.llt().solve(b);
+    Eigen::MatrixXd L = M;
+    L.triangularView<Eigen::StrictlyUpper>().setConstant(std::numeric_limits<double>::quiet_NaN());
+    Eigen::VectorXd x(n);
+    ASSERT_TRUE(snake_cholesky_solve(n, L.data(), b.data(), x.data())) << "n = " << n;
+    EXPECT_LT((x - x_ref).cwiseAbs().maxCoeff(), 1e-12 * x_ref.cwiseAbs().maxCoeff()) << "n = " << n;
+    EXPECT_LT((M * x - b).cwiseAbs().maxCoeff(), 1e-12 * b.cwiseAbs().maxCoeff() * n) << "n = " << n;
+    // in place (x aliasing b)
+    L = M;
+    Eigen::VectorXd xb = b;
+    ASSERT_TRUE(snake_cholesky_solve(n, L.data(), xb.data(), xb.data()));
+    EXPECT_EQ(xb, x);
+  }
+  Eigen::Matrix2d indefinite;
+  indefinite << 1.0, 2.0, 2.0, 1.0;  // eigenvalues 3, −1
+  Eigen::Vector2d b(1.0, 1.0), x;
+  EXPECT_FALSE(snake_cholesky_solve(2, indefinite.data(), b.data(), x.data()));
+}
+
+TEST(SnakeModel, FusedFluidPowerEqualsFluidPowerOfTheSameState) {
+  // accelerations_and_fluid_power returns the accelerations of accelerations() (same code: exact)
+  // and fluid_power(x, acc) of them as a by-product (same formula from the same intermediate
+  // values; tolerance 1e-14 relative). Both mass-matrix factorisations (n ≤ 32 and n > 32), with
+  // and without current.
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int n : {2, 5, 10, 20, SnakeModel::kSmallCholesky, SnakeModel::kSmallCholesky + 1, 50}) {
+    for (const auto& cur : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.3, -0.2)}) {
+      const SnakeModel model(params_for(n, cur.x(), cur.y()));
+      SnakeWorkspace ws(n);
+      for (int trial = 0; trial < 3; ++trial) {
+        const Eigen::VectorXd x = random_state(n, rng);
+        Eigen::VectorXd u(n - 1);
+        for (int k = 0; k < n - 1; ++k) u[k] = U(rng);
+        Eigen::VectorXd acc(n + 2), acc_fused(n + 2);
+        model.accelerations(x, u, ws, acc);
+        const double p_fused = model.accelerations_and_fluid_power(x, u, ws, acc_fused);
+        EXPECT_EQ(acc_fused, acc) << "n = " << n;
+        const double p = model.fluid_power(x, acc, ws);
+        EXPECT_NEAR(p_fused, p, 1e-14 * std::max(1.0, std::abs(p))) << "n = " << n;
+      }
+    }
   }
 }
 

@@ -85,6 +85,38 @@ INSTANTIATE_TEST_SUITE_P(Snake, ClosedFormVsNewtonEuler,
                            return name;
                          });
 
+TEST(ClosedFormVsNewtonEuler, AgreeOnBothSidesOfTheCholeskyBoundary) {
+  // M_θ is factorised by the hand-written Cholesky up to SnakeModel::kSmallCholesky links and by
+  // Eigen's LLT above: both paths against the Newton-Euler formulation, with and without current,
+  // same acceptance criterion as above (1e-10 relative).
+  for (int n : {SnakeModel::kSmallCholesky, SnakeModel::kSmallCholesky + 1}) {
+    for (const auto& cur : {Eigen::Vector2d(0, 0), Eigen::Vector2d(0.3, -0.2)}) {
+      SnakeParams P;
+      P.links = n;
+      P.current_m_s = {cur.x(), cur.y()};
+      const SnakeModel model(P);
+      SnakeWorkspace ws(n);
+      std::mt19937 rng(500u + static_cast<unsigned>(n));
+      std::uniform_real_distribution<double> ang(-std::numbers::pi, std::numbers::pi), rate(-2, 2), vel(-1, 1),
+          torque(-1, 1);
+      for (int trial = 0; trial < 5; ++trial) {
+        Eigen::VectorXd x(2 * n + 4), u(n - 1);
+        for (int i = 0; i < n; ++i) x[i] = ang(rng);
+        x[n] = x[n + 1] = 0.5;
+        for (int i = 0; i < n; ++i) x[n + 2 + i] = rate(rng);
+        x[2 * n + 2] = vel(rng);
+        x[2 * n + 3] = vel(rng);
+        for (int k = 0; k < n - 1; ++k) u[k] = torque(rng);
+        Eigen::VectorXd a_cf(n + 2);
+        model.accelerations(x, u, ws, a_cf);
+        const Eigen::VectorXd a_ne = newton_euler_accelerations(P, x, u);
+        const double scale = std::max(a_ne.cwiseAbs().maxCoeff(), 1.0);
+        EXPECT_LT((a_cf - a_ne).cwiseAbs().maxCoeff() / scale, 1e-10) << "n = " << n << ", trial " << trial;
+      }
+    }
+  }
+}
+
 TEST(NewtonEuler, IsNotTriviallyZero) {
   // Guard for the comparison above: on a moving state the accelerations are O(1) (so agreement is
   // not agreement of two zeros), and the current changes them (so the current terms are tested).

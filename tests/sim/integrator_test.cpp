@@ -4,10 +4,17 @@
 
 #include <gtest/gtest.h>
 
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
+#include "sim/cvodes_dense_lu.hpp"
 #include "sim/integrator.hpp"
 
 namespace eelab {
@@ -269,6 +276,48 @@ TEST(Integrator, MethodNames) {
   EXPECT_STREQ(to_string(SolverMethod::bdf), "bdf");
   EXPECT_STREQ(to_string(SolverMethod::adams), "adams");
   EXPECT_STREQ(to_string(SolverMethod::rk45), "rk45");
+}
+
+TEST(DenseLuSolver, GivesExactlyTheResultsOfSundialsDense) {
+  // make_dense_lu_solver (the linear solver of bdf) claims SUNLinSol_Dense's algorithm, pivots and
+  // operation order: on the same matrices (random, so that rows get swapped, and sizes 1 to 30,
+  // 24 = the n = 10 snake) both give bit-identical solutions (exact equality), and both report a
+  // singular matrix as a recoverable setup failure (> 0).
+  SUNContext ctx = nullptr;
+  ASSERT_EQ(SUNContext_Create(nullptr, &ctx), 0);
+  std::mt19937 rng(2718);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (int n : {1, 2, 3, 7, 24, 30}) {
+    N_Vector b = N_VNew_Serial(n, ctx), x_ref = N_VNew_Serial(n, ctx), x = N_VNew_Serial(n, ctx);
+    SUNMatrix A_ref = SUNDenseMatrix(n, n, ctx), A = SUNDenseMatrix(n, n, ctx);
+    SUNLinearSolver ls_ref = SUNLinSol_Dense(b, A_ref, ctx), ls = make_dense_lu_solver(ctx, n);
+    ASSERT_EQ(SUNLinSolInitialize(ls_ref), 0);
+    ASSERT_EQ(SUNLinSolInitialize(ls), 0);
+    for (int trial = 0; trial < 3; ++trial) {
+      for (int k = 0; k < n * n; ++k) SUNDenseMatrix_Data(A_ref)[k] = SUNDenseMatrix_Data(A)[k] = U(rng);
+      for (int i = 0; i < n; ++i) N_VGetArrayPointer(b)[i] = U(rng);
+      ASSERT_EQ(SUNLinSolSetup(ls_ref, A_ref), 0);
+      ASSERT_EQ(SUNLinSolSetup(ls, A), 0);
+      for (int k = 0; k < n * n; ++k) EXPECT_EQ(SUNDenseMatrix_Data(A)[k], SUNDenseMatrix_Data(A_ref)[k]);
+      ASSERT_EQ(SUNLinSolSolve(ls_ref, A_ref, x_ref, b, 0.0), 0);
+      ASSERT_EQ(SUNLinSolSolve(ls, A, x, b, 0.0), 0);
+      for (int i = 0; i < n; ++i) EXPECT_EQ(N_VGetArrayPointer(x)[i], N_VGetArrayPointer(x_ref)[i]) << "n = " << n;
+      // in place (x = b), as CVODES calls it
+      ASSERT_EQ(SUNLinSolSolve(ls, A, b, b, 0.0), 0);
+      for (int i = 0; i < n; ++i) EXPECT_EQ(N_VGetArrayPointer(b)[i], N_VGetArrayPointer(x_ref)[i]);
+    }
+    // singular: a zero column
+    for (int k = 0; k < n * n; ++k) SUNDenseMatrix_Data(A_ref)[k] = SUNDenseMatrix_Data(A)[k] = U(rng);
+    for (int i = 0; i < n; ++i) SUNDenseMatrix_Data(A_ref)[(n - 1) * n + i] = SUNDenseMatrix_Data(A)[(n - 1) * n + i] = 0.0;
+    EXPECT_GT(SUNLinSolSetup(ls_ref, A_ref), 0);
+    EXPECT_GT(SUNLinSolSetup(ls, A), 0);
+    SUNLinSolFree(ls);
+    SUNLinSolFree(ls_ref);
+    SUNMatDestroy(A);
+    SUNMatDestroy(A_ref);
+    for (N_Vector v : {b, x_ref, x}) N_VDestroy(v);
+  }
+  SUNContext_Free(&ctx);
 }
 
 }  // namespace

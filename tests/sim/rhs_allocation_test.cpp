@@ -211,10 +211,11 @@ TEST(RhsAllocation, RovRhsAndQuadraturesDoNotAllocate) {
 }
 
 TEST(RhsAllocation, LargeSnakeAllocationsAreTransient) {
-  // n = 200 (the largest allowed): Eigen's GEMM packs its operands in buffers that live on the
-  // stack only up to EIGEN_STACK_ALLOCATION_LIMIT (128 kB); for the two 200×200 products
-  // K·diag·Kᵀ in SnakeModel::accelerations they are 320 kB and 160 kB, so each rhs() call makes
-  // 4 heap allocations (observed; reported, not asserted — see the report). What is asserted:
+  // n = 200 (the largest allowed): above SnakeModel::kSmallCholesky links M_θ is factorised by
+  // Eigen's blocked LLT, whose inner products may pack operands in heap buffers beyond
+  // EIGEN_STACK_ALLOCATION_LIMIT (the two 200×200 GEMMs K·diag·Kᵀ the closed form used before made
+  // 4 heap allocations per rhs(); since the O(n²) rewrite 0 are observed). The count is reported,
+  // not asserted. What is asserted:
   // every allocation is released within the same calls (no leak, no growth with the number of
   // calls), so the cost is per call and bounded.
   SnakeSpec spec;

@@ -169,6 +169,33 @@ TEST(SnakeSystem, QuadraturesAreTheEnergyIntegrands) {
   }
 }
 
+TEST(SnakeSystem, QuadratureAtAStateNoRhsHasSeenHasTheFluidPowerOfThatState) {
+  // The cache-miss path (what CVODES takes nearly always): quadrature_rhs(t, x) with no rhs at
+  // (t, x) computes the accelerations and the fluid power in one call; kFluid must equal
+  // fluid_power(x, accelerations(x, control(t, x))) of the model. Tolerance 1e-12 (rounding).
+  for (const auto& cur : {std::array<double, 2>{0, 0}, std::array<double, 2>{0.2, 0.1}}) {
+    const int n = 7;
+    SnakeSpec spec = snake_spec(n);
+    spec.params.current_m_s = cur;
+    SnakeSystem sys(spec), ref(spec);
+    std::mt19937 rng(19);
+    std::vector<double> xdot(sys.state_size()), q(sys.quadrature_size());
+    for (int trial = 0; trial < 4; ++trial) {
+      const std::vector<double> x = random_state(n, rng), x_other = random_state(n, rng);
+      const double t = 0.37 * trial;
+      ASSERT_TRUE(sys.rhs(t, x_other.data(), xdot.data()));  // the cache holds another state
+      ASSERT_TRUE(sys.quadrature_rhs(t, x.data(), q.data()));
+      const Eigen::VectorXd u = ref.control(t, x.data());
+      const Eigen::Map<const Eigen::VectorXd> xs(x.data(), 2 * n + 4);
+      SnakeWorkspace ws(n);
+      Eigen::VectorXd acc(n + 2);
+      ref.model().accelerations(xs, u, ws, acc);
+      const double p = ref.model().fluid_power(xs, acc, ws);
+      EXPECT_NEAR(q[kFluid], p, 1e-12 * std::max(1.0, std::abs(p)));
+    }
+  }
+}
+
 TEST(SnakeSystem, QuadraturesDoNotDependOnTheCallHistory) {
   // quadrature_rhs(t, x) reuses the accelerations of the last rhs() call when (t, x) match. The
   // result must be the same whatever was evaluated before: compare against a fresh system after
