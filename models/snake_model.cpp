@@ -336,8 +336,14 @@ double SnakeModel::accelerations_impl(const Eigen::Ref<const Eigen::VectorXd>& x
   if (!with_fluid_power) return 0.0;
 
   // As fluid_power(x, acc): link CM accelerations = (ax, ay) + p̈.
-  double power = 0.0;
+  return fluid_power_of(ws, pddx, pddy);
+}
+
+double SnakeModel::fluid_power_of(const SnakeWorkspace& ws, double pddx, double pddy) const {
+  const int n = n_;
+  const double mu = params_.mu_n, vx = params_.current_m_s[0], vy = params_.current_m_s[1];
   const double l1 = params_.lambda1, l2 = params_.lambda2, l3 = params_.lambda3;
+  double power = 0.0;
   for (int i = 0; i < n; ++i) {
     const double s = ws.s[i], c = ws.c[i], axi = ws.ax[i] + pddx, ayi = ws.ay[i] + pddy, tdi = ws.td[i];
     const double fax = -mu * (s * s * axi - s * c * ayi) + mu * (s * c * vx + s * s * vy) * tdi;
@@ -358,8 +364,7 @@ void SnakeModel::derivative(const Eigen::Ref<const Eigen::VectorXd>& x, const Ei
 double SnakeModel::fluid_power(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& acc,
                                SnakeWorkspace& ws) const {
   const int n = n_;
-  const double l = l_, mu = params_.mu_n;
-  const double vx = params_.current_m_s[0], vy = params_.current_m_s[1];
+  const double l = l_;
   kinematics(x, ws);
   drag(ws);
   for (int i = 0; i < n; ++i) ws.tdd[i] = acc[i];
@@ -369,16 +374,7 @@ double SnakeModel::fluid_power(const Eigen::Ref<const Eigen::VectorXd>& x, const
   ws.ax *= l;
   apply_Kt(n, [&ws](int i) { return ws.s[i] * (ws.td[i] * ws.td[i]) - ws.c[i] * ws.tdd[i]; }, ws.ay.data());
   ws.ay *= l;
-  double power = 0.0;
-  const double l1 = params_.lambda1, l2 = params_.lambda2, l3 = params_.lambda3;
-  for (int i = 0; i < n; ++i) {
-    const double s = ws.s[i], c = ws.c[i], axi = ws.ax[i] + pddx, ayi = ws.ay[i] + pddy, tdi = ws.td[i];
-    const double fax = -mu * (s * s * axi - s * c * ayi) + mu * (s * c * vx + s * s * vy) * tdi;
-    const double fay = -mu * (-s * c * axi + c * c * ayi) - mu * (c * c * vx + s * c * vy) * tdi;
-    const double tau = -l1 * ws.tdd[i] - l2 * tdi - l3 * std::abs(tdi) * tdi;
-    power -= (fax + ws.fdx[i]) * ws.xd[i] + (fay + ws.fdy[i]) * ws.yd[i] + tau * tdi;
-  }
-  return power;
+  return fluid_power_of(ws, pddx, pddy);
 }
 
 double SnakeModel::kinetic_energy_rigid(const Eigen::Ref<const Eigen::VectorXd>& x, SnakeWorkspace& ws) const {

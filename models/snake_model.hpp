@@ -108,6 +108,9 @@ class SnakeModel {
   // sin, cos of θ and θ̇ into ws.s, ws.c, ws.td; link CM velocities into ws.xd, ws.yd.
   void kinematics(const Eigen::Ref<const Eigen::VectorXd>& x, SnakeWorkspace& ws) const;
   void drag(SnakeWorkspace& ws) const;            // fills fdx, fdy from xd, yd, s, c
+  // −(fluid forces · link velocities + fluid torques · θ̇) from ws (s, c, td, tdd, xd, yd, fdx, fdy
+  // and the link accelerations − p̈ in ax, ay) and p̈ = (pddx, pddy).
+  double fluid_power_of(const SnakeWorkspace& ws, double pddx, double pddy) const;
   void products(SnakeWorkspace& ws) const;        // ws.pss = K S² Kᵀ, ws.psc = K SC Kᵀ
   void solve_mass(SnakeWorkspace& ws) const;      // ws.tdd = M_θ⁻¹ ws.rhs (lower triangle of ws.mtheta)
 
