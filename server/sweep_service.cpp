@@ -129,14 +129,16 @@ std::optional<HttpResponse> SweepService::admit() {
       ++it;
     }
   }
-  if (pending() >= static_cast<std::size_t>(config_.max_pending_sweeps)) {
-    auto r = problem_response(503, "Too many sweeps",
-                              std::to_string(pending()) + " sweeps are queued or running (at most " +
-                                  std::to_string(config_.max_pending_sweeps) + ", --max-pending-sweeps)");
-    r.set_header("Retry-After", "10");
-    return r;
-  }
-  return std::nullopt;
+  return too_many();
+}
+
+std::optional<HttpResponse> SweepService::too_many() const {
+  if (pending() < static_cast<std::size_t>(config_.max_pending_sweeps)) return std::nullopt;
+  auto r = problem_response(503, "Too many sweeps",
+                            std::to_string(pending()) + " sweeps are queued or running (at most " +
+                                std::to_string(config_.max_pending_sweeps) + ", --max-pending-sweeps)");
+  r.set_header("Retry-After", "10");
+  return r;
 }
 
 HttpResponse SweepService::start(const json& spec, std::size_t total, Work work) {
@@ -153,13 +155,14 @@ HttpResponse SweepService::launch(const db::SweepRecord& rec, Work work, std::op
   const bool resumed = requeue.has_value();
   auto live = std::make_shared<Live>();
   {
+    // The thread is made under the lock too: it waits for this lock first, so `live->thread` is
+    // assigned before anyone (admit, shutdown) can see the sweep finished and join it.
     std::lock_guard lock(mutex_);
     std::optional<HttpResponse> refused;
     if (stopping_) refused = problem_response(503, "Stopping", "the server is stopping");
     else if (auto it = live_.find(id); it != live_.end() && !it->second->finished)
       refused = problem_response(409, "Sweep already queued", "sweep " + id + " is already queued or running");
-    else if (pending() >= static_cast<std::size_t>(config_.max_pending_sweeps))  // admit() raced with another POST
-      refused = problem_response(503, "Too many sweeps", "--max-pending-sweeps sweeps are queued or running");
+    else refused = too_many();  // admit() checked before the record existed; another POST may have come since
     if (refused) {
       if (!resumed) {  // the new record must not stay queued
         db::SweepUpdate u;
@@ -174,23 +177,17 @@ HttpResponse SweepService::launch(const db::SweepRecord& rec, Work work, std::op
       it->second->thread.join();
       live_.erase(it);
     }
+    try {
+      live->thread = std::thread([this, id, live, work = std::move(work)] { run_queued(id, *live, work); });
+    } catch (const std::system_error& e) {  // no thread: the sweep never enters the queue
+      db::SweepUpdate u;
+      u.status = db::SweepState::failed;
+      u.message = std::string("no thread to run it: ") + e.what();
+      store_.update_sweep(id, u).get();
+      return problem_response(503, "Busy", "sweep " + id + " could not be started: " + e.what());
+    }
     live_[id] = live;
     waiting_.push_back(id);
-  }
-  try {
-    live->thread = std::thread([this, id, live, work = std::move(work)] { run_queued(id, *live, work); });
-  } catch (const std::system_error& e) {  // no thread: take it out of the queue again
-    {
-      std::lock_guard lock(mutex_);
-      waiting_.erase(std::find(waiting_.begin(), waiting_.end(), id));
-      live_.erase(id);
-    }
-    turn_.notify_all();
-    db::SweepUpdate u;
-    u.status = db::SweepState::failed;
-    u.message = std::string("no thread to run it: ") + e.what();
-    store_.update_sweep(id, u).get();
-    return problem_response(503, "Busy", "sweep " + id + " could not be started: " + e.what());
   }
   store_.flush();
   const auto now = store_.get_sweep(id);

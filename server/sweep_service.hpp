@@ -79,6 +79,7 @@ class SweepService {
   ProgressHook progress_hook(Live& live);  // runs/s and ETA into `live`
   unsigned jobs() const;                   // threads of one sweep (--workers)
   std::size_t pending() const;             // queued or running sweeps; call with mutex_ held
+  std::optional<HttpResponse> too_many() const;  // 503 at --max-pending-sweeps; call with mutex_ held
 
   db::RunStore& store_;
   const ServerConfig& config_;
