@@ -60,6 +60,7 @@ file(READ ${CMAKE_SOURCE_DIR}/api/openapi.yaml EELAB_OPENAPI_YAML)
 configure_file(cmake/openapi_yaml.cpp.in ${CMAKE_BINARY_DIR}/generated/openapi_yaml.cpp @ONLY)
 add_library(eelab_api
   api/problem.cpp
+  api/json_text.cpp
   api/field_reader.cpp
   api/run_request_json.cpp
   api/run_result_json.cpp
@@ -78,6 +79,7 @@ add_library(eelab_server
   server/static_files.cpp
   server/server_config.cpp
   server/auth.cpp
+  server/origin_check.cpp
   server/http_session.cpp
   server/http_server.cpp
   server/run_manager.cpp

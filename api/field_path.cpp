@@ -3,6 +3,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "api/json_text.hpp"
 #include "api/run_request_json.hpp"
 
 namespace eelab::api {
@@ -30,6 +31,11 @@ nlohmann::json::json_pointer field_pointer(const std::string& path) {
       const std::string idx = path.substr(i + 1, k - i - 1);
       if (idx.find_first_not_of("0123456789") != std::string::npos)
         throw std::invalid_argument("index must be a non-negative integer in \"" + path + "\"");
+      // No array of a request is longer than a snake's joints (links - 1 <= 199): an index past
+      // the bound is refused here, before any array is grown to reach it.
+      if (idx.size() > 4 || std::stoul(idx) > kMaxFieldIndex)
+        throw std::invalid_argument("index " + idx + " is over the limit of " + std::to_string(kMaxFieldIndex) +
+                                    " in \"" + path + "\"");
       ptr += "/" + idx;
       i = k + 1;
     }
@@ -67,11 +73,8 @@ nlohmann::json default_request_for(const nlohmann::json& request) {
 }
 
 nlohmann::json parse_value(const std::string& text) {
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    return text;
-  }
+  JsonText t = parse_json_text(text);
+  return t.ok() ? std::move(t.value) : nlohmann::json(text);
 }
 
 }  // namespace eelab::api

@@ -6,6 +6,9 @@
 
 namespace eelab::api {
 
+// Largest array index a field path may name (the longest request array has 199 elements).
+inline constexpr unsigned long kMaxFieldIndex = 255;
+
 // JSON pointer for a dotted path; throws std::invalid_argument on a malformed path.
 nlohmann::json::json_pointer field_pointer(const std::string& path);
 // Set `value` at `path` in `request`, creating objects as needed. An array addressed by

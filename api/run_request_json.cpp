@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "api/field_reader.hpp"
+#include "api/json_text.hpp"
 
 namespace eelab::api {
 
@@ -239,6 +240,13 @@ RunSpec parse_run_request(const json& request) {
     spec.output.rate_hz = r.number("rate_hz", 50.0, {0, 1000});
     r.finish();
   }
+  // The samples of a run are held in memory and stored with it: at most kMaxSampleRows, judged
+  // from the longest run the request allows (rate_hz · max_time_s; rate 0 keeps none).
+  if (spec.output.rate_hz * spec.stop.max_time_s > static_cast<double>(kMaxSampleRows))
+    errors.push_back({"output.rate_hz", spec.output.rate_hz,
+                      "output.rate_hz * stop.max_time_s <= " + std::to_string(kMaxSampleRows) + " samples (here " +
+                          json(spec.output.rate_hz).dump() + " Hz * " + json(spec.stop.max_time_s).dump() +
+                          " s): lower output.rate_hz or stop.max_time_s"});
   if (top.has("realtime_factor")) spec.realtime_factor = top.number("realtime_factor", 1.0, {0, 1000, true});
   read_events(top, spec, errors);
   top.finish();
@@ -270,15 +278,7 @@ InputEvent parse_input_change(const json& body, const RunSpec& spec, const GaitS
   return e;
 }
 
-RunSpec parse_run_request_text(const std::string& text) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw ProblemError(malformed_json(e.what()));
-  }
-  return parse_run_request(j);
-}
+RunSpec parse_run_request_text(const std::string& text) { return parse_run_request(parse_json_or_problem(text)); }
 
 json normalized_request(const RunSpec& spec) {
   json j;

@@ -11,6 +11,10 @@
 
 namespace eelab::api {
 
+// Most output samples one run may keep (output.rate_hz · stop.max_time_s is checked against
+// it): 200 000 rows of 11 doubles, 17.6 MB in memory and in the stored blob.
+inline constexpr long kMaxSampleRows = 200'000;
+
 // Throws ProblemError (422) listing every invalid or unknown field.
 RunSpec parse_run_request(const nlohmann::json& request);
 // As above, from text; malformed JSON is a ProblemError with status 400.

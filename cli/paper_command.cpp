@@ -7,6 +7,7 @@
 #include <iostream>
 #include <iterator>
 
+#include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
 #include "cli/usage.hpp"
@@ -115,11 +116,9 @@ int paper_command(const std::vector<std::string>& args) {
       if (!in) return fail(usage("cannot read \"" + grids_path + "\""));
       const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
       nlohmann::json doc;
-      try {
-        doc = nlohmann::json::parse(text);
-      } catch (const nlohmann::json::parse_error& e) {
-        return fail(api::malformed_json(e.what()));
-      }
+      api::JsonText parsed = api::parse_json_text(text);
+      if (!parsed.ok()) return fail(api::malformed_json(parsed.error));
+      doc = std::move(parsed.value);
       grids = sweep::paper::parse_grids(doc, grids_path);
     }
 

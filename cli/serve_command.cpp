@@ -1,14 +1,19 @@
 // `eelab serve`: the REST server on an embedded SQLite run store.
 #include <csignal>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
 #include "db/run_store.hpp"
 #include "server/auth.hpp"
+#include "server/blocking_pool.hpp"
+#include "server/cpu_budget.hpp"
 #include "server/http_server.hpp"
 #include "server/meta_handlers.hpp"
+#include "server/origin_check.hpp"
 #include "server/router.hpp"
 #include "server/run_manager.hpp"
 #include "server/run_service.hpp"
@@ -74,8 +79,11 @@ int serve_command(const std::vector<std::string>& args) {
   if (cancelled.runs > 0)
     std::cerr << "eelab serve: " << cancelled.runs << " run(s) left unfinished by the last shutdown marked cancelled\n";
 
+  server::raise_open_file_limit();
+  server::CpuBudget cpu(config.workers);
   server::RunService runs(*store, config);
   server::SessionLimits limits;
+  limits.cpu = &cpu;
   limits.max_paced_lifetime = std::chrono::seconds(config.max_paced_lifetime_s);
   limits.max_paused = std::chrono::seconds(config.max_paused_s);
   server::RunManager manager(config.workers, config.max_queued, runs.callbacks(), limits, config.max_sessions);
@@ -84,7 +92,7 @@ int serve_command(const std::vector<std::string>& args) {
   ws_limits.stall_timeout = std::chrono::seconds(config.stall_timeout_s);
   ws_limits.ping_interval = std::chrono::seconds(std::max(1, config.stall_timeout_s / 3));
   server::StreamService streams(*store, manager, config, ws_limits);
-  server::SweepService sweeps(*store, config);
+  server::SweepService sweeps(*store, config, &cpu);
 
   server::Router router;
   server::add_meta_routes(router, [&] {
@@ -99,15 +107,38 @@ int serve_command(const std::vector<std::string>& args) {
     return statics.serve(req);
   });
 
-  server::HttpServer http(config, [&](server::HttpRequest& req) {
+  // Every request: Host and Origin first, then the token; quick routes are answered on the io
+  // thread, the rest on the blocking pool (nothing waits on an io thread).
+  auto answer = [&](server::HttpRequest& req) {
     if (auto denied = server::check_auth(config, req)) return *denied;
     try {
       return router.dispatch(req);
     } catch (...) {
       return server::problem_for_current_exception();
     }
-  }, [&](boost::beast::tcp_stream& stream, boost::beast::http::request<boost::beast::http::string_body>& req,
-         server::HttpRequest& parsed) { return streams.upgrade(stream, req, parsed); });
+  };
+  server::BlockingPool blocking(config.blocking_threads);
+  server::HttpServer http(
+      config,
+      [&](server::HttpRequest&& req, server::Respond respond) {
+        if (auto refused = server::check_host(config, req)) return respond(std::move(*refused));
+        if (auto refused = server::check_origin(config, req, false)) return respond(std::move(*refused));
+        if (router.runs_on_io_thread(req)) return respond(answer(req));
+        blocking.post([&answer, req = std::move(req), respond = std::move(respond)]() mutable { respond(answer(req)); });
+      },
+      [&](server::HttpRequest&& req, server::Decide decide) {
+        if (auto refused = server::check_host(config, req)) return decide({std::move(*refused), {}});
+        if (auto refused = server::check_origin(config, req, true)) return decide({std::move(*refused), {}});
+        blocking.post([&streams, req = std::move(req), decide = std::move(decide)]() mutable {
+          server::UpgradeDecision d;
+          try {
+            d = streams.decide(req);
+          } catch (...) {
+            d = {server::problem_for_current_exception(), {}};
+          }
+          decide(std::move(d));
+        });
+      });
   unsigned short port = 0;
   try {
     port = http.listen();
@@ -122,7 +153,17 @@ int serve_command(const std::vector<std::string>& args) {
   int sig = 0;
   sigwait(&stop_signals, &sig);
   std::cerr << "eelab serve: " << (sig == SIGTERM ? "SIGTERM" : "SIGINT") << ", stopping\n";
+  // A second SIGINT/SIGTERM while draining exits at once (the store's committed runs are safe:
+  // SQLite's journal makes every acknowledged write durable).
+  std::thread second_signal([&stop_signals] {
+    int again = 0;
+    sigwait(&stop_signals, &again);
+    std::cerr << "eelab serve: second " << (again == SIGTERM ? "SIGTERM" : "SIGINT") << ", exiting now\n";
+    std::_Exit(130);
+  });
+  second_signal.detach();
   http.stop();
+  blocking.join();  // handlers in flight finish (their answers go nowhere: the io threads have stopped)
   http.join();
   manager.shutdown(config.finish_on_stop);
   sweeps.shutdown();

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "api/field_path.hpp"
+#include "api/json_text.hpp"
 #include "api/presets.hpp"
 #include "api/problem.hpp"
 #include "api/run_request_json.hpp"
@@ -126,11 +127,9 @@ int simulate_command(const std::vector<std::string>& args) {
         if (!in) return fail(usage("cannot read \"" + file + "\""));
         text.assign(std::istreambuf_iterator<char>(in), {});
       }
-      try {
-        request = nlohmann::json::parse(text);
-      } catch (const nlohmann::json::parse_error& e) {
-        return fail(api::malformed_json(e.what()));
-      }
+      api::JsonText parsed = api::parse_json_text(text);
+      if (!parsed.ok()) return fail(api::malformed_json(parsed.error));
+      request = std::move(parsed.value);
     }
     if (!sets.empty()) {
       const nlohmann::json defaults = api::default_request_for(request);

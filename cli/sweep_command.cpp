@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "api/field_path.hpp"
+#include "api/json_text.hpp"
 #include "api/presets.hpp"
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
@@ -162,11 +163,9 @@ int sweep_command(const std::vector<std::string>& args) {
         text.assign(std::istreambuf_iterator<char>(in), {});
       }
       nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(text);
-      } catch (const nlohmann::json::parse_error& e) {
-        return fail(api::malformed_json(e.what()));
-      }
+      api::JsonText parsed = api::parse_json_text(text);
+      if (!parsed.ok()) return fail(api::malformed_json(parsed.error));
+      j = std::move(parsed.value);
       if (looks_like_sweep_file(j)) spec = sweep::parse_sweep_spec(j);
       else if (j.is_object()) spec.base = j;
       else return fail(api::invalid_fields({{"", j, "a sweep file or a run request, a JSON object"}}));

@@ -2,6 +2,8 @@
 
 #include <cctype>
 
+#include "api/json_text.hpp"
+
 namespace eelab::server {
 
 std::string HttpRequest::header(const std::string& lower_name) const {
@@ -27,7 +29,7 @@ void HttpResponse::set_header(const std::string& name, const std::string& value)
 HttpResponse json_response(int status, const nlohmann::json& body) {
   HttpResponse r;
   r.status = status;
-  r.body = body.dump();
+  r.body = api::dump_json_text(body);
   return r;
 }
 
@@ -35,7 +37,7 @@ HttpResponse problem_response(const api::Problem& problem) {
   HttpResponse r;
   r.status = problem.status;
   r.content_type = "application/problem+json";
-  r.body = problem.to_json().dump();
+  r.body = api::dump_json_text(problem.to_json());
   return r;
 }
 
@@ -116,11 +118,9 @@ HttpResponse unsupported_media_type(const HttpRequest& req) {
 
 std::optional<HttpResponse> read_json_body(const HttpRequest& req, nlohmann::json& body) {
   if (!is_json_body(req)) return unsupported_media_type(req);
-  try {
-    body = nlohmann::json::parse(req.body);
-  } catch (const nlohmann::json::parse_error& e) {
-    return problem_response(api::malformed_json(e.what()));
-  }
+  api::JsonText t = api::parse_json_text(req.body);
+  if (!t.ok()) return problem_response(api::malformed_json(t.error));
+  body = std::move(t.value);
   return std::nullopt;
 }
 

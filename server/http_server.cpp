@@ -1,8 +1,11 @@
 #include "server/http_server.hpp"
 
+#include <sys/resource.h>
+
 #include <boost/asio/strand.hpp>
 
 #include "server/http_session.hpp"
+#include "server/io_loop.hpp"
 
 namespace eelab::server {
 
@@ -11,7 +14,7 @@ using tcp = asio::ip::tcp;
 
 HttpServer::HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade)
     : config_(config), handler_(std::move(handler)), upgrade_(std::move(upgrade)), ioc_(config.io_threads), acceptor_(asio::make_strand(ioc_)),
-      connections_(std::make_shared<std::atomic<int>>(0)) {}
+      accept_timer_(acceptor_.get_executor()), connections_(std::make_shared<std::atomic<int>>(0)) {}
 
 HttpServer::~HttpServer() {
   stop();
@@ -32,18 +35,34 @@ unsigned short HttpServer::listen() {
 void HttpServer::do_accept() {
   acceptor_.async_accept(asio::make_strand(ioc_), [this](boost::system::error_code ec, tcp::socket socket) {
     if (ec == asio::error::operation_aborted || !acceptor_.is_open()) return;
-    if (!ec) {
-      const int n = connections_->fetch_add(1) + 1;
-      std::make_shared<HttpSession>(std::move(socket), config_, handler_, upgrade_, connections_,
-                                    n > config_.max_connections)
-          ->run();
-    }
+    if (ec) return accept_later();
+    const int n = connections_->fetch_add(1) + 1;
+    std::make_shared<HttpSession>(std::move(socket), config_, handler_, upgrade_,
+                                  std::make_shared<ConnectionSlot>(connections_), n > config_.max_connections)
+        ->run();
     do_accept();
   });
 }
 
+void HttpServer::accept_later() {
+  accept_timer_.expires_after(std::chrono::milliseconds(100));
+  accept_timer_.async_wait([this](boost::system::error_code ec) {
+    if (!ec && acceptor_.is_open()) do_accept();
+  });
+}
+
+long raise_open_file_limit() {
+  rlimit r{};
+  if (getrlimit(RLIMIT_NOFILE, &r) != 0) return -1;
+  if (r.rlim_cur < r.rlim_max) {
+    r.rlim_cur = r.rlim_max;
+    if (setrlimit(RLIMIT_NOFILE, &r) != 0) getrlimit(RLIMIT_NOFILE, &r);
+  }
+  return static_cast<long>(r.rlim_cur);
+}
+
 void HttpServer::start() {
-  for (int i = 0; i < config_.io_threads; ++i) threads_.emplace_back([this] { ioc_.run(); });
+  for (int i = 0; i < config_.io_threads; ++i) threads_.emplace_back([this] { run_io_loop(ioc_, "an io thread"); });
 }
 
 void HttpServer::stop() {

@@ -1,11 +1,14 @@
 #pragma once
 // The HTTP/1.1 server on Boost.Beast: an acceptor on a few io threads, one strand per
 // connection (server/http_session.hpp), a connection limit. Requests go to a RequestHandler;
-// nothing slow runs on these threads (simulations run on the RunManager's workers).
+// nothing slow runs on these threads (simulations run on the RunManager's workers, handlers that
+// wait on the blocking pool). Accept errors such as EMFILE back off for a moment instead of
+// spinning; the process raises RLIMIT_NOFILE at start (raise_open_file_limit).
 
 #include <atomic>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <functional>
 #include <memory>
 #include <thread>
@@ -16,6 +19,9 @@
 #include "server/server_config.hpp"
 
 namespace eelab::server {
+
+// Raises the soft limit of open files to the hard limit; returns the new soft limit.
+long raise_open_file_limit();
 
 class HttpServer {
  public:
@@ -33,12 +39,14 @@ class HttpServer {
 
  private:
   void do_accept();
+  void accept_later();  // after an accept error (EMFILE, ENFILE, ENOBUFS): retry in 100 ms
 
   const ServerConfig& config_;
   RequestHandler handler_;
   UpgradeHandler upgrade_;
   boost::asio::io_context ioc_;
   boost::asio::ip::tcp::acceptor acceptor_;
+  boost::asio::steady_timer accept_timer_;
   std::vector<std::thread> threads_;
   std::shared_ptr<std::atomic<int>> connections_;
 };

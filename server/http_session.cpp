@@ -2,8 +2,11 @@
 
 #include <array>
 #include <boost/asio/dispatch.hpp>
+#include <boost/asio/post.hpp>
 #include <boost/beast/version.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
+
+#include "api/json_text.hpp"
 
 namespace eelab::server {
 
@@ -12,17 +15,16 @@ namespace http = beast::http;
 
 HttpSession::HttpSession(boost::asio::ip::tcp::socket&& socket, const ServerConfig& config,
                          const RequestHandler& handler, const UpgradeHandler& upgrade,
-                         std::shared_ptr<std::atomic<int>> connections, bool over_limit)
-    : stream_(std::move(socket)), config_(config), handler_(handler), upgrade_(upgrade),
-      connections_(std::move(connections)), over_limit_(over_limit) {}
-
-HttpSession::~HttpSession() { connections_->fetch_sub(1); }
+                         std::shared_ptr<ConnectionSlot> slot, bool over_limit)
+    : stream_(std::move(socket)), config_(config), handler_(handler), upgrade_(upgrade), slot_(std::move(slot)),
+      over_limit_(over_limit) {}
 
 void HttpSession::run() {
   boost::asio::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
 }
 
 void HttpSession::do_read() {
+  head_ = false;
   parser_.emplace();
   parser_->body_limit(config_.body_limit);
   parser_->header_limit(16 * 1024);
@@ -72,25 +74,44 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
   req.method = std::string(msg.method_string());
   if (!parse_target(std::string(msg.target()), req.path, req.query))
     return send(problem_response(400, "Bad request", "malformed percent-encoding in the request target"), keep_alive);
+  if (!api::is_valid_utf8(req.path))
+    return send(problem_response(400, "Bad request", "the request path is not valid UTF-8 after percent-decoding"), keep_alive);
+  for (const auto& [k, v] : req.query)
+    if (!api::is_valid_utf8(k) || !api::is_valid_utf8(v))
+      return send(problem_response(400, "Bad request", "a query parameter is not valid UTF-8 after percent-decoding"),
+                  keep_alive);
   for (const auto& f : msg) {
     std::string name(f.name_string());
     for (auto& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
     req.headers[name] = std::string(f.value());
   }
+  head_ = req.method == "HEAD";
+  keep_alive_ = keep_alive;
+  auto self = shared_from_this();
   if (boost::beast::websocket::is_upgrade(msg) && upgrade_) {
-    // The upgrade handler takes the stream (and answers the handshake) unless it refuses.
-    if (auto refused = upgrade_(stream_, msg, req)) return send(std::move(*refused), false);
+    // Decided off the io thread (it reads the store); accepted back on the connection's strand.
+    upgrade_request_.emplace(parser_->release());
+    upgrade_(std::move(req), [self](UpgradeDecision d) {
+      boost::asio::post(self->stream_.get_executor(),
+                        [self, d = std::move(d)]() mutable { self->on_upgrade_decided(std::move(d)); });
+    });
     return;
   }
   req.body = std::move(msg.body());
-  HttpResponse resp;
-  try {
-    resp = handler_(req);
-  } catch (const std::exception& e) {
-    resp = problem_response(500, "Internal error", e.what());
+  handler_(std::move(req), [self](HttpResponse resp) {
+    boost::asio::post(self->stream_.get_executor(),
+                      [self, resp = std::move(resp)]() mutable { self->send(std::move(resp), self->keep_alive_); });
+  });
+}
+
+void HttpSession::on_upgrade_decided(UpgradeDecision d) {
+  if (d.refused || !d.accept) {
+    upgrade_request_.reset();
+    return send(d.refused ? std::move(*d.refused) : problem_response(404, "Not found", "no WebSocket endpoint here"), false);
   }
-  if (req.method == "HEAD") resp.body.clear();
-  send(std::move(resp), keep_alive);
+  UpgradeRequest req = std::move(*upgrade_request_);
+  upgrade_request_.reset();
+  d.accept(std::move(stream_), std::move(req), slot_);
 }
 
 void HttpSession::send(HttpResponse r, bool keep_alive) {
@@ -101,7 +122,7 @@ void HttpSession::send(HttpResponse r, bool keep_alive) {
   if (r.status != 304 && r.status != 204) res->set(http::field::content_type, r.content_type);
   for (const auto& [k, v] : r.headers) res->set(k, v);
   res->keep_alive(keep_alive);
-  res->body() = std::move(r.body);
+  if (!head_) res->body() = std::move(r.body);
   if (r.status != 204 && r.status != 304) res->prepare_payload();  // 204/304 carry no Content-Length
   response_ = res;
   stream_.expires_after(config_.body_timeout);

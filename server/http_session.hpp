@@ -1,7 +1,11 @@
 #pragma once
 // One HTTP connection: read a request (header timeout, then body timeout and body limit), hand
 // it to the handler, write the response, repeat while keep-alive. The do_x/on_x pairs run on
-// the connection's strand.
+// the connection's strand. The handler answers through a callback, at once or later from
+// another thread (the blocking pool); the answer is written on the connection's strand, so an
+// io thread never waits for a handler. An upgrade to WebSocket is decided the same way and then
+// takes over the stream and the connection's slot (so WebSocket connections count against
+// --max-connections too).
 
 #include <atomic>
 #include <boost/asio/ip/tcp.hpp>
@@ -15,18 +19,37 @@
 
 namespace eelab::server {
 
-using RequestHandler = std::function<HttpResponse(HttpRequest&)>;
-// Takes over a connection that asks for a WebSocket upgrade; returns a response instead when
-// it refuses (e.g. 404, 401), which the session then sends.
-using UpgradeHandler = std::function<std::optional<HttpResponse>(
-    boost::beast::tcp_stream& stream, boost::beast::http::request<boost::beast::http::string_body>& req,
-    HttpRequest& parsed)>;
+// One open connection, counted against --max-connections while it (or its WebSocket) lives.
+class ConnectionSlot {
+ public:
+  explicit ConnectionSlot(std::shared_ptr<std::atomic<int>> count) : count_(std::move(count)) {}
+  ~ConnectionSlot() { count_->fetch_sub(1); }
+  ConnectionSlot(const ConnectionSlot&) = delete;
+  ConnectionSlot& operator=(const ConnectionSlot&) = delete;
+
+ private:
+  std::shared_ptr<std::atomic<int>> count_;
+};
+
+// Answers a request; callable from any thread, once.
+using Respond = std::function<void(HttpResponse)>;
+using RequestHandler = std::function<void(HttpRequest&& request, Respond respond)>;
+
+using UpgradeRequest = boost::beast::http::request<boost::beast::http::string_body>;
+// What to do with an upgrade request: refuse it with a response (404, 401, 409), or accept it:
+// `accept` then runs on the connection's strand and takes the stream.
+struct UpgradeDecision {
+  std::optional<HttpResponse> refused;
+  std::function<void(boost::beast::tcp_stream&& stream, UpgradeRequest&& request, std::shared_ptr<ConnectionSlot> slot)>
+      accept;
+};
+using Decide = std::function<void(UpgradeDecision)>;  // callable from any thread, once
+using UpgradeHandler = std::function<void(HttpRequest&& parsed, Decide decide)>;
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(boost::asio::ip::tcp::socket&& socket, const ServerConfig& config, const RequestHandler& handler,
-              const UpgradeHandler& upgrade, std::shared_ptr<std::atomic<int>> connections, bool over_limit);
-  ~HttpSession();
+              const UpgradeHandler& upgrade, std::shared_ptr<ConnectionSlot> slot, bool over_limit);
   void run();
 
  private:
@@ -34,6 +57,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void on_read_header(boost::beast::error_code ec, std::size_t);
   void on_read(boost::beast::error_code ec, std::size_t);
   void send(HttpResponse response, bool keep_alive);
+  void on_upgrade_decided(UpgradeDecision decision);
   void on_write(bool keep_alive, boost::beast::error_code ec, std::size_t);
   void do_close();
   void do_drain();
@@ -43,8 +67,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   const ServerConfig& config_;
   const RequestHandler& handler_;
   const UpgradeHandler& upgrade_;
-  std::shared_ptr<std::atomic<int>> connections_;
+  std::shared_ptr<ConnectionSlot> slot_;
   bool over_limit_;
+  bool head_ = false, keep_alive_ = false;  // of the request being answered
+  std::optional<UpgradeRequest> upgrade_request_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
   std::shared_ptr<void> response_;  // keeps the message alive during async_write
 };

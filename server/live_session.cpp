@@ -4,6 +4,7 @@
 #include <boost/asio/post.hpp>
 #include <cmath>
 
+#include "api/json_text.hpp"
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
 #include "sim/snake_system.hpp"
@@ -40,7 +41,7 @@ std::shared_ptr<const std::string> encode_frame(const json& frame, unsigned fiel
     const auto bytes = json::to_msgpack(*out);
     return std::make_shared<const std::string>(bytes.begin(), bytes.end());
   }
-  return std::make_shared<const std::string>(out->dump());
+  return std::make_shared<const std::string>(api::dump_json_text(*out));
 }
 
 LiveSession::LiveSession(asio::io_context& io, std::string id, RunSpec spec, SessionLimits limits, FinishFn on_finish,
@@ -53,6 +54,7 @@ void LiveSession::start() {
   asio::post(strand_, [self = shared_from_this()] {
     self->system_ = make_robot_system(self->spec_);
     self->hooks_.keep_samples = true;
+    self->hooks_.cancel = &self->stop_requested_;
     self->hooks_.on_sample = [raw = self.get()](const Sample& s, const double* x) { raw->on_sample(s, x); };
     try {
       self->driver_ = std::make_unique<RunDriver>(*self->system_, self->spec_.stop, self->spec_.solver,
@@ -66,6 +68,7 @@ void LiveSession::start() {
       if (self->on_done_) self->on_done_();
       return;
     }
+    self->driver_started_ = true;
     self->wall_start_ = Clock::now();
     self->rate_ = self->spec_.realtime_factor.value_or(0.0);
     self->send_event({{"event", "status"}, {"status", "running"}, {"t_s", 0.0}});
@@ -107,7 +110,11 @@ void LiveSession::tick() {
       if (e.tau) current_tau_ = *e.tau;
     }
   }
-  if (!done) done = driver_->advance(target);
+  if (!done) {
+    CpuBudget::Slot slot(limits_.cpu);
+    done = driver_->advance(target);
+  }
+  if (done && stop_requested_.load()) send_event({{"event", "stop"}, {"t_s", driver_->now()}});
   {
     std::lock_guard lock(progress_mutex_);
     if (spec_.realtime_factor) {
@@ -231,6 +238,8 @@ void LiveSession::send_event(json event) {
   event["event_seq"] = next_event_seq_++;
   event["last_seq"] = next_seq_ - 1;
   events_.push_back(event);
+  // Kept for late subscribers: the first (the start) and the newest ones.
+  if (events_.size() > limits_.max_kept_events) events_.erase(events_.begin() + 1);
   broadcast(event, FrameKind::event);
 }
 
@@ -285,8 +294,10 @@ void LiveSession::unsubscribe(const Subscriber* sub) {
 }
 
 void LiveSession::control(Action action, std::function<void(std::string)> done) {
+  if (action == Action::stop && driver_started_.load()) stop_requested_ = true;  // ends a slice in progress
   asio::post(strand_, [self = shared_from_this(), action, done] {
-    if (self->ended_) return done("the run has already ended");
+    // A stop that ended the slice in progress has been done (and its event sent) by tick().
+    if (self->ended_) return done(action == Action::stop && self->stop_requested_ ? "" : "the run has already ended");
     if (!self->driver_) return done("the run has not started yet");
     const double t = self->driver_->now();
     switch (action) {
@@ -360,6 +371,12 @@ void LiveSession::change_inputs(json body, std::function<void(json, std::optiona
       e = api::parse_input_change(body, self->spec_, self->current_gait_, self->current_tau_);
     } catch (const api::ProblemError& err) {
       return done(nullptr, err.problem());
+    }
+    if (self->spec_.events.size() + self->live_events_.size() >= kMaxInputChanges) {
+      conflict.title = "Too many input changes";
+      conflict.detail = "a run takes at most " + std::to_string(kMaxInputChanges) +
+                        " input changes (its request's events included); this one was refused";
+      return done(nullptr, conflict);
     }
     e.t_s = self->driver_->now();
     self->system_->apply(e.t_s, e);

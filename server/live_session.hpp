@@ -9,6 +9,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
+#include <atomic>
 #include <chrono>
 #include <deque>
 #include <functional>
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "api/problem.hpp"
+#include "server/cpu_budget.hpp"
 #include "sim/run_driver.hpp"
 #include "sim/simulate.hpp"
 
@@ -52,7 +54,13 @@ struct SessionLimits {
   std::chrono::seconds max_paced_lifetime{3600};  // a paced session is stopped after this
   std::chrono::seconds max_paused{600};           // a paused session is stopped after this
   std::size_t ring_bytes = 512 * 1024;            // state frames kept for reconnects (JSON bytes)
+  std::size_t max_kept_events = 2048;             // event frames kept for late subscribers
+  CpuBudget* cpu = nullptr;                       // the server's --workers budget (a slot per slice)
 };
+
+// Input changes one run takes in all (those of the request plus those made live): the stored
+// request must validate again, and it allows 1000 events.
+inline constexpr std::size_t kMaxInputChanges = 1000;
 
 struct RunProgress {
   double sim_time_s = 0, distance_m = 0, energy_j = 0;
@@ -116,6 +124,9 @@ class LiveSession : public std::enable_shared_from_this<LiveSession> {
   GaitSpec current_gait_;
   Vector6d current_tau_;
   bool paused_ = false, ended_ = false;
+  // Set by a stop request at once (any thread): the slice in progress ends at its next step.
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> driver_started_{false};  // the run is past its start (a stop before it is queued as before)
   std::chrono::steady_clock::time_point wall_start_, pause_start_;
   std::chrono::steady_clock::duration paused_total_{};
   // Paced time: the simulated time due at paced (pause-free) wall time w is

@@ -19,8 +19,30 @@ std::vector<std::string> Router::split(const std::string& path) {
   return out;
 }
 
-void Router::add(const std::string& method, const std::string& pattern, Handler handler) {
-  routes_.push_back({method, split(pattern), std::move(handler)});
+void Router::add(const std::string& method, const std::string& pattern, Handler handler, Where where) {
+  routes_.push_back({method, split(pattern), std::move(handler), where});
+}
+
+const Router::Route* Router::find(const std::vector<std::string>& segs, const std::string& method) const {
+  // Literal routes first, so "/runs/export" wins over "/runs/{id}".
+  const Route* best = nullptr;
+  int best_literals = -1;
+  for (const auto& r : routes_) {
+    if (!match(r, segs, nullptr)) continue;
+    if (r.method != method && !(method == "HEAD" && r.method == "GET")) continue;
+    int literals = 0;
+    for (const auto& s : r.segments) literals += !(s.size() > 2 && s.front() == '{');
+    if (literals > best_literals) {
+      best = &r;
+      best_literals = literals;
+    }
+  }
+  return best;
+}
+
+bool Router::runs_on_io_thread(const HttpRequest& request) const {
+  const Route* r = find(split(request.path), request.method);
+  return r && r->where == Where::io_thread;
 }
 
 bool Router::match(const Route& r, const std::vector<std::string>& segs, HttpRequest* req) {
@@ -38,25 +60,13 @@ bool Router::match(const Route& r, const std::vector<std::string>& segs, HttpReq
 
 HttpResponse Router::dispatch(HttpRequest& request) const {
   const auto segs = split(request.path);
-  std::set<std::string> allowed;
-  // Literal routes first, so "/runs/export" wins over "/runs/{id}".
-  const Route* best = nullptr;
-  int best_literals = -1;
-  for (const auto& r : routes_) {
-    if (!match(r, segs, nullptr)) continue;
-    allowed.insert(r.method);
-    if (r.method != request.method && !(request.method == "HEAD" && r.method == "GET")) continue;
-    int literals = 0;
-    for (const auto& s : r.segments) literals += !(s.size() > 2 && s.front() == '{');
-    if (literals > best_literals) {
-      best = &r;
-      best_literals = literals;
-    }
-  }
-  if (best) {
+  if (const Route* best = find(segs, request.method)) {
     match(*best, segs, &request);
     return best->handler(request);
   }
+  std::set<std::string> allowed;
+  for (const auto& r : routes_)
+    if (match(r, segs, nullptr)) allowed.insert(r.method);
   if (!allowed.empty()) {
     if (allowed.count("GET")) allowed.insert("HEAD");
     std::string allow;

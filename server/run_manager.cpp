@@ -3,13 +3,15 @@
 #include <algorithm>
 #include <boost/asio/post.hpp>
 
+#include "server/io_loop.hpp"
+
 namespace eelab::server {
 
 RunManager::RunManager(int workers, int max_queued, RunCallbacks callbacks, SessionLimits limits, int max_paced)
     : cb_(std::move(callbacks)), limits_(limits), max_queued_(static_cast<std::size_t>(max_queued)),
       max_unpaced_(static_cast<std::size_t>(workers)), max_paced_(static_cast<std::size_t>(max_paced)),
       work_(boost::asio::make_work_guard(io_)) {
-  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { io_.run(); });
+  for (int i = 0; i < workers; ++i) threads_.emplace_back([this] { run_io_loop(io_, "a simulation worker"); });
 }
 
 RunManager::~RunManager() { shutdown(false); }

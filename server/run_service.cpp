@@ -465,9 +465,11 @@ HttpResponse RunService::control(HttpRequest& req) {
     }
     return problem_response(409, "Run not running", "run " + id + " is " + db::to_string(rec->status));
   }
-  std::promise<std::string> done;
-  auto fut = done.get_future();
-  auto answer = [&done](std::string err) { done.set_value(std::move(err)); };
+  // The promise lives in shared state: a session that answers after the timeout below still
+  // has somewhere to write.
+  auto done = std::make_shared<std::promise<std::string>>();
+  auto fut = done->get_future();
+  auto answer = [done](std::string err) { done->set_value(std::move(err)); };
   if (a == "rate") session->set_rate(rate, answer);
   else
     session->control(a == "pause" ? LiveSession::Action::pause : a == "resume" ? LiveSession::Action::resume : LiveSession::Action::stop,
@@ -489,9 +491,9 @@ HttpResponse RunService::inputs(HttpRequest& req) {
   if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
   auto session = manager_->session(id);
   if (!session) return problem_response(409, "Run not running", "run " + id + " is " + db::to_string(rec->status));
-  std::promise<std::pair<json, std::optional<api::Problem>>> done;
-  auto fut = done.get_future();
-  session->change_inputs(body, [&done](json ev, std::optional<api::Problem> p) { done.set_value({std::move(ev), std::move(p)}); });
+  auto done = std::make_shared<std::promise<std::pair<json, std::optional<api::Problem>>>>();
+  auto fut = done->get_future();
+  session->change_inputs(body, [done](json ev, std::optional<api::Problem> p) { done->set_value({std::move(ev), std::move(p)}); });
   if (fut.wait_for(std::chrono::seconds(10)) != std::future_status::ready)
     return problem_response(503, "Session busy", "the session did not answer in time");
   auto [event, problem] = fut.get();

@@ -20,12 +20,17 @@ environment variable (EELAB_HOST, EELAB_PORT, ...); the command line wins.
   --web-root DIR          static dashboard files (./web if present)
   --workers N             simulation threads (hardware concurrency)
   --io-threads N          HTTP threads (2)
+  --blocking-threads N    threads for handlers that wait on the store or a session (4)
   --max-queued N          queued runs before 503 + Retry-After (256)
   --max-connections N     open connections before 503 (1024)
   --body-limit BYTES      request body limit, 413 above it (1048576)
   --auth-token-file FILE  bearer token required on POST, PATCH, DELETE
   --auth-reads            require the token on GET as well
   --insecure              allow a non-loopback address without a token
+  --allowed-hosts LIST    Host names accepted besides loopback and the bound address, comma-
+                          separated ("*": any); others get 403 (DNS rebinding)
+  --allowed-origins LIST  origins (http://name:port) allowed to POST/PATCH/DELETE and open streams
+                          besides the server's own; cross-site requests get 403
   --finish-on-stop        on SIGINT/SIGTERM finish running runs instead of cancelling them
   --max-sessions N        paced (realtime_factor) sessions at once before 429 (256)
   --max-sweeps N          sweeps running at once, each on --workers threads; later ones queue (1)
@@ -47,7 +52,24 @@ long to_long(const std::string& opt, const std::string& v, long lo, long hi) {
   return x;
 }
 
+std::vector<std::string> split_list(const std::string& v) {
+  std::vector<std::string> out;
+  std::stringstream ss(v);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
 }  // namespace
+
+bool parse_bool_option(const std::string& option, const std::string& value) {
+  std::string v = value;
+  for (auto& ch : v) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (v == "1" || v == "true" || v == "yes" || v == "on") return true;
+  if (v == "0" || v == "false" || v == "no" || v == "off") return false;
+  throw std::invalid_argument(option + " = \"" + value + "\": must be one of 1, true, yes, on, 0, false, no, off");
+}
 
 bool is_loopback(const std::string& host) {
   return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
@@ -71,8 +93,11 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
       {"--max-sessions", "EELAB_MAX_SESSIONS", true},   {"--max-session-s", "EELAB_MAX_SESSION_S", true},
       {"--max-paused-s", "EELAB_MAX_PAUSED_S", true},    {"--stall-timeout-s", "EELAB_STALL_TIMEOUT_S", true},
       {"--max-sweeps", "EELAB_MAX_SWEEPS", true},        {"--max-pending-sweeps", "EELAB_MAX_PENDING_SWEEPS", true},
+      {"--blocking-threads", "EELAB_BLOCKING_THREADS", true}, {"--allowed-hosts", "EELAB_ALLOWED_HOSTS", true},
+      {"--allowed-origins", "EELAB_ALLOWED_ORIGINS", true},
   };
-  auto apply = [&c](const std::string& flag, const std::string& v) {
+  // `name` is the flag, or the environment variable the value came from.
+  auto apply = [&c](const std::string& flag, const std::string& v, const std::string& name) {
     if (flag == "--host") c.host = v;
     else if (flag == "--port") c.port = static_cast<unsigned short>(to_long(flag, v, 0, 65535));
     else if (flag == "--db") c.db_path = v;
@@ -83,9 +108,12 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
     else if (flag == "--max-connections") c.max_connections = static_cast<int>(to_long(flag, v, 1, 100000));
     else if (flag == "--body-limit") c.body_limit = static_cast<std::size_t>(to_long(flag, v, 1024, 1L << 30));
     else if (flag == "--auth-token-file") c.auth_token_file = v;
-    else if (flag == "--auth-reads") c.auth_reads = v != "0" && v != "false";
-    else if (flag == "--insecure") c.insecure = v != "0" && v != "false";
-    else if (flag == "--finish-on-stop") c.finish_on_stop = v != "0" && v != "false";
+    else if (flag == "--auth-reads") c.auth_reads = parse_bool_option(name, v);
+    else if (flag == "--insecure") c.insecure = parse_bool_option(name, v);
+    else if (flag == "--finish-on-stop") c.finish_on_stop = parse_bool_option(name, v);
+    else if (flag == "--blocking-threads") c.blocking_threads = static_cast<int>(to_long(flag, v, 1, 256));
+    else if (flag == "--allowed-hosts") c.allowed_hosts = split_list(v);
+    else if (flag == "--allowed-origins") c.allowed_origins = split_list(v);
     else if (flag == "--max-sessions") c.max_sessions = static_cast<int>(to_long(flag, v, 1, 100000));
     else if (flag == "--max-session-s") c.max_paced_lifetime_s = static_cast<int>(to_long(flag, v, 1, 86400 * 7));
     else if (flag == "--max-paused-s") c.max_paused_s = static_cast<int>(to_long(flag, v, 1, 86400));
@@ -94,7 +122,7 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
     else if (flag == "--stall-timeout-s") c.stall_timeout_s = static_cast<int>(to_long(flag, v, 1, 3600));
   };
   for (const auto& o : opts)
-    if (const char* e = std::getenv(o.env)) apply(o.flag, e);
+    if (const char* e = std::getenv(o.env)) apply(o.flag, e, o.env);
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     const Opt* found = nullptr;
@@ -103,9 +131,9 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
     if (!found) throw std::invalid_argument("unknown option \"" + a + "\" (see eelab serve --help)");
     if (found->takes_value) {
       if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      apply(a, args[++i]);
+      apply(a, args[++i], a);
     } else {
-      apply(a, "1");
+      apply(a, "1", a);
     }
   }
   if (c.workers == 0) c.workers = std::max(1u, std::thread::hardware_concurrency());

@@ -17,6 +17,7 @@ struct ServerConfig {
   std::string web_root;  // empty: the web/ folder next to the executable's source tree, if any
   int workers = 0;       // simulation threads; 0: hardware concurrency
   int io_threads = 2;
+  int blocking_threads = 4;  // handlers that may wait (store, sessions, exports): blocking_pool.hpp
   int max_queued = 256;  // queued runs before 503
   int max_sessions = 256;  // paced (realtime_factor) sessions at once before 429
   int max_sweeps = 1;      // sweeps running at once; later ones wait, queued
@@ -30,7 +31,15 @@ struct ServerConfig {
   std::chrono::seconds header_timeout{10}, body_timeout{30}, idle_timeout{60};
   bool finish_on_stop = false;  // on SIGTERM: finish running runs instead of cancelling them
   std::string auth_token;       // read from auth_token_file
+  // Host header names accepted besides the loopback names and the bound address (a reverse
+  // proxy's name); "*" accepts any. Origins (scheme://host[:port]) allowed to make state-changing
+  // requests and WebSocket upgrades besides the server's own origin.
+  std::vector<std::string> allowed_hosts, allowed_origins;
 };
+
+// A boolean option's value: 1/true/yes/on or 0/false/no/off (any case); anything else throws
+// std::invalid_argument naming the option.
+bool parse_bool_option(const std::string& option, const std::string& value);
 
 ServerConfig parse_server_config(const std::vector<std::string>& args);
 // Checks the combination (e.g. a non-loopback host needs a token or --insecure) and reads the

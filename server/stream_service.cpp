@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "api/json_text.hpp"
 #include "server/auth.hpp"
 #include "server/router.hpp"
 
@@ -64,103 +65,145 @@ std::optional<api::Problem> parse_stream_options(const HttpRequest& req, StreamO
 StreamService::StreamService(db::RunStore& store, RunManager& manager, const ServerConfig& config, WsLimits limits)
     : store_(store), manager_(manager), config_(config), limits_(limits) {}
 
-std::optional<HttpResponse> StreamService::upgrade(boost::beast::tcp_stream& stream,
-                                                   boost::beast::http::request<boost::beast::http::string_body>& req,
-                                                   HttpRequest& parsed) {
+UpgradeDecision StreamService::decide(HttpRequest& parsed) {
+  auto refuse = [](HttpResponse r) { return UpgradeDecision{std::move(r), {}}; };
   // Only /api/v1/runs/{id}/stream upgrades.
   const std::string prefix = "/api/v1/runs/", suffix = "/stream";
   const std::string& path = parsed.path;
   if (path.size() <= prefix.size() + suffix.size() || path.rfind(prefix, 0) != 0 ||
       path.compare(path.size() - suffix.size(), suffix.size(), suffix) != 0)
-    return problem_response(404, "Not found", "no WebSocket endpoint at " + path);
+    return refuse(problem_response(404, "Not found", "no WebSocket endpoint at " + path));
   const std::string id = path.substr(prefix.size(), path.size() - prefix.size() - suffix.size());
-  if (id.find('/') != std::string::npos) return problem_response(404, "Not found", "no WebSocket endpoint at " + path);
+  if (id.find('/') != std::string::npos) return refuse(problem_response(404, "Not found", "no WebSocket endpoint at " + path));
   parsed.method = "GET";
-  if (auto denied = check_auth(config_, parsed)) return denied;
+  if (auto denied = check_auth(config_, parsed)) return refuse(*denied);
+  HttpRequest as_write = parsed;  // may this connection send control actions?
+  as_write.method = "POST";
+  const bool write_authorised = !check_auth(config_, as_write);
   StreamOptions opts;
-  if (auto p = parse_stream_options(parsed, opts)) return problem_response(*p);
+  if (auto p = parse_stream_options(parsed, opts)) return refuse(problem_response(*p));
   const auto rec = store_.get_run(id);
-  if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
+  if (!rec) return refuse(problem_response(404, "Not found", "no run with id \"" + id + "\""));
 
-  auto ws = std::make_shared<WsSession>(std::move(stream), limits_);
-  ws->options = opts;
   auto live = manager_.session(id);
   if (!live && !db::is_terminal(rec->status)) {
     auto r = problem_response(409, "Run not started", "run " + id + " is " + db::to_string(rec->status) +
                                                           " and not live yet; connect again in a moment");
     r.set_header("Retry-After", "1");
-    return r;
+    return refuse(std::move(r));
   }
+  UpgradeDecision d;
+  const WsLimits limits = limits_;
   if (live) {
     std::weak_ptr<LiveSession> weak = live;
+    d.accept = [this, id, live, weak, opts, limits, write_authorised](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
+                                                                      std::shared_ptr<ConnectionSlot> slot) {
+      auto ws = std::make_shared<WsSession>(std::move(stream), limits, std::move(slot));
+      ws->options = opts;
+      ws->write_authorised = write_authorised;
+      ws->run(
+          std::move(req), [live](std::shared_ptr<WsSession> self) { live->subscribe(self); },
+          [this, id](std::shared_ptr<WsSession> self, const std::string& text) { on_message(id, self, text); },
+          [weak](WsSession* self) {
+            if (auto s = weak.lock()) s->unsubscribe(self);
+          });
+    };
+    return d;
+  }
+  std::shared_ptr<const db::SampleTable> samples;
+  if (opts.since) {
+    if (auto table = store_.get_samples(rec->id)) samples = std::make_shared<const db::SampleTable>(std::move(*table));
+  }
+  d.accept = [record = *rec, samples, opts, limits](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
+                                                    std::shared_ptr<ConnectionSlot> slot) {
+    auto ws = std::make_shared<WsSession>(std::move(stream), limits, std::move(slot));
+    ws->options = opts;
+    ws->set_source(replay_source(record, samples, opts));
     ws->run(
-        std::move(req), [live](std::shared_ptr<WsSession> self) { live->subscribe(self); },
-        [this, id](std::shared_ptr<WsSession> self, const std::string& text) { on_message(id, self, text); },
-        [weak](WsSession* self) {
-          if (auto s = weak.lock()) s->unsubscribe(self);
-        });
-  } else {
-    const db::RunRecord record = *rec;
-    ws->run(
-        std::move(req), [this, record](std::shared_ptr<WsSession> self) { replay_finished(record, self); },
+        std::move(req), [](std::shared_ptr<WsSession>) {},
         [](std::shared_ptr<WsSession> self, const std::string&) {
-          self->send_text(json{{"type", "error"}, {"detail", "the run has ended"}}.dump());
+          self->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "the run has ended"}}));
         },
         [](WsSession*) {});
-  }
-  return std::nullopt;
+  };
+  return d;
 }
 
-void StreamService::replay_finished(const db::RunRecord& rec, const std::shared_ptr<WsSession>& ws) {
-  const bool mp = ws->options.msgpack;
-  auto send = [&](const json& j, FrameKind kind, unsigned fields = kAllFields) {
-    ws->deliver(encode_frame(j, fields, mp), mp, kind);
-  };
-  json hello = {{"type", "hello"},   {"run_id", rec.id},       {"robot", rec.robot},
-                {"status", "ended"}, {"last_seq", rec.sample_rows - 1}, {"stream_rate_hz", ws->options.rate_hz}};
-  if (rec.summary.links) hello["links"] = *rec.summary.links;
-  send(hello, FrameKind::hello);
-  if (ws->options.since) {
-    // The stored samples are the run's state frames: row i is seq i.
-    if (const auto table = store_.get_samples(rec.id)) {
+WsSession::Source StreamService::replay_source(db::RunRecord rec, std::shared_ptr<const db::SampleTable> table,
+                                               const StreamOptions& options) {
+  // Stages: the hello, then the stored samples (row i is state seq i) in small batches, then
+  // the summary. Each call makes at most kBatch frames.
+  constexpr std::size_t kBatch = 32;
+  const bool mp = options.msgpack;
+  const unsigned fields = options.fields;
+  std::size_t next = table && options.since ? static_cast<std::size_t>(std::max(0L, *options.since + 1)) : 0;
+  bool hello_sent = false;
+  return [rec = std::move(rec), table = std::move(table), mp, fields, next, hello_sent,
+          rate = options.rate_hz](WsSession& ws) mutable {
+    if (!hello_sent) {
+      json hello = {{"type", "hello"},   {"run_id", rec.id},       {"robot", rec.robot},
+                    {"status", "ended"}, {"last_seq", rec.sample_rows - 1}, {"stream_rate_hz", rate}};
+      if (rec.summary.links) hello["links"] = *rec.summary.links;
+      ws.push(encode_frame(hello, kAllFields, mp), mp, FrameKind::hello);
+      hello_sent = true;
+      return true;
+    }
+    if (table) {
       const std::size_t nc = table->columns.size(), nr = table->rows();
-      for (std::size_t r = static_cast<std::size_t>(std::max(0L, *ws->options.since + 1)); r < nr; ++r) {
-        json f = {{"type", "state"}, {"seq", static_cast<long>(r)}, {"replayed", true}};
+      for (std::size_t k = 0; k < kBatch && next < nr; ++k, ++next) {
+        json f = {{"type", "state"}, {"seq", static_cast<long>(next)}, {"replayed", true}};
         for (std::size_t c = 0; c < nc; ++c) {
           const std::string& name = table->columns[c];
-          f[name == "t_s" ? "t" : name] = table->values[r * nc + c];
+          f[name == "t_s" ? "t" : name] = table->values[next * nc + c];
         }
-        send(f, FrameKind::state, ws->options.fields);
+        ws.push(encode_frame(f, fields, mp), mp, FrameKind::state);
       }
+      if (next < nr) return true;
     }
-  }
-  json summary = {{"type", "summary"}, {"run_id", rec.id}, {"status", db::to_string(rec.status)},
-                  {"result", rec.result_json && !rec.result_json->empty() ? json::parse(*rec.result_json) : json(nullptr)}};
-  send(summary, FrameKind::summary);
+    const api::JsonText result = rec.result_json && !rec.result_json->empty() ? api::parse_json_text(*rec.result_json)
+                                                                            : api::JsonText{};
+    json summary = {{"type", "summary"}, {"run_id", rec.id}, {"status", db::to_string(rec.status)},
+                    {"result", result.value}};
+    ws.push(encode_frame(summary, kAllFields, mp), mp, FrameKind::summary);
+    return false;
+  };
 }
 
 void StreamService::on_message(const std::string& run_id, const std::shared_ptr<WsSession>& ws, const std::string& text) {
-  json msg;
-  try {
-    msg = json::parse(text);
-  } catch (const json::parse_error&) {
-    ws->send_text(json{{"type", "error"}, {"detail", "messages must be JSON"}}.dump());
+  api::JsonText parsed = api::parse_json_text(text);
+  if (!parsed.ok()) {
+    ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "messages must be JSON: " + parsed.error}}));
+    return;
+  }
+  json msg = std::move(parsed.value);
+  if (msg.is_object() && msg.contains("auth")) {
+    HttpRequest probe;
+    probe.method = "POST";
+    probe.headers["authorization"] = "Bearer " + (msg["auth"].is_string() ? msg["auth"].get<std::string>() : std::string());
+    ws->write_authorised = ws->write_authorised || !check_auth(config_, probe);
+    ws->send_text(api::dump_json_text(json{{"type", "auth"}, {"ok", ws->write_authorised}}));
+    return;
+  }
+  if (!ws->write_authorised) {
+    ws->send_text(api::dump_json_text(json{{"type", "error"}, {"status", 401},
+                                           {"detail", "control messages need the write token: connect with "
+                                                      "Authorization: Bearer <token>, or send {\"auth\": \"<token>\"} first"}}));
     return;
   }
   auto session = manager_.session(run_id);
   if (!session) {
-    ws->send_text(json{{"type", "error"}, {"detail", "the run is not running"}}.dump());
+    ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "the run is not running"}}));
     return;
   }
   if (msg.is_object() && msg.contains("action") && msg["action"].is_string()) {
     const std::string a = msg["action"];
     auto answer = [ws, a](std::string err) {
-      ws->send_text(json{{"type", "control"}, {"action", a}, {"ok", err.empty()}, {"detail", err}}.dump());
+      ws->send_text(api::dump_json_text(json{{"type", "control"}, {"action", a}, {"ok", err.empty()}, {"detail", err}}));
     };
     if (a == "rate") {
       const json f = msg.value("realtime_factor", json(nullptr));
       if (!f.is_number() || !(f.get<double>() > 0 && f.get<double>() <= 1000)) {
-        ws->send_text(json{{"type", "error"}, {"detail", "rate needs 0 < realtime_factor <= 1000"}, {"value", f}}.dump());
+        ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "rate needs 0 < realtime_factor <= 1000"}, {"value", f}}));
         return;
       }
       session->set_rate(f.get<double>(), answer);
@@ -171,16 +214,16 @@ void StreamService::on_message(const std::string& run_id, const std::shared_ptr<
     else if (a == "resume") action = LiveSession::Action::resume;
     else if (a == "stop") action = LiveSession::Action::stop;
     else {
-      ws->send_text(json{{"type", "error"}, {"detail", "action must be pause, resume, stop or rate"}, {"value", a}}.dump());
+      ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "action must be pause, resume, stop or rate"}, {"value", a}}));
       return;
     }
     session->control(action, answer);
   } else if (msg.is_object() && msg.contains("inputs")) {
     session->change_inputs(msg["inputs"], [ws](json /*event: streamed to every subscriber*/, std::optional<api::Problem> p) {
-      if (p) ws->send_text(json{{"type", "error"}, {"problem", p->to_json()}}.dump());
+      if (p) ws->send_text(api::dump_json_text(json{{"type", "error"}, {"problem", p->to_json()}}));
     });
   } else {
-    ws->send_text(json{{"type", "error"}, {"detail", "expected {\"action\": ...} or {\"inputs\": {...}}"}}.dump());
+    ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "expected {\"action\": ...} or {\"inputs\": {...}}"}}));
   }
 }
 

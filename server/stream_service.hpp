@@ -2,7 +2,11 @@
 // GET /api/v1/runs/{id}/stream — the WebSocket stream of a run (docs/streaming.md).
 // Query: rate_hz (1..240, default 30), fields (pose,links,joints,speed,power,energy), since
 // (a state seq, to resume), encoding (json | msgpack). A running run streams live; a finished
-// one replays its stored samples after `since` (if given) and sends its summary.
+// one replays its stored samples after `since` (if given) and sends its summary. The replay is
+// made on demand, a few frames at a time as the client takes them (WsSession::Source), never
+// all at once on an io thread.
+// With a write token configured, control messages ({"action"}, {"inputs"}) need it: the upgrade
+// request's "Authorization: Bearer <token>", or a message {"auth": "<token>"} first.
 
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
@@ -10,6 +14,7 @@
 
 #include "db/run_store.hpp"
 #include "server/http_message.hpp"
+#include "server/http_session.hpp"
 #include "server/run_manager.hpp"
 #include "server/server_config.hpp"
 #include "server/ws_session.hpp"
@@ -22,14 +27,15 @@ std::optional<api::Problem> parse_stream_options(const HttpRequest& req, StreamO
 class StreamService {
  public:
   StreamService(db::RunStore& store, RunManager& manager, const ServerConfig& config, WsLimits limits = {});
-  // The HttpSession upgrade hook.
-  std::optional<HttpResponse> upgrade(boost::beast::tcp_stream& stream,
-                                      boost::beast::http::request<boost::beast::http::string_body>& req,
-                                      HttpRequest& parsed);
+  // Decides an upgrade request (reads the store: call it off the io thread); the accept part
+  // of the decision runs on the connection's strand (HttpSession).
+  UpgradeDecision decide(HttpRequest& parsed);
 
  private:
   void on_message(const std::string& run_id, const std::shared_ptr<WsSession>& ws, const std::string& text);
-  void replay_finished(const db::RunRecord& rec, const std::shared_ptr<WsSession>& ws);
+  // The replay of a finished run: hello, the stored samples after `since`, the summary.
+  static WsSession::Source replay_source(db::RunRecord rec, std::shared_ptr<const db::SampleTable> samples,
+                                         const StreamOptions& options);
 
   db::RunStore& store_;
   RunManager& manager_;

@@ -39,7 +39,15 @@ std::vector<sweep::Point> grid_of(const json& spec) {
 }
 }  // namespace
 
-SweepService::SweepService(db::RunStore& store, const ServerConfig& config) : store_(store), config_(config) {}
+SweepService::SweepService(db::RunStore& store, const ServerConfig& config, CpuBudget* cpu)
+    : cpu_(cpu), store_(store), config_(config) {}
+
+sweep::Runner SweepService::runner() const {
+  return [cpu = cpu_](const RunSpec& spec, const RunHooks& hooks) {
+    CpuBudget::Slot slot(cpu);
+    return simulate(spec, hooks);
+  };
+}
 
 SweepService::~SweepService() { shutdown(); }
 
@@ -283,6 +291,7 @@ SweepService::Work SweepService::grid_work(std::vector<sweep::Point> points, std
     for (std::size_t i : todo) subset.push_back(points[i]);  // each keeps its grid index
     sweep::SweepOptions opt;
     opt.jobs = jobs();
+    opt.runner = runner();
     opt.cancel = &live.cancel;
     opt.on_row = [&](const sweep::Row& row) { store_row(id, points[row.index], row); };
     opt.on_progress = progress_hook(live);
@@ -363,7 +372,10 @@ std::vector<db::RunRecord> SweepService::sweep_runs(const std::string& id) const
 
 HttpResponse SweepService::create_paper(HttpRequest& req) {
   bool quick = false;
-  if (!req.body.empty()) {  // the body is optional: none means the full studies
+  // The body is optional (none means the full studies), its media type is not: an empty POST
+  // without application/json is what a cross-site no-cors request sends, and it starts nothing.
+  if (!is_json_body(req)) return unsupported_media_type(req);
+  if (!req.body.empty()) {
     json body;
     if (auto refused = read_json_body(req, body)) return *refused;
     std::vector<api::FieldError> errors;
@@ -390,6 +402,7 @@ HttpResponse SweepService::create_paper(HttpRequest& req) {
     sweep::paper::Options opt;
     opt.quick = quick;
     opt.jobs = jobs();
+    opt.runner = runner();
     opt.cancel = &live.cancel;
     opt.on_row = [&](const sweep::Point& p, const sweep::Row& row) { store_row(id, p, row); };
     opt.on_progress = progress_hook(live);

@@ -26,6 +26,7 @@
 #include <thread>
 
 #include "db/run_store.hpp"
+#include "server/cpu_budget.hpp"
 #include "server/router.hpp"
 #include "server/server_config.hpp"
 #include "sweep/engine.hpp"
@@ -34,7 +35,8 @@ namespace eelab::server {
 
 class SweepService {
  public:
-  SweepService(db::RunStore& store, const ServerConfig& config);
+  // `cpu`: the server's --workers budget; every sweep point holds a slot while it runs.
+  SweepService(db::RunStore& store, const ServerConfig& config, CpuBudget* cpu = nullptr);
   ~SweepService();  // cancels running sweeps and waits for them
   void add_routes(Router& router);
   void shutdown();
@@ -78,6 +80,8 @@ class SweepService {
   void store_row(const std::string& sweep_id, const sweep::Point& point, const sweep::Row& row);
   ProgressHook progress_hook(Live& live);  // runs/s and ETA into `live`
   unsigned jobs() const;                   // threads of one sweep (--workers)
+  sweep::Runner runner() const;            // simulate, holding a CPU slot
+  CpuBudget* cpu_;
   std::size_t pending() const;             // queued or running sweeps; call with mutex_ held
   std::optional<HttpResponse> too_many() const;  // 503 at --max-pending-sweeps; call with mutex_ held
 

@@ -2,7 +2,10 @@
 
 #include <boost/asio/dispatch.hpp>
 #include <boost/asio/post.hpp>
+#include <iostream>
 #include <nlohmann/json.hpp>
+
+#include "api/json_text.hpp"
 
 namespace eelab::server {
 
@@ -11,8 +14,8 @@ namespace websocket = beast::websocket;
 namespace http = beast::http;
 using Clock = std::chrono::steady_clock;
 
-WsSession::WsSession(beast::tcp_stream&& stream, WsLimits limits)
-    : ws_(std::move(stream)), limits_(limits), timer_(ws_.get_executor()) {}
+WsSession::WsSession(beast::tcp_stream&& stream, WsLimits limits, std::shared_ptr<void> slot)
+    : ws_(std::move(stream)), limits_(limits), timer_(ws_.get_executor()), slot_(std::move(slot)) {}
 
 WsSession::~WsSession() = default;
 
@@ -29,14 +32,21 @@ void WsSession::run(http::request<http::string_body> req, std::function<void(std
   ws_.set_option(websocket::stream_base::decorator(
       [](websocket::response_type& res) { res.set(http::field::server, "eelab"); }));
   ws_.read_message_max(64 * 1024);
-  ws_.control_callback([this](websocket::frame_type, beast::string_view) { last_activity_ = Clock::now(); });
+  // A pong answering our ping shows the client reads; its own pings and pongs do not.
+  ws_.control_callback([this](websocket::frame_type kind, beast::string_view) {
+    if (kind == websocket::frame_type::pong && ping_outstanding_) {
+      ping_outstanding_ = false;
+      last_activity_ = Clock::now();
+    }
+  });
   ws_.async_accept(req, beast::bind_front_handler(&WsSession::on_accept, shared_from_this()));
 }
 
 void WsSession::on_accept(beast::error_code ec) {
   if (ec) return shutdown();
   open_ = true;
-  last_activity_ = last_ping_ = Clock::now();
+  last_activity_ = last_ping_ = last_refill_ = Clock::now();
+  tokens_ = limits_.message_burst;
   if (on_open_) on_open_(shared_from_this());
   do_read();
   timer_.expires_after(std::chrono::seconds(1));
@@ -52,11 +62,40 @@ void WsSession::do_read() {
 
 void WsSession::on_read(beast::error_code ec, std::size_t) {
   if (ec) return shutdown();  // closed by the peer, or a protocol error (Beast has sent the close frame)
-  last_activity_ = Clock::now();
   const std::string text = beast::buffers_to_string(buffer_.data());
   buffer_.consume(buffer_.size());
-  if (on_message_) on_message_(shared_from_this(), text);
+  if (!admit_message()) {
+    if (refused_ > limits_.max_refused_messages) return close(websocket::close_code::policy_error, "too many messages");
+    send_text(api::dump_json_text(nlohmann::json{
+        {"type", "error"},
+        {"detail", "too many messages: the limit is " + std::to_string(static_cast<int>(limits_.max_messages_per_s)) +
+                       " per second; this one was ignored"}}));
+  } else if (on_message_) {
+    try {
+      on_message_(shared_from_this(), text);
+    } catch (const std::exception& e) {
+      std::cerr << "eelab serve: a WebSocket message handler failed: " << e.what() << "\n";
+      send_text(api::dump_json_text(nlohmann::json{{"type", "error"}, {"detail", std::string("the message failed: ") + e.what()}}));
+    } catch (...) {
+      std::cerr << "eelab serve: a WebSocket message handler failed\n";
+      send_text(R"({"type":"error","detail":"the message failed"})");
+    }
+  }
+  if (closing_ || closed_) return;
   do_read();
+}
+
+bool WsSession::admit_message() {
+  const auto now = Clock::now();
+  tokens_ = std::min(limits_.message_burst,
+                     tokens_ + std::chrono::duration<double>(now - last_refill_).count() * limits_.max_messages_per_s);
+  last_refill_ = now;
+  if (tokens_ >= 1) {
+    tokens_ -= 1;
+    return true;
+  }
+  ++refused_;
+  return false;
 }
 
 void WsSession::deliver(std::shared_ptr<const std::string> bytes, bool binary, FrameKind kind) {
@@ -67,6 +106,22 @@ void WsSession::deliver(std::shared_ptr<const std::string> bytes, bool binary, F
 
 void WsSession::send_text(std::string text) {
   deliver(std::make_shared<const std::string>(std::move(text)), false, FrameKind::event);
+}
+
+void WsSession::push(std::shared_ptr<const std::string> bytes, bool binary, FrameKind kind) {
+  enqueue(Item{std::move(bytes), binary, kind});
+}
+
+void WsSession::pull() {
+  if (pulling_) return;  // push() -> enqueue() -> do_write() comes back here
+  pulling_ = true;
+  while (source_ && !closed_ && !closing_ && queue_.size() < limits_.max_frames / 2 &&
+         queued_bytes_ < limits_.max_bytes / 2) {
+    const std::size_t before = queue_.size();
+    if (!source_(*this)) source_ = nullptr;
+    else if (queue_.size() == before) break;  // made nothing this time
+  }
+  pulling_ = false;
 }
 
 void WsSession::enqueue(Item item) {
@@ -82,11 +137,15 @@ void WsSession::enqueue(Item item) {
     ++pending_lag_;
     ++dropped_total_;
   }
+  // Frames that cannot be dropped alone are over the bound: the client does not read.
+  if (queue_.size() > limits_.max_frames || queued_bytes_ > limits_.max_bytes)
+    return close(websocket::close_code::policy_error, "not reading");
   if (open_) do_write();
 }
 
 void WsSession::do_write() {
   if (writing_ || closed_ || !open_) return;
+  pull();
   if (pending_lag_ > 0 && !queue_.empty()) {
     // Tell the client what it missed before the next frame it gets.
     const nlohmann::json lag = {{"type", "lag"}, {"dropped", pending_lag_}, {"dropped_total", dropped_total_}};
@@ -110,6 +169,7 @@ void WsSession::do_write() {
   queue_.pop_front();
   queued_bytes_ -= item.bytes->size();
   writing_ = true;
+  write_started_ = Clock::now();
   writing_bytes_ = item.bytes;
   ws_.binary(item.binary);
   const bool last = item.kind == FrameKind::summary;
@@ -124,6 +184,7 @@ void WsSession::on_write(beast::error_code ec, std::size_t) {
   writing_ = false;
   writing_bytes_.reset();
   if (ec) return shutdown();
+  last_activity_ = Clock::now();  // the client took a frame
   do_write();
 }
 
@@ -148,11 +209,13 @@ void WsSession::close(websocket::close_code code, std::string reason) {
 void WsSession::on_tick() {
   if (closed_) return;
   const auto now = Clock::now();
-  if (now - last_activity_ > limits_.stall_timeout) {
+  const bool write_stuck = writing_ && now - write_started_ > limits_.stall_timeout;
+  if (write_stuck || now - last_activity_ > limits_.stall_timeout) {
     // No pong or message for stall_timeout: the client is not reading (1008, policy violation).
     close(websocket::close_code::policy_error, "not reading");
   } else if (now - last_ping_ >= limits_.ping_interval && !pinging_ && !closing_) {
     pinging_ = true;
+    ping_outstanding_ = true;
     last_ping_ = now;
     ws_.async_ping({}, [self = shared_from_this()](beast::error_code) { self->pinging_ = false; });
   }
@@ -172,6 +235,7 @@ void WsSession::shutdown() {
   closed_ = true;
   timer_.cancel();
   queue_.clear();
+  source_ = nullptr;
   if (on_close_) on_close_(this);
 }
 

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "api/field_path.hpp"
+#include "api/json_text.hpp"
 #include "api/run_request_json.hpp"
 
 namespace eelab::sweep {
@@ -69,15 +70,7 @@ SweepSpec parse_sweep_spec(const json& j) {
   return spec;
 }
 
-SweepSpec parse_sweep_spec_text(const std::string& text) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw api::ProblemError(api::malformed_json(e.what()));
-  }
-  return parse_sweep_spec(j);
-}
+SweepSpec parse_sweep_spec_text(const std::string& text) { return parse_sweep_spec(api::parse_json_or_problem(text)); }
 
 json sweep_spec_json(const SweepSpec& spec) {
   json axes = json::array();

@@ -309,6 +309,7 @@ Outcome run(const Grids& grids, const Options& options) {
   so.cancel = options.cancel;
   so.on_progress = options.on_progress;
   so.progress_interval_s = options.progress_interval_s;
+  so.runner = options.runner;
   so.on_row = [&](const Row& row) {
     out.rows[row.index] = row;
     if (options.on_row) options.on_row(out.plan.points[row.index], row);

@@ -83,6 +83,7 @@ struct Options {
   // Called with every finished row (one call at a time, from a worker) after it is recorded in
   // the outcome; the server stores each run as it finishes.
   std::function<void(const Point&, const Row&)> on_row;
+  Runner runner;  // default: eelab::simulate (the server holds a CPU slot around it)
 };
 
 struct Outcome {
