@@ -546,7 +546,7 @@ paths:
     post:
       tags: [sweeps]
       operationId: createPaperStudy
-      description: "The seed paper's studies (ROV Fig. 2; snake Figs. 3-6, Tables 2-3) from the server's built-in data/paper_grids.json, run as a sweep (docs/sweeps.md, `eelab paper`): 479 runs, or 83 with quick. Every run is stored under the sweep; the report is at the sweep's `report` link once it completes. No body means the full studies."
+      description: "The seed paper's studies (ROV Fig. 2; snake Figs. 3-6, Tables 2-3) from the server's built-in data/paper_grids.json, run as a sweep (docs/sweeps.md, `eelab paper`): 479 runs, or 83 with quick. Every run is stored under the sweep; the report is at the sweep's `report` link once it completes. An empty body means the full studies; the media type is still application/json (without it the answer is 415, so a cross-site no-cors POST starts nothing)."
       summary: Run the paper's studies as a sweep
       requestBody:
         required: false

@@ -140,12 +140,13 @@ void WsSession::enqueue(Item item) {
   // Frames that cannot be dropped alone are over the bound: the client does not read.
   if (queue_.size() > limits_.max_frames || queued_bytes_ > limits_.max_bytes)
     return close(websocket::close_code::policy_error, "not reading");
-  if (open_) do_write();
+  if (open_ && !pulling_) do_write();
 }
 
 void WsSession::do_write() {
-  if (writing_ || closed_ || !open_) return;
-  pull();
+  if (closed_ || !open_) return;
+  pull();  // frames it makes are queued here, not written from inside it (push() while pulling_)
+  if (writing_) return;
   if (pending_lag_ > 0 && !queue_.empty()) {
     // Tell the client what it missed before the next frame it gets.
     const nlohmann::json lag = {{"type", "lag"}, {"dropped", pending_lag_}, {"dropped_total", dropped_total_}};
@@ -184,7 +185,6 @@ void WsSession::on_write(beast::error_code ec, std::size_t) {
   writing_ = false;
   writing_bytes_.reset();
   if (ec) return shutdown();
-  last_activity_ = Clock::now();  // the client took a frame
   do_write();
 }
 

@@ -8,8 +8,9 @@
 //
 // Limits (docs/reliability.md): the queue is bounded in frames and bytes for every frame kind —
 // when frames that cannot be dropped (replies, events) alone exceed it, the client is not
-// reading and is closed with 1008. Only the client's pongs to our pings and the completion of
-// our writes count as reading: messages the client sends do not keep a non-reading client open.
+// reading and is closed with 1008. Only the client's pongs to our pings count as reading (and a
+// write pending for stall_timeout as not reading): messages the client sends do not keep a
+// non-reading client open.
 // Inbound messages are limited to `max_messages_per_s` (burst `message_burst`); a message over
 // the rate gets an error reply, and a client far over it is closed with 1008. An exception in
 // on_message is answered with an error frame and logged; it never leaves the io thread.
@@ -91,7 +92,7 @@ class WsSession : public Subscriber, public std::enable_shared_from_this<WsSessi
   bool admit_message();  // the inbound rate limit
   bool writing_ = false, open_ = false, closing_ = false, closed_ = false, pinging_ = false;
   bool ping_outstanding_ = false;  // a ping sent, its pong not yet seen
-  // last_activity_: the last sign that the client reads (a pong to our ping, a write completed).
+  // last_activity_: the last sign that the client reads (a pong to our ping).
   std::chrono::steady_clock::time_point last_activity_, last_ping_, write_started_, last_refill_;
   double tokens_ = 0;
   int refused_ = 0;

@@ -181,7 +181,11 @@ describe('sweeps', () => {
     assert.equal((await api.get('/api/v1/sweeps/nope/report')).status, 404);
     assert.equal((await api.get('/api/v1/sweeps/nope/results')).status, 404);
 
-    const full = (await api.call('POST', '/api/v1/paper')).json; // no body: the full studies
+    // No body and no media type is what a cross-site no-cors POST sends: refused, nothing starts.
+    r = await api.call('POST', '/api/v1/paper');
+    assert.equal(r.status, 415);
+    // An empty application/json body: the full studies.
+    const full = (await api.call('POST', '/api/v1/paper', { headers: { 'content-type': 'application/json' } })).json;
     assert.deepEqual(full.spec, { study: 'paper', quick: false });
     assert.equal(full.total, 479);
     assert.equal((await fetch(`${server.base}/api/v1/sweeps/${full.id}`, { method: 'DELETE' })).status, 200);
