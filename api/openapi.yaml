@@ -10,7 +10,11 @@ info:
     problem document (`application/problem+json`).
 
     Besides the responses listed per operation, any request can get: 400 for a malformed HTTP
-    request or a malformed percent-encoding in the target, 405 (with `Allow`) for a method the path
+    request, a malformed percent-encoding in the target, a path or query that is not UTF-8 once
+    decoded, or a JSON body nested deeper than 64 levels; 403 when its `Host` is not a name of the
+    server (DNS rebinding) or, for POST, PUT, PATCH, DELETE and WebSocket upgrades, when its
+    `Origin` is neither the server's own nor allowed (`--allowed-hosts`, `--allowed-origins`;
+    docs/reliability.md); 405 (with `Allow`) for a method the path
     does not have, 408 when the body does not arrive in time, 431 for headers over 16 KiB, and 503
     (with `Retry-After`) when the server is at its connection limit or the database is busy.
     Paths outside `/api/` serve the dashboard's static files.
