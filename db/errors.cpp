@@ -28,6 +28,7 @@ const char* to_string(OpenError::Reason reason) {
     case OpenError::Reason::schema_too_new: return "schema_too_new";
     case OpenError::Reason::foreign_database: return "foreign_database";
     case OpenError::Reason::io: return "io";
+    case OpenError::Reason::locked: return "locked";
   }
   return "unknown";
 }
@@ -41,6 +42,22 @@ DatabaseError::DatabaseError(int code, const std::string& message)
 bool DatabaseError::busy() const {
   const int primary = code_ & 0xff;
   return primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
+}
+
+std::string DatabaseError::cause() const {
+  switch (code_ & 0xff) {
+    case SQLITE_FULL: return "the disk or the store's size limit is full";
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED: return "the database's write lock was held by another connection for longer than the busy timeout";
+    case SQLITE_READONLY: return "the database is read-only";
+    case SQLITE_TOOBIG: return "a value is larger than the store's limit";
+    case SQLITE_IOERR: return "an I/O error (a read-only or failing file system?)";
+    case SQLITE_CANTOPEN: return "a file of the database cannot be opened";
+    case SQLITE_CORRUPT:
+    case SQLITE_NOTADB: return "the database file is damaged";
+    case SQLITE_CONSTRAINT: return "the write conflicts with the stored data";
+  }
+  return "a database error";
 }
 
 }  // namespace eelab::db

@@ -80,6 +80,7 @@ class OpenError : public StoreError {
     schema_too_new,    // written by a newer eelab (PRAGMA user_version above ours)
     foreign_database,  // a valid SQLite database that is not an eelab run store
     io,                // cannot open, lock, or switch to WAL
+    locked,            // another process has the store open (its lock file <path>.lock is held)
   };
   OpenError(Reason reason, std::string path, const std::string& detail);
   Reason reason() const { return reason_; }
@@ -98,6 +99,10 @@ class DatabaseError : public StoreError {
   DatabaseError(int code, const std::string& message);
   int code() const { return code_; }
   bool busy() const;  // SQLITE_BUSY or SQLITE_LOCKED: worth retrying (HTTP 503)
+  // What went wrong, in words for a run's message or a problem's title: "the disk or the
+  // store's size limit is full", "the database is read-only", "the write lock was held by
+  // another connection for longer than the busy timeout", "a value is too big", ...
+  std::string cause() const;
 
  private:
   int code_;

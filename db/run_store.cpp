@@ -1,9 +1,17 @@
 #include "db/run_store.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -273,6 +281,36 @@ struct Writer {
   void write_tags(const std::string& id, const std::vector<std::string>& tags) {
     for (const auto& t : tags) insert_tag.bind(1, id).bind(2, t).run();
   }
+
+  // A run recorded `failed` without result, summary or samples (its result could not be stored).
+  // No change when the run has finished meanwhile or is gone.
+  void write_failure(const std::string& id, const std::string& finished_at, const std::string& message) {
+    const std::optional<double> none;
+    finish.bind(1, std::string("failed")).bind(2, finished_at).bind(3, message);
+    for (int i = 4; i <= 10; ++i) finish.bind(i, none);
+    finish.bind(11, id).run();
+  }
+};
+
+// The message of a run whose result could not be stored.
+std::string failure_message(const std::string& status, std::exception_ptr error) {
+  std::string cause = "a store error", what;
+  try {
+    std::rethrow_exception(error);
+  } catch (const DatabaseError& e) {
+    cause = e.cause();
+    what = e.what();
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+  }
+  return "failed: the run ended " + status + " but its result could not be stored: " + cause +
+         (what.empty() ? std::string() : " (" + what + ")");
+}
+
+// A finished run whose failure record is not written yet: shown by reads, retried by the writer.
+struct Unrecorded {
+  std::string finished_at, message;
 };
 
 // Reader connections, each with its own statements, handed out one per thread at a time.
@@ -330,13 +368,31 @@ struct RunStore::Impl {
   mutable std::mutex progress_mutex;
   std::unordered_map<std::string, RunProgress> progress;
 
-  ~Impl() { stop(); }
+  mutable std::mutex unrecorded_mutex;
+  std::map<std::string, Unrecorded> unrecorded;      // guarded by unrecorded_mutex
+  std::atomic<std::size_t> unrecorded_count{0};
+  std::atomic<std::uint64_t> lost_results{0};
+  std::chrono::steady_clock::time_point next_retry;  // writer thread only
+
+  class FinishTask;  // finish_run's write (below)
+
+  int lock_fd = -1;  // flock()ed "<path>.lock" (StoreOptions::exclusive)
+
+  ~Impl() {
+    stop();
+    if (lock_fd >= 0) ::close(lock_fd);  // after every connection has closed
+  }
 
   // --- writer ------------------------------------------------------------------------------
   template <class R, class F>
   std::future<R> enqueue(F fn) {
     auto task = std::make_unique<TaskImpl<R, F>>(std::move(fn));
     auto fut = task->future();
+    push(std::move(task));
+    return fut;
+  }
+
+  void push(std::unique_ptr<Task> task) {
     {
       std::unique_lock lock(queue_mutex);
       space_ready.wait(lock, [&] { return stopping || queue.size() < options.queue_capacity; });
@@ -344,16 +400,59 @@ struct RunStore::Impl {
       queue.push_back(std::move(task));
     }
     work_ready.notify_one();
-    return fut;
+  }
+
+  // --- finished runs whose failure is not written yet --------------------------------------
+  void keep_unrecorded(const std::string& id, Unrecorded u) {
+    next_retry = std::chrono::steady_clock::now() + options.retry_interval;  // called on the writer
+    {
+      std::lock_guard lock(unrecorded_mutex);
+      unrecorded[id] = std::move(u);
+      unrecorded_count = unrecorded.size();
+    }
+    work_ready.notify_one();  // the writer starts its retries
+  }
+
+  // On the writer: writes the kept failures in one transaction; they stay kept if it fails.
+  void retry_unrecorded() noexcept {
+    std::map<std::string, Unrecorded> todo;
+    {
+      std::lock_guard lock(unrecorded_mutex);
+      todo = unrecorded;
+    }
+    if (todo.empty()) return;
+    try {
+      sql::Transaction tx(write_conn, sql::Transaction::Mode::immediate);
+      for (const auto& [id, u] : todo) writer->write_failure(id, u.finished_at, u.message);
+      tx.commit();
+    } catch (...) {
+      next_retry = std::chrono::steady_clock::now() + options.retry_interval;
+      return;
+    }
+    std::lock_guard lock(unrecorded_mutex);
+    for (const auto& [id, u] : todo) {
+      auto it = unrecorded.find(id);
+      if (it != unrecorded.end() && it->second.message == u.message) unrecorded.erase(it);
+    }
+    unrecorded_count = unrecorded.size();
   }
 
   void writer_loop() {
     std::vector<std::unique_ptr<Task>> batch;
     for (;;) {
+      if (unrecorded_count > 0 && std::chrono::steady_clock::now() >= next_retry) retry_unrecorded();
       {
         std::unique_lock lock(queue_mutex);
-        work_ready.wait(lock, [&] { return stopping || !queue.empty(); });
-        if (queue.empty()) return;  // stopping, and everything is written
+        if (unrecorded_count > 0)  // wake for the next retry even without work
+          work_ready.wait_until(lock, next_retry, [&] { return stopping || !queue.empty(); });
+        else
+          work_ready.wait(lock, [&] { return stopping || !queue.empty() || unrecorded_count > 0; });
+        if (queue.empty() && stopping) {  // everything is written; one last try for the kept failures
+          lock.unlock();
+          if (unrecorded_count > 0) retry_unrecorded();
+          return;
+        }
+        if (queue.empty()) continue;
         while (!queue.empty() && batch.size() < options.max_batch) {
           batch.push_back(std::move(queue.front()));
           queue.pop_front();
@@ -464,6 +563,17 @@ struct RunStore::Impl {
   }
 
   void attach_progress(RunRecord& r) const {
+    if (r.status != RunState::running && r.status != RunState::queued) return;
+    if (unrecorded_count > 0) {  // a finished run whose failure the store has not taken yet
+      std::lock_guard lock(unrecorded_mutex);
+      if (auto it = unrecorded.find(r.id); it != unrecorded.end()) {
+        r.status = RunState::failed;
+        r.finished_at = it->second.finished_at;
+        r.message = it->second.message;
+        r.progress.reset();
+        return;
+      }
+    }
     if (r.status != RunState::running) return;
     std::lock_guard lock(progress_mutex);
     if (auto it = progress.find(r.id); it != progress.end()) r.progress = it->second;
@@ -475,12 +585,148 @@ struct RunStore::Impl {
 };
 
 // -----------------------------------------------------------------------------------------------
+// finish_run's write. The full record goes in a savepoint of its own; when it fails with a
+// DatabaseError (disk or size limit full, a value too big...) the run is recorded failed in its
+// place, and when the batch fails as a whole the failure is kept by the store and retried.
+namespace {
+
+struct FinishData {
+  std::string id, status, finished_at, message;
+  RunSummary summary;
+  std::optional<std::string> result;
+  std::optional<std::pair<std::string, std::vector<unsigned char>>> samples;  // columns JSON, data
+  std::int64_t rows = 0;
+};
+
+}  // namespace
+
+class RunStore::Impl::FinishTask final : public Task {
+ public:
+  FinishTask(Impl& impl, FinishData d) : impl_(impl), d_(std::move(d)) {}
+  std::future<void> future() { return promise_.get_future(); }
+
+  bool execute(Writer& w) override {
+    error_ = nullptr;
+    failure_written_ = false;
+    try {
+      sql::Savepoint full(w.conn);
+      write_full(w);
+      full.release();
+      impl_.drop_progress(d_.id);
+      return true;
+    } catch (const DatabaseError&) {
+      error_ = std::current_exception();  // rolled back; the failure in its place
+    } catch (...) {
+      error_ = std::current_exception();  // ConflictError, NotFoundError: nothing to record
+      return false;
+    }
+    try {
+      w.write_failure(d_.id, d_.finished_at, failure_message(d_.status, error_));
+      failure_written_ = true;
+      impl_.drop_progress(d_.id);
+      return true;
+    } catch (...) {
+      return false;  // kept in memory by deliver()
+    }
+  }
+
+  void deliver(std::exception_ptr batch_error) override {
+    const bool store_error = batch_error || (error_ && !failure_written_ && is_database_error(error_));
+    if (store_error || (error_ && failure_written_)) ++impl_.lost_results;
+    if (store_error) {
+      const std::exception_ptr cause = batch_error && !error_ ? batch_error : error_ ? error_ : batch_error;
+      impl_.keep_unrecorded(d_.id, Unrecorded{d_.finished_at, failure_message(d_.status, cause)});
+      impl_.drop_progress(d_.id);
+      promise_.set_exception(cause);
+    } else if (error_) {
+      promise_.set_exception(error_);
+    } else {
+      promise_.set_value();
+    }
+  }
+
+ private:
+  static bool is_database_error(std::exception_ptr e) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const DatabaseError&) {
+      return true;
+    } catch (...) {
+      return false;
+    }
+  }
+
+  void write_full(Writer& w) {
+    const auto& m = d_.summary;
+    w.finish.bind(1, d_.status)
+        .bind(2, d_.finished_at)
+        .bind(3, d_.message)
+        .bind(4, m.distance_m)
+        .bind(5, m.time_s)
+        .bind(6, m.energy_j)
+        .bind(7, m.cot)
+        .bind(8, m.mean_power_w)
+        .bind(9, m.mean_speed_m_s)
+        .bind(10, m.energy_balance_residual)
+        .bind(11, d_.id)
+        .run();
+    if (w.conn.changes() == 0) w.refuse(d_.id, "queued or running");
+    w.finish_doc.bind(1, d_.result).bind(2, d_.id).run();
+    if (d_.samples) {
+      w.put_samples.bind(1, d_.id).bind(2, d_.samples->first).bind(3, d_.rows);
+      w.put_samples.bind_blob(4, d_.samples->second.data(), d_.samples->second.size());
+      w.put_samples.run();
+    }
+  }
+
+  Impl& impl_;
+  FinishData d_;
+  std::promise<void> promise_;
+  std::exception_ptr error_;
+  bool failure_written_ = false;
+};
+
+// -----------------------------------------------------------------------------------------------
 RunStore::RunStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 RunStore::RunStore(RunStore&&) noexcept = default;
 RunStore& RunStore::operator=(RunStore&&) noexcept = default;
 RunStore::~RunStore() = default;
 
 int RunStore::latest_schema_version() { return detail::latest_schema_version(); }
+
+namespace {
+
+// flock()s "<path>.lock" (created if missing, never removed: removing a lock file races with the
+// next process taking it) and writes our pid into it. Returns the descriptor, which holds the
+// lock until it is closed or the process dies (kill -9 included). A side file, not the database:
+// SQLite's own POSIX locks on the database are dropped by any close() of that file in the
+// process, and the side file keeps the -wal and -shm files out of it.
+int lock_store(const std::string& path) {
+  using R = OpenError::Reason;
+  const std::string lock_path = path + ".lock";
+  const int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw OpenError(R::io, path, "cannot open the lock file " + lock_path + ": " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    char buf[32] = {};
+    const auto n = ::pread(fd, buf, sizeof buf - 1, 0);
+    ::close(fd);
+    std::string holder(buf, n > 0 ? static_cast<std::size_t>(n) : 0);
+    while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    if (err == EWOULDBLOCK)
+      throw OpenError(R::locked, path,
+                      "another process" + (holder.empty() ? std::string() : " (pid " + holder + ")") +
+                          " has it open (" + lock_path + " is locked); stop that server or use another database");
+    throw OpenError(R::io, path, "cannot lock " + lock_path + ": " + std::strerror(err));
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) == 0 && ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
+    // the pid is informative only
+  }
+  return fd;
+}
+
+}  // namespace
 
 RunStore RunStore::open(const std::string& path, StoreOptions options) {
   using R = OpenError::Reason;
@@ -495,6 +741,7 @@ RunStore RunStore::open(const std::string& path, StoreOptions options) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   impl->options = options;
+  if (options.exclusive) impl->lock_fd = lock_store(path);  // before the database file is opened
   try {
     impl->write_conn = sql::Connection(path, SQLITE_OPEN_READWRITE | (options.create ? SQLITE_OPEN_CREATE : 0));
   } catch (const DatabaseError& e) {
@@ -512,6 +759,9 @@ RunStore RunStore::open(const std::string& path, StoreOptions options) {
       throw OpenError(R::io, path, "cannot switch to WAL mode (is the file system local?)");
     conn.exec(options.durability == Durability::full ? "PRAGMA synchronous = FULL" : "PRAGMA synchronous = NORMAL");
     conn.exec("PRAGMA foreign_keys = ON; PRAGMA cache_size = -16000;");
+    if (options.max_page_count > 0)
+      conn.exec(("PRAGMA max_page_count = " + std::to_string(options.max_page_count)).c_str());
+    if (options.max_value_bytes > 0) sqlite3_limit(conn.get(), SQLITE_LIMIT_LENGTH, options.max_value_bytes);
     detail::migrate(conn, detail::latest_schema_version());
     impl->schema_version = detail::latest_schema_version();
     conn.exec("PRAGMA optimize");
@@ -621,32 +871,19 @@ std::future<void> RunStore::finish_run(const std::string& id, FinishRun f) {
     rows = static_cast<std::int64_t>(f.samples->rows());
     samples.emplace(json(f.samples->columns).dump(), detail::pack_doubles(f.samples->values));
   }
-  Impl* impl = impl_.get();
-  return impl_->enqueue<void>([impl, id, status = std::string(to_string(f.status)),
-                               at = format_utc(f.finished_at.value_or(std::chrono::system_clock::now())),
-                               message = std::move(f.message), summary, result = std::move(result),
-                               samples = std::move(samples), rows](Writer& w) {
-    w.finish.bind(1, status)
-        .bind(2, at)
-        .bind(3, message)
-        .bind(4, summary.distance_m)
-        .bind(5, summary.time_s)
-        .bind(6, summary.energy_j)
-        .bind(7, summary.cot)
-        .bind(8, summary.mean_power_w)
-        .bind(9, summary.mean_speed_m_s)
-        .bind(10, summary.energy_balance_residual)
-        .bind(11, id)
-        .run();
-    if (w.conn.changes() == 0) w.refuse(id, "queued or running");
-    w.finish_doc.bind(1, result).bind(2, id).run();
-    if (samples) {
-      w.put_samples.bind(1, id).bind(2, samples->first).bind(3, rows);
-      w.put_samples.bind_blob(4, samples->second.data(), samples->second.size());
-      w.put_samples.run();
-    }
-    impl->drop_progress(id);
-  });
+  FinishData d;
+  d.id = id;
+  d.status = to_string(f.status);
+  d.finished_at = format_utc(f.finished_at.value_or(std::chrono::system_clock::now()));
+  d.message = std::move(f.message);
+  d.summary = summary;
+  d.result = std::move(result);
+  d.samples = std::move(samples);
+  d.rows = rows;
+  auto task = std::make_unique<Impl::FinishTask>(*impl_, std::move(d));
+  auto fut = task->future();
+  impl_->push(std::move(task));
+  return fut;
 }
 
 void RunStore::update_progress(const std::string& id, const RunProgress& progress) {
@@ -970,6 +1207,8 @@ WriterStats RunStore::writer_stats() const {
   std::lock_guard lock(impl_->queue_mutex);
   WriterStats s = impl_->stats;
   s.queued = impl_->queue.size();
+  s.unrecorded = impl_->unrecorded_count;
+  s.lost_results = impl_->lost_results;
   return s;
 }
 

@@ -9,7 +9,25 @@
 // future has resolved; a write still queued may not be visible yet.
 //
 // Errors: see db/errors.hpp. A write that fails leaves the rest of its batch unaffected (each
-// write runs in its own savepoint) and delivers its exception through its future.
+// write runs in its own savepoint) and delivers its exception through its future. A batch whose
+// BEGIN or COMMIT fails (busy past busy_timeout, disk full, I/O error) fails every write in it;
+// nothing committed before is touched.
+//
+// A finished run's record that cannot be written (finish_run; see docs/reliability.md):
+//   1. the full record (result, summary, samples) fails with a DatabaseError: in the same
+//      transaction the run is recorded `failed` without result or samples, with the message
+//      "failed: the run ended <status> but its result could not be stored: <cause> (<SQLite's
+//      error>)"; the future delivers the DatabaseError (the result is lost, the run is not);
+//   2. when even that cannot be written (the whole batch fails: lock held, disk full at COMMIT,
+//      read-only file system), the failure is kept in memory: get_run()/list_runs() show the
+//      run with that status and message at once (list filters see the stored state), and the
+//      writer retries writing it every retry_interval until the store takes it;
+//   3. if the process ends before that, the run is left queued/running in the file and the next
+//      start's mark_unfinished_as_cancelled() makes it `cancelled`, as for a crash.
+//
+// One process at a time: open() takes an exclusive flock() on the side file "<path>.lock"
+// (StoreOptions::exclusive), held until the store is destroyed or the process dies; a second
+// open while it is held throws OpenError(locked) before the database file is opened.
 
 #include <chrono>
 #include <cstdint>
@@ -38,6 +56,10 @@ struct StoreOptions {
   std::size_t max_batch = 256;              // writes per transaction at most
   std::size_t max_readers = 4;              // reader connections at most (opened on demand)
   bool verify_on_open = true;               // PRAGMA quick_check on an existing database
+  bool exclusive = true;                    // flock() "<path>.lock": one process per store
+  std::int64_t max_page_count = 0;          // PRAGMA max_page_count of the writer (0: SQLite's default)
+  int max_value_bytes = 0;                  // SQLITE_LIMIT_LENGTH of the writer (0: SQLite's default)
+  std::chrono::milliseconds retry_interval{1000};  // retries of unrecorded failures (see above)
 };
 
 struct CancelledCounts {
@@ -49,6 +71,8 @@ struct WriterStats {
   std::uint64_t failed_writes = 0;  // writes whose future holds an exception
   std::uint64_t batches = 0;        // transactions committed
   std::size_t queued = 0;           // writes waiting now
+  std::size_t unrecorded = 0;       // finished runs whose failure is not written yet (see above)
+  std::uint64_t lost_results = 0;   // finish_run calls whose result could not be stored
 };
 
 class RunStore {
@@ -72,7 +96,9 @@ class RunStore {
   // queued -> running. ConflictError if the run is not queued, NotFoundError if there is none.
   std::future<void> mark_running(const std::string& id, Timestamp started_at = std::chrono::system_clock::now());
   // queued|running -> a terminal state, with the result document, its summary and the samples.
-  // ConflictError if the run has already finished, NotFoundError if there is none.
+  // ConflictError if the run has already finished, NotFoundError if there is none. A
+  // DatabaseError when the record could not be written: the run is then recorded failed (at
+  // once, or in memory and retried; see the top of this file).
   std::future<void> finish_run(const std::string& id, FinishRun finish);
   // In memory only; returned with the run by get_run()/list_runs() until it finishes.
   void update_progress(const std::string& id, const RunProgress& progress);

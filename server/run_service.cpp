@@ -1,5 +1,6 @@
 #include "server/run_service.hpp"
 
+#include <cstdio>
 #include <future>
 #include <set>
 #include <sstream>
@@ -65,6 +66,27 @@ std::string csv_cell(const json& v) {
   return s;
 }
 
+// Records a run's end. A store that cannot take it (full, read-only, locked by another process)
+// never throws into the worker: the store then records the run failed, at once or once it can
+// (db/run_store.hpp), and this logs what was lost.
+void record_finish(db::RunStore& store, const std::string& id, db::FinishRun f) {
+  try {
+    try {
+      store.finish_run(id, std::move(f)).get();
+    } catch (const db::InputError& e) {  // a result the store refuses: the run fails, with the reason
+      db::FinishRun failed;
+      failed.status = db::RunState::failed;
+      failed.message = std::string("failed: the result could not be stored: ") + e.what();
+      store.finish_run(id, std::move(failed)).get();
+    }
+  } catch (const db::DatabaseError& e) {
+    std::fprintf(stderr, "eelab serve: run %s: its result could not be stored (%s); the run reads failed\n", id.c_str(),
+                 e.what());
+  } catch (const std::exception& e) {  // already finished, purged, the store closing
+    std::fprintf(stderr, "eelab serve: run %s: its end was not recorded: %s\n", id.c_str(), e.what());
+  }
+}
+
 // 503 when the run queue is full; 429 when too many paced sessions run at once.
 HttpResponse busy(bool paced) {
   auto r = paced ? problem_response(429, "Too many live sessions",
@@ -89,13 +111,10 @@ HttpResponse problem_for_current_exception() {
     return problem_response(404, "Not found", "no " + e.kind() + " with id \"" + e.id() + "\"");
   } catch (const db::ConflictError& e) {
     return problem_response(409, "Conflict", e.what());
-  } catch (const db::DatabaseError& e) {
-    if (e.busy()) {
-      auto r = problem_response(503, "Database busy", e.what());
-      r.set_header("Retry-After", "1");
-      return r;
-    }
-    throw;
+  } catch (const db::DatabaseError& e) {  // the store cannot take it now: nothing was written
+    auto r = problem_response(503, e.busy() ? "Database busy" : "Database unavailable", e.cause() + ": " + e.what());
+    r.set_header("Retry-After", e.busy() ? "1" : "5");
+    return r;
   }
 }
 
@@ -103,20 +122,26 @@ RunService::RunService(db::RunStore& store, const ServerConfig& config) : store_
 
 RunCallbacks RunService::callbacks() {
   RunCallbacks cb;
-  cb.on_start = [this](const std::string& id) { store_.mark_running(id).get(); };
+  cb.on_start = [this](const std::string& id) {
+    try {
+      store_.mark_running(id).get();
+    } catch (const std::exception& e) {  // the run goes on; it reads queued until its end is recorded
+      std::fprintf(stderr, "eelab serve: run %s: its start was not recorded: %s\n", id.c_str(), e.what());
+    }
+  };
   cb.on_finish = [this](const std::string& id, const RunSpec& spec, const RunResult& result) {
     db::FinishRun f;
     f.status = state_of(result.status);
     f.result_json = api::result_json(spec, result).dump();
     f.message = result.message;
     if (!result.samples.empty()) f.samples = db::SampleTable{api::sample_columns(), api::sample_values(result.samples)};
-    store_.finish_run(id, std::move(f)).get();  // durable before the run reads as finished
+    record_finish(store_, id, std::move(f));  // durable before the run reads as finished
   };
   cb.on_cancel_queued = [this](const std::string& id) {
     db::FinishRun f;
     f.status = db::RunState::cancelled;
     f.message = "cancelled before it started";
-    store_.finish_run(id, std::move(f)).get();
+    record_finish(store_, id, std::move(f));
   };
   return cb;
 }
@@ -227,7 +252,7 @@ HttpResponse RunService::create(HttpRequest& req) {
     db::FinishRun f;
     f.status = db::RunState::cancelled;
     f.message = "not started: the server was busy or stopping";
-    store_.finish_run(rec.id, std::move(f)).get();
+    record_finish(store_, rec.id, std::move(f));
     return busy(sr == SubmitResult::too_many_paced);
   }
   auto resp = json_response(201, run_document(rec));
