@@ -11,6 +11,7 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -177,6 +178,17 @@ void check_samples(const SampleTable& t) {
 
 struct Writer;
 
+bool is_database_error(std::exception_ptr e) {
+  if (!e) return false;
+  try {
+    std::rethrow_exception(e);
+  } catch (const DatabaseError&) {
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
 class Task {
  public:
   virtual ~Task() = default;
@@ -201,7 +213,12 @@ class TaskImpl final : public Task {
       return false;
     }
   }
+  // Called (on the writer) instead of losing the write when the store failed it: a
+  // DatabaseError of its own, or its batch's BEGIN/COMMIT failing.
+  std::function<void(std::exception_ptr)> on_store_error;
+
   void deliver(std::exception_ptr batch_error) override {
+    if (on_store_error && (batch_error || is_database_error(error_))) on_store_error(batch_error ? batch_error : error_);
     if (error_) promise_.set_exception(error_);
     else if (batch_error) promise_.set_exception(batch_error);
     else if constexpr (std::is_void_v<R>) promise_.set_value();
@@ -221,7 +238,7 @@ struct Writer {
   sql::Connection& conn;
   sql::Statement get_run, status_of, by_key, sweep_exists, insert_run, insert_doc, insert_tag, delete_tags,
       set_tags, set_note, mark_running, finish, finish_doc, put_samples, delete_run, cancel_runs, cancel_sweeps,
-      insert_sweep, update_sweep, get_sweep, put_report;
+      insert_sweep, update_sweep, get_sweep, put_report, final_sweep;
 
   explicit Writer(sql::Connection& c)
       : conn(c),
@@ -261,7 +278,10 @@ struct Writer {
                      "UPDATE sweeps SET status = coalesce(?, status), done = coalesce(?, done) + ?, "
                      "failed = coalesce(?, failed) + ?, message = coalesce(?, message), updated_at = ? WHERE id = ?"),
         get_sweep(c, std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = ?"),
-        put_report(c, "INSERT OR REPLACE INTO sweep_reports (sweep_id, report) VALUES (?, ?)") {}
+        put_report(c, "INSERT OR REPLACE INTO sweep_reports (sweep_id, report) VALUES (?, ?)"),
+        final_sweep(c,
+                    "UPDATE sweeps SET status = ?, message = coalesce(?, message), updated_at = ? "
+                    "WHERE id = ? AND status IN ('queued', 'running')") {}
 
   RunRecord load(const std::string& id) {
     sql::Reset r(get_run);
@@ -311,6 +331,11 @@ std::string failure_message(const std::string& status, std::exception_ptr error)
 // A finished run whose failure record is not written yet: shown by reads, retried by the writer.
 struct Unrecorded {
   std::string finished_at, message;
+};
+// A sweep's final status that could not be written (kept and retried the same way).
+struct UnrecordedSweep {
+  std::string status, updated_at;
+  std::optional<std::string> message;
 };
 
 // Reader connections, each with its own statements, handed out one per thread at a time.
@@ -370,6 +395,7 @@ struct RunStore::Impl {
 
   mutable std::mutex unrecorded_mutex;
   std::map<std::string, Unrecorded> unrecorded;      // guarded by unrecorded_mutex
+  std::map<std::string, UnrecordedSweep> unrecorded_sweeps;  // guarded by unrecorded_mutex
   std::atomic<std::size_t> unrecorded_count{0};
   std::atomic<std::uint64_t> lost_results{0};
   std::chrono::steady_clock::time_point next_retry;  // writer thread only
@@ -408,22 +434,44 @@ struct RunStore::Impl {
     {
       std::lock_guard lock(unrecorded_mutex);
       unrecorded[id] = std::move(u);
-      unrecorded_count = unrecorded.size();
+      unrecorded_count = unrecorded.size() + unrecorded_sweeps.size();
     }
     work_ready.notify_one();  // the writer starts its retries
+  }
+  void keep_unrecorded_sweep(const std::string& id, UnrecordedSweep u) {
+    next_retry = std::chrono::steady_clock::now() + options.retry_interval;  // called on the writer
+    {
+      std::lock_guard lock(unrecorded_mutex);
+      unrecorded_sweeps[id] = std::move(u);
+      unrecorded_count = unrecorded.size() + unrecorded_sweeps.size();
+    }
+    work_ready.notify_one();
+  }
+  void attach_unrecorded(SweepRecord& r) const {
+    if (unrecorded_count == 0 || (r.status != SweepState::queued && r.status != SweepState::running)) return;
+    std::lock_guard lock(unrecorded_mutex);
+    if (auto it = unrecorded_sweeps.find(r.id); it != unrecorded_sweeps.end()) {
+      r.status = parse_sweep_state(it->second.status).value_or(SweepState::failed);
+      if (it->second.message) r.message = *it->second.message;
+      r.updated_at = it->second.updated_at;
+    }
   }
 
   // On the writer: writes the kept failures in one transaction; they stay kept if it fails.
   void retry_unrecorded() noexcept {
     std::map<std::string, Unrecorded> todo;
+    std::map<std::string, UnrecordedSweep> todo_sweeps;
     {
       std::lock_guard lock(unrecorded_mutex);
       todo = unrecorded;
+      todo_sweeps = unrecorded_sweeps;
     }
-    if (todo.empty()) return;
+    if (todo.empty() && todo_sweeps.empty()) return;
     try {
       sql::Transaction tx(write_conn, sql::Transaction::Mode::immediate);
       for (const auto& [id, u] : todo) writer->write_failure(id, u.finished_at, u.message);
+      for (const auto& [id, u] : todo_sweeps)
+        writer->final_sweep.bind(1, u.status).bind(2, u.message).bind(3, u.updated_at).bind(4, id).run();
       tx.commit();
     } catch (...) {
       next_retry = std::chrono::steady_clock::now() + options.retry_interval;
@@ -434,7 +482,11 @@ struct RunStore::Impl {
       auto it = unrecorded.find(id);
       if (it != unrecorded.end() && it->second.message == u.message) unrecorded.erase(it);
     }
-    unrecorded_count = unrecorded.size();
+    for (const auto& [id, u] : todo_sweeps) {
+      auto it = unrecorded_sweeps.find(id);
+      if (it != unrecorded_sweeps.end() && it->second.updated_at == u.updated_at) unrecorded_sweeps.erase(it);
+    }
+    unrecorded_count = unrecorded.size() + unrecorded_sweeps.size();
   }
 
   void writer_loop() {
@@ -631,7 +683,7 @@ class RunStore::Impl::FinishTask final : public Task {
   }
 
   void deliver(std::exception_ptr batch_error) override {
-    const bool store_error = batch_error || (error_ && !failure_written_ && is_database_error(error_));
+    const bool store_error = batch_error || (!failure_written_ && is_database_error(error_));
     if (store_error || (error_ && failure_written_)) ++impl_.lost_results;
     if (store_error) {
       const std::exception_ptr cause = batch_error && !error_ ? batch_error : error_ ? error_ : batch_error;
@@ -646,16 +698,6 @@ class RunStore::Impl::FinishTask final : public Task {
   }
 
  private:
-  static bool is_database_error(std::exception_ptr e) {
-    try {
-      std::rethrow_exception(e);
-    } catch (const DatabaseError&) {
-      return true;
-    } catch (...) {
-      return false;
-    }
-  }
-
   void write_full(Writer& w) {
     const auto& m = d_.summary;
     w.finish.bind(1, d_.status)
@@ -1115,7 +1157,8 @@ SweepRecord RunStore::create_sweep(NewSweep in) {
 std::future<void> RunStore::update_sweep(const std::string& id, SweepUpdate u) {
   if (u.done && *u.done < 0) throw ValidationError("done", std::to_string(*u.done), ">= 0");
   if (u.failed && *u.failed < 0) throw ValidationError("failed", std::to_string(*u.failed), ">= 0");
-  return impl_->enqueue<void>([id, u, at = format_utc(std::chrono::system_clock::now())](Writer& w) {
+  const std::string at = format_utc(std::chrono::system_clock::now());
+  auto fn = [id, u, at](Writer& w) {
     w.update_sweep.bind(1, u.status ? std::optional<std::string>(to_string(*u.status)) : std::nullopt)
         .bind(2, u.done)
         .bind(3, u.done_add)
@@ -1126,7 +1169,18 @@ std::future<void> RunStore::update_sweep(const std::string& id, SweepUpdate u) {
         .bind(8, id)
         .run();
     if (w.conn.changes() == 0) throw NotFoundError("sweep", id);
-  });
+  };
+  auto task = std::make_unique<TaskImpl<void, decltype(fn)>>(std::move(fn));
+  if (u.status && *u.status != SweepState::queued && *u.status != SweepState::running) {
+    // A sweep's final status is not lost with its write: kept, shown by reads, retried.
+    Impl* impl = impl_.get();
+    task->on_store_error = [impl, id, at, status = std::string(to_string(*u.status)), message = u.message](std::exception_ptr) {
+      impl->keep_unrecorded_sweep(id, UnrecordedSweep{status, at, message});
+    };
+  }
+  auto fut = task->future();
+  impl_->push(std::move(task));
+  return fut;
 }
 
 std::optional<SweepRecord> RunStore::get_sweep(const std::string& id) const {
@@ -1135,7 +1189,9 @@ std::optional<SweepRecord> RunStore::get_sweep(const std::string& id) const {
   sql::Reset reset(s);
   s.bind(1, id);
   if (!s.step()) return std::nullopt;
-  return read_sweep(s);
+  SweepRecord rec = read_sweep(s);
+  impl_->attach_unrecorded(rec);
+  return rec;
 }
 
 std::vector<SweepRecord> RunStore::list_sweeps(std::size_t limit) const {
@@ -1146,7 +1202,10 @@ std::vector<SweepRecord> RunStore::list_sweeps(std::size_t limit) const {
   sql::Reset reset(s);
   s.bind(1, static_cast<std::int64_t>(limit));
   std::vector<SweepRecord> out;
-  while (s.step()) out.push_back(read_sweep(s));
+  while (s.step()) {
+    out.push_back(read_sweep(s));
+    impl_->attach_unrecorded(out.back());
+  }
   return out;
 }
 

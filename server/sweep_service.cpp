@@ -217,6 +217,10 @@ void SweepService::run_queued(const std::string& id, Live& live, const Work& wor
       started.status = db::SweepState::running;
       store_.update_sweep(id, started);
       fin.status = work(id, live) ? db::SweepState::cancelled : db::SweepState::completed;
+    } catch (const db::DatabaseError& e) {  // the store cannot take the points: the rest can be resumed
+      fin.status = db::SweepState::failed;
+      fin.message = "failed: a point could not be stored: " + e.cause() + " (" + e.what() + "); POST /api/v1/sweeps/" + id +
+                    "/resume runs the rest";
     } catch (const std::exception& e) {  // a store error, a run that threw past the engine
       fin.status = db::SweepState::failed;
       fin.message = std::string("failed: ") + e.what();

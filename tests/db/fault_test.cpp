@@ -132,6 +132,36 @@ TEST_F(StoreFaultTest, AFailureNotYetWrittenWhenTheStoreClosesReadsCancelledAfte
   EXPECT_EQ(store.get_run(id)->status, RunState::cancelled);
 }
 
+// A sweep's final status under the same lock: shown at once, written when the lock goes.
+TEST_F(StoreFaultTest, ASweepsFinalStatusIsKeptAndWrittenWhenTheLockGoes) {
+  StoreOptions o = fast_options();
+  o.busy_timeout = 200ms;
+  o.retry_interval = 100ms;
+  auto store = RunStore::open(path, o);
+  NewSweep ns;
+  ns.spec_json = R"({"base":{},"axes":[]})";
+  ns.total = 4;
+  ns.status = SweepState::running;
+  const auto sweep = store.create_sweep(ns);
+  sql::Connection other(path, SQLITE_OPEN_READWRITE);
+  other.exec("BEGIN IMMEDIATE");
+  SweepUpdate fin;
+  fin.status = SweepState::failed;
+  fin.message = "failed: a point could not be stored";
+  EXPECT_THROW(store.update_sweep(sweep.id, fin).get(), DatabaseError);
+  EXPECT_EQ(store.get_sweep(sweep.id)->status, SweepState::failed);
+  EXPECT_EQ(store.get_sweep(sweep.id)->message, *fin.message);
+  EXPECT_EQ(store.list_sweeps(10).front().status, SweepState::failed);
+  other.exec("COMMIT");
+  ASSERT_TRUE(wait_for([&] { return store.writer_stats().unrecorded == 0; }, 10s));
+  sql::Connection c(path, SQLITE_OPEN_READONLY);
+  sql::Statement s(c, "SELECT status, message FROM sweeps WHERE id = ?");
+  s.bind(1, sweep.id);
+  ASSERT_TRUE(s.step());
+  EXPECT_EQ(s.text(0), "failed");
+  EXPECT_EQ(s.text(1), *fin.message);
+}
+
 // A store at its size limit (PRAGMA max_page_count): the run's samples do not fit, the run is
 // recorded failed without them in the same transaction, and the store goes on.
 TEST_F(StoreFaultTest, AFullStoreRecordsTheRunFailedWithoutItsResult) {

@@ -45,6 +45,12 @@ describe('store faults', () => {
       const before = await completedRun(server.base);
       const run = await post(server.base, PACED(2));
       await waitStatus(server.base, run.id, (s) => s === 'running');
+      // A sweep of many slow points, still running when the lock is taken.
+      const sw = await api(server.base, 'POST', '/api/v1/sweeps', {
+        base: { snake: { links: 20 }, stop: { distance_m: 4 } },
+        axes: [{ path: 'gait.omega_deg_s', range: { from: 20, to: 60, step: 0.25 } }],
+      });
+      assert.equal(sw.status, 201, sw.text);
       const lock = await holdWriteLock(db);
       let lockedPost;
       try {
@@ -64,11 +70,20 @@ describe('store faults', () => {
         assert.ok(lockedPost.headers.get('retry-after'));
         // Reads go on under the lock.
         assert.deepEqual((await api(server.base, 'GET', `/api/v1/runs/${before.id}`)).json, before);
+        // The sweep fails on the point it cannot store, and says so (its final status kept in memory too).
+        const swDone = await until('the sweep to end', async () => {
+          const r = await api(server.base, 'GET', `/api/v1/sweeps/${sw.json.id}`);
+          return r.json && !['queued', 'running'].includes(r.json.status) ? r.json : null;
+        }, 30000);
+        assert.equal(swDone.status, 'failed', JSON.stringify(swDone));
+        assert.match(swDone.message, /a point could not be stored: the database's write lock was held/);
+        assert.match(swDone.message, /resume runs the rest/);
       } finally {
         await lock.release();
       }
       // The failure reaches the file within a few retries; what GET says does not change.
       await until('the failure in the file', () => sqlite(db, `SELECT status FROM runs WHERE id = '${run.id}'`)[0]?.[0] === 'failed', 15000);
+      await until('the sweep\'s status in the file', () => sqlite(db, `SELECT status FROM sweeps WHERE id = '${sw.json.id}'`)[0]?.[0] === 'failed', 15000);
       const [[msg, fin]] = sqlite(db, `SELECT message, finished_at FROM runs WHERE id = '${run.id}'`);
       const now = (await api(server.base, 'GET', `/api/v1/runs/${run.id}`)).json;
       assert.equal(msg, now.message);
