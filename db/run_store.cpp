@@ -683,7 +683,9 @@ class RunStore::Impl::FinishTask final : public Task {
   }
 
   void deliver(std::exception_ptr batch_error) override {
-    const bool store_error = batch_error || (!failure_written_ && is_database_error(error_));
+    // A conflict (already finished, purged) stays a conflict even when its batch failed too.
+    const bool store_error = (batch_error && (!error_ || is_database_error(error_))) ||
+                             (!failure_written_ && is_database_error(error_));
     if (store_error || (error_ && failure_written_)) ++impl_.lost_results;
     if (store_error) {
       const std::exception_ptr cause = batch_error && !error_ ? batch_error : error_ ? error_ : batch_error;
