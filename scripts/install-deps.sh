@@ -9,6 +9,7 @@ build_pkgs=(
   libeigen3-dev libboost-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libsundials-dev
   googletest libgtest-dev libbenchmark-dev
   wrk chromium
+  e2fsprogs mount  # tests/faults/: mkfs.ext4/e2fsck and mount/losetup for the small file systems
 )
 runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libstdc++6)
 
