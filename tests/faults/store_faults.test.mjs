@@ -36,7 +36,7 @@ function integrity(db) {
 }
 
 describe('store faults', () => {
-  test('the sqlite3 CLI holds BEGIN IMMEDIATE while a run ends: it reads failed, the server stays up, the failure is written when the lock goes', async () => {
+  test('the sqlite3 CLI holds BEGIN IMMEDIATE while a run ends: it reads failed, the server stays up, the failure is written when the lock goes', async (t) => {
     const dir = makeTemp('eelab-fault-busy-');
     temps.push(dir);
     const db = path.join(dir, 'runs.db');
@@ -57,6 +57,7 @@ describe('store faults', () => {
         // The run ends under the lock; its finish waits out the busy timeout (5 s) and fails.
         const failed = await waitStatus(server.base, run.id, finished, 30000);
         assert.equal(failed.status, 'failed', JSON.stringify(failed));
+        t.diagnostic(`run: ${failed.message}`);
         assert.match(failed.message, /ended time_limit but its result could not be stored/);
         assert.match(failed.message, /write lock was held by another connection/);
         assert.equal(failed.result, null);
@@ -76,6 +77,7 @@ describe('store faults', () => {
           return r.json && !['queued', 'running'].includes(r.json.status) ? r.json : null;
         }, 30000);
         assert.equal(swDone.status, 'failed', JSON.stringify(swDone));
+        t.diagnostic(`sweep: ${swDone.message}`);
         assert.match(swDone.message, /a point could not be stored: the database's write lock was held/);
         assert.match(swDone.message, /resume runs the rest/);
       } finally {
@@ -98,7 +100,7 @@ describe('store faults', () => {
     }
   });
 
-  test('a store on a full file system (tmpfs, size=): the run with big samples reads failed, then the store goes on', { skip: !isRoot && 'needs root (mount -t tmpfs)' }, async () => {
+  test('a store on a full file system (tmpfs, size=): the run with big samples reads failed, then the store goes on', { skip: !isRoot && 'needs root (mount -t tmpfs)' }, async (t) => {
     const dir = makeTemp('eelab-fault-full-');
     temps.push(dir);
     const fsys = mountTmpfs(dir, 8 * 1024 * 1024);
@@ -113,6 +115,7 @@ describe('store faults', () => {
       const big = await post(server.base, { stop: { max_time_s: 30 }, output: { rate_hz: 1000 } });
       const failed = await waitStatus(server.base, big.id, finished, 60000);
       assert.equal(failed.status, 'failed', JSON.stringify({ ...failed, normalized_request: undefined }));
+      t.diagnostic(`run: ${failed.message}`);
       assert.match(failed.message, /could not be stored: the disk or the store's size limit is full/);
       assert.equal(failed.result, null);
       assert.equal(await health(server.base), 200);
@@ -131,7 +134,7 @@ describe('store faults', () => {
     }
   });
 
-  test('the file system turns read-only under the server (ext4, errors=remount-ro): the run reads failed, reads go on, the next start cancels it', { skip: !isRoot && 'needs root (a loop device)' }, async () => {
+  test('the file system turns read-only under the server (ext4, errors=remount-ro): the run reads failed, reads go on, the next start cancels it', { skip: !isRoot && 'needs root (a loop device)' }, async (t) => {
     const dir = makeTemp('eelab-fault-ro-');
     temps.push(dir);
     const mnt = path.join(dir, 'mnt');
@@ -148,11 +151,13 @@ describe('store faults', () => {
       assert.ok(disk.readOnly(), 'the file system did not turn read-only');
       const failed = await waitStatus(server.base, run.id, finished, 30000);
       assert.equal(failed.status, 'failed', JSON.stringify(failed));
+      t.diagnostic(`run: ${failed.message}`);
       assert.match(failed.message, /ended time_limit but its result could not be stored/);
       assert.equal(await health(server.base), 200);
       assert.deepEqual((await api(server.base, 'GET', `/api/v1/runs/${before.id}`)).json, before);
       const refused = await api(server.base, 'POST', '/api/v1/runs', QUICK);
       assert.equal(refused.status, 503, refused.text);
+      t.diagnostic(`POST: ${refused.status} ${refused.json?.title}: ${refused.json?.detail}`);
       const stop = await server.stop();
       assert.equal(stop.code, 0, server.stderr());
       // Mounted again (writable): the completed run is intact, the unrecorded one reads cancelled.
