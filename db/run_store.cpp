@@ -178,6 +178,9 @@ void check_samples(const SampleTable& t) {
 
 struct Writer;
 
+// True when the connection has no open transaction (SQLite rolled it back after an error).
+bool rolled_back(sql::Connection& c) { return sqlite3_get_autocommit(c.get()) != 0; }
+
 bool is_database_error(std::exception_ptr e) {
   if (!e) return false;
   try {
@@ -530,6 +533,9 @@ struct RunStore::Impl {
     try {
       sql::Transaction tx(write_conn, sql::Transaction::Mode::immediate);
       for (auto& task : batch) {
+        // After some errors (I/O, disk full) SQLite rolls the whole transaction back itself: the
+        // rest of the batch must not run in autocommit, one statement at a time. It all fails.
+        if (rolled_back(write_conn)) throw DatabaseError(SQLITE_ABORT, "the transaction was rolled back after a write error");
         sql::Savepoint sp(write_conn);
         if (task->execute(*writer)) {
           sp.release();
@@ -537,6 +543,7 @@ struct RunStore::Impl {
           ++failed;
         }
       }
+      if (rolled_back(write_conn)) throw DatabaseError(SQLITE_ABORT, "the transaction was rolled back after a write error");
       tx.commit();
     } catch (...) {
       batch_error = std::current_exception();
@@ -672,6 +679,7 @@ class RunStore::Impl::FinishTask final : public Task {
       error_ = std::current_exception();  // ConflictError, NotFoundError: nothing to record
       return false;
     }
+    if (rolled_back(w.conn)) return false;  // nothing to write into: the batch fails, deliver() keeps it
     try {
       w.write_failure(d_.id, d_.finished_at, failure_message(d_.status, error_));
       failure_written_ = true;
