@@ -9,7 +9,8 @@
 //   - every run whose POST was answered 201 exists;
 //   - every run and sweep the killed file held queued/running now reads `cancelled`;
 //   - PRAGMA integrity_check and foreign_key_check are clean (while the server runs).
-// Prints the seed first (CRASH_SEED=<n> replays the same schedule), the counts at the end, and
+// Prints the seed first (CRASH_SEED=<n> replays the same kill delays and request choices; how
+// the 4 clients interleave still depends on timing), the counts at the end, and
 // exits 1 on any failed check. CRASH_SABOTAGE=1 checks the checker: after the third kill it
 // deletes one run the server answered as finished (with the sqlite3 CLI), which must fail. Bounded: CRASH_CYCLES cycles (default 50) and CRASH_BUDGET_S
 // seconds (default 300; fewer cycles than CRASH_MIN_CYCLES, default = CRASH_CYCLES, fail).
