@@ -38,7 +38,7 @@ int usage_error(const std::string& detail) {
 
 std::string default_web_root() {
   namespace fs = std::filesystem;
-  for (const fs::path p : {fs::path("web"), fs::path(EELAB_SOURCE_DIR) / "web"})
+  for (const fs::path& p : {fs::path("web"), fs::path(EELAB_SOURCE_DIR) / "web"})
     if (fs::exists(p / "index.html")) return p.string();
   return "";
 }

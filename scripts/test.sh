@@ -7,7 +7,8 @@ scripts/build.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j2
 # The REST contract and integration tests (Spectral, Prism, fuzzing) against the real server.
 scripts/test-integration.sh
-# Live sessions, the WebSocket stream, sweeps and the hardening cases against the real server.
-EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/ tests/hardening/
+# Live sessions, the WebSocket stream, sweeps, the hardening cases and real store faults
+# against the real server.
+EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/ tests/hardening/ tests/faults/
 # The dashboard in Debian's Chromium (Playwright).
 EELAB_BIN="${BUILD_DIR:-build}/eelab" scripts/test-e2e.sh
