@@ -21,6 +21,9 @@ nlohmann::json::json_pointer field_pointer(const std::string& path) {
     std::size_t j = path.find_first_of(".[", i);
     const std::string name = path.substr(i, j == std::string::npos ? std::string::npos : j - i);
     if (name.empty()) throw std::invalid_argument("malformed field path \"" + path + "\"");
+    // Field names are identifiers: no '~' or '/', which would be JSON-pointer syntax.
+    if (name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
+      throw std::invalid_argument("field names are letters, digits and _ in \"" + path + "\"");
     if (first && !kSections.count(name)) ptr += "/snake";  // "links" → snake.links
     first = false;
     ptr += "/" + name;

@@ -1,6 +1,7 @@
 #include "server/origin_check.hpp"
 
 #include <algorithm>
+#include <boost/asio/ip/address.hpp>
 #include <cctype>
 
 namespace eelab::server {
@@ -22,6 +23,14 @@ std::string host_name(const std::string& host) {
   return colon == std::string::npos ? host : host.substr(0, colon);
 }
 
+// "localhost", or an IP literal in 127.0.0.0/8 or ::1 (not a name that starts with "127.").
+bool loopback_name(const std::string& name) {
+  if (name == "localhost") return true;
+  boost::system::error_code ec;
+  const auto addr = boost::asio::ip::make_address(name, ec);
+  return !ec && addr.is_loopback();
+}
+
 bool is_wildcard(const std::string& addr) { return addr == "0.0.0.0" || addr == "::" || addr.empty(); }
 
 bool listed(const std::vector<std::string>& list, const std::string& value) {
@@ -39,7 +48,7 @@ std::optional<HttpResponse> check_host(const ServerConfig& config, const HttpReq
   if (host.empty()) return std::nullopt;  // HTTP/1.0 without Host: nothing to rebind
   if (is_wildcard(config.host) && config.allowed_hosts.empty()) return std::nullopt;
   const std::string name = host_name(host);
-  if (is_loopback(name) || name == lower(config.host) || listed(config.allowed_hosts, name)) return std::nullopt;
+  if (loopback_name(name) || name == lower(config.host) || listed(config.allowed_hosts, name)) return std::nullopt;
   return forbidden("Host not allowed", "Host \"" + req.header("host") +
                                            "\" is not a name of this server (loopback names, " + config.host +
                                            ", or --allowed-hosts)");

@@ -18,6 +18,21 @@ TEST(FieldPath, Pointers) {
     EXPECT_THROW(field_pointer(bad), std::invalid_argument) << bad;
 }
 
+// Issue 11 item 4: an index past the longest request array (199 joints) is refused before any
+// array grows to reach it; '~' and '/' (JSON-pointer syntax) are no field names (found by the
+// sweep fuzzer: "a~b" threw nlohmann's parse_error past the sweep parser).
+TEST(FieldPath, IndicesAreBoundedAndNamesAreIdentifiers) {
+  EXPECT_EQ(field_pointer("gait.phase_deg[255]").to_string(), "/gait/phase_deg/255");
+  for (const char* bad : {"thrust.tau[256]", "thrust.tau[200000000]", "thrust.tau[99999999999999999999999]", "a~b",
+                          "a~0b", "gait/x", "gait.alpha deg"})
+    EXPECT_THROW(field_pointer(bad), std::invalid_argument) << bad;
+  try {
+    field_pointer("thrust.tau[200000000]");
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("over the limit of 255"), std::string::npos) << e.what();
+  }
+}
+
 TEST(FieldPath, IndexedSetKeepsTheOtherDefaults) {
   json req = {{"robot", "rov"}};
   set_field(req, "thrust.tau[0]", 3000, default_request_for(req));

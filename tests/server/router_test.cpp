@@ -32,6 +32,18 @@ TEST(Router, MatchesParametersAndPrefersLiterals) {
   EXPECT_EQ(router.dispatch(c).body, "delete:x1");
 }
 
+// Only routes added with Where::io_thread are answered there; the others go to the blocking pool.
+TEST(Router, WhereARouteRuns) {
+  Router router;
+  router.add("GET", "/api/v1/health", [](HttpRequest&) { return named("ok"); }, Router::Where::io_thread);
+  router.add("GET", "/api/v1/runs/{id}", [](HttpRequest&) { return named("run"); });
+  EXPECT_TRUE(router.runs_on_io_thread(req("GET", "/api/v1/health")));
+  EXPECT_TRUE(router.runs_on_io_thread(req("HEAD", "/api/v1/health")));
+  EXPECT_FALSE(router.runs_on_io_thread(req("POST", "/api/v1/health")));  // a 405 is made on the pool
+  EXPECT_FALSE(router.runs_on_io_thread(req("GET", "/api/v1/runs/x")));
+  EXPECT_FALSE(router.runs_on_io_thread(req("GET", "/nowhere")));
+}
+
 TEST(Router, WrongMethodIs405WithAllow) {
   Router router;
   router.add("GET", "/api/v1/runs/{id}", [](HttpRequest&) { return named("g"); });
