@@ -22,6 +22,9 @@ const SEED = Number(process.env.RAW_FUZZ_SEED ?? (Date.now() % 2 ** 31));
 const MAX_CASES = Number(process.env.RAW_FUZZ_CASES ?? 600);
 const MAX_SECONDS = Number(process.env.RAW_FUZZ_SECONDS ?? 90);
 const BATCH = 20;
+// By hand, to explore past issue 11 item 1 until it is fixed (never in CI): no invalid UTF-8.
+const NO_BAD_UTF8 = process.env.RAW_FUZZ_NO_INVALID_UTF8 === '1';
+const noBad = (xs) => (NO_BAD_UTF8 ? xs.filter((x) => !/%(FF|C3%28|FE)|\xff|\xc0|\xfe/i.test(x)) : xs);
 
 // mulberry32: small, seedable, good enough to pick mutations.
 function rng(seed) {
@@ -86,7 +89,7 @@ async function ensureLive() {
 // ---- HTTP cases -------------------------------------------------------------------------
 
 const INVALID_UTF8 = ['\xff', '\xc3\x28', '\xe2\x82', '\xf0\x28\x8c\xbc', '\xed\xa0\x80', '\xc0\xaf'];
-const utf8Bad = () => Buffer.from(pick(INVALID_UTF8), 'latin1');
+const utf8Bad = () => (NO_BAD_UTF8 ? Buffer.from('\u00e9') : Buffer.from(pick(INVALID_UTF8), 'latin1'));
 
 function jsonBody() {
   const runs = [
@@ -107,8 +110,8 @@ function jsonBody() {
 
 function target() {
   const ids = [finishedId, liveId ?? 'x', '01ZZZZZZZZZZZZZZZZZZZZZZZZ', '%FF', '%C3%28', '..%2F..', '%', '%zz', 'a'.repeat(3000)];
-  const id = pick(ids);
-  const t = pick([
+  const id = pick(noBad(ids));
+  const t = pick(noBad([
     '/api/v1/health',
     '/api/v1/runs',
     `/api/v1/runs/${id}`,
@@ -126,7 +129,7 @@ function target() {
     `/${'%2e%2e/'.repeat(int(5))}x`,
     '*',
     'http://127.0.0.1/api/v1/health',
-  ]);
+  ]));
   let b = Buffer.from(t, 'latin1');
   if (rand() < 0.2) b = Buffer.concat([b, Buffer.from(pick(['?', '&', '#']) + 'q='), utf8Bad()]);
   if (rand() < 0.1) b = mutate(b);
@@ -153,7 +156,7 @@ function httpCase() {
   const version = pick(['HTTP/1.1', 'HTTP/1.1', 'HTTP/1.0', 'HTTP/2.0', 'HTTP/1.', 'http/1.1', '']);
   const body = ['POST', 'PATCH', 'PUT'].includes(method) || rand() < 0.1 ? jsonBody() : Buffer.alloc(0);
   const headers = [`Host: ${pick(['127.0.0.1', 'evil.example', '', '127.0.0.1:1'])}`];
-  if (rand() < 0.8) headers.push(`Content-Type: ${pick(['application/json', 'application/problem+json', 'text/plain', 'application/json; charset=\xff', ''])}`);
+  if (rand() < 0.8) headers.push(`Content-Type: ${pick(['application/json', 'application/problem+json', 'text/plain', NO_BAD_UTF8 ? 'application/json' : 'application/json; charset=\xff', ''])}`);
   const chunked = body.length > 0 && rand() < 0.35;
   if (chunked) headers.push(pick(['Transfer-Encoding: chunked', 'Transfer-Encoding: gzip, chunked', 'Transfer-Encoding: chunked, chunked']));
   else if (body.length > 0 || rand() < 0.2) {
@@ -161,9 +164,9 @@ function httpCase() {
     headers.push(`Content-Length: ${len}`);
     if (rand() < 0.1) headers.push(`Content-Length: ${body.length + 1}`);
   }
-  if (rand() < 0.2) headers.push(`Idempotency-Key: ${pick(['k', 'x'.repeat(300), '\xff\xfe'])}`);
+  if (rand() < 0.2) headers.push(`Idempotency-Key: ${pick(noBad(['k', 'x'.repeat(300), '\xff\xfe']))}`);
   if (rand() < 0.15) headers.push(`X-Big: ${'a'.repeat(pick([100, 17000, 70000]))}`);
-  if (rand() < 0.1) headers.push(pick(['NoColon', ': empty-name', 'Bad Name: x', 'X: a\rb', 'X-\x00: y', `Authorization: Bearer ${'\xff'}`]));
+  if (rand() < 0.1) headers.push(pick(['NoColon', ': empty-name', 'Bad Name: x', 'X: a\rb', 'X-\x00: y', `Authorization: Bearer ${NO_BAD_UTF8 ? 'x' : '\xff'}`]));
   if (rand() < 0.1) headers.push('Expect: 100-continue');
   if (rand() < 0.1) headers.push('Connection: close');
   let payload = body;
@@ -273,8 +276,8 @@ function wsFrames() {
 }
 
 function wsCase() {
-  const id = rand() < 0.6 ? (liveId ?? finishedId) : pick([finishedId, '%FF', '01ZZZZZZZZZZZZZZZZZZZZZZZZ']);
-  const query = pick(['', '?since=-1', '?fields=pose', '?encoding=msgpack', '?rate_hz=240', '?rate_hz=%FF']);
+  const id = rand() < 0.6 ? (liveId ?? finishedId) : pick(noBad([finishedId, '%FF', '01ZZZZZZZZZZZZZZZZZZZZZZZZ']));
+  const query = pick(noBad(['', '?since=-1', '?fields=pose', '?encoding=msgpack', '?rate_hz=240', '?rate_hz=%FF']));
   const key = pick(['dGhlIHNhbXBsZSBub25jZQ==', 'short', '']);
   const version = pick(['13', '13', '13', '8', '']);
   const handshake = Buffer.from(
@@ -359,7 +362,7 @@ test('no raw request or WebSocket frame crashes the server or gets a 5xx', { tim
       group.forEach((c, k) => {
         kinds[c.kind] += 1;
         for (const s of statuses(replies[k]))
-          if (s.status >= 500 && !(s.status === 503 && s.retryAfter)) fiveXX.push({ status: s.status, head: s.head, input: describe(c) });
+          if (s.status >= 500 && !(s.status === 503 && s.retryAfter)) fiveXX.push({ status: s.status, head: s.head, input: describe(c), b64: bytesOf(c).toString('base64') });
       });
     }
     if (!(await healthy())) {
@@ -393,7 +396,7 @@ test('no raw request or WebSocket frame crashes the server or gets a 5xx', { tim
   }
   console.log(`raw-socket fuzzer: ${cases} cases (${kinds.http} HTTP, ${kinds.ws} WebSocket) in ${((Date.now() - t0) / 1000).toFixed(1)} s, ` +
     `${crashes.length} crash(es), ${fiveXX.length} 5xx answer(s), seed ${SEED}`);
-  for (const f of fiveXX.slice(0, 10)) console.log(`5xx: ${f.head.split('\r\n')[0]} <- ${f.input}`);
+  for (const f of fiveXX.slice(0, 10)) console.log(`5xx: ${f.head.split('\r\n')[0]} <- ${f.input}\n  base64: ${f.b64}`);
   assert.equal(crashes.length, 0, `${crashes.length} crash(es); seed ${SEED}`);
   assert.equal(fiveXX.length, 0, `${fiveXX.length} 5xx answer(s); seed ${SEED}`);
 });
