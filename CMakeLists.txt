@@ -29,6 +29,17 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/eelab/version.
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
+# libFuzzer targets (tests/fuzz, scripts/fuzz.sh): clang only; every library is then built with
+# coverage instrumentation and ASan+UBSan, so use a separate build dir (build-fuzz).
+option(EELAB_FUZZ "Build the libFuzzer targets in tests/fuzz (clang only)" OFF)
+if(EELAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "EELAB_FUZZ needs clang (e.g. -DCMAKE_CXX_COMPILER=clang++-14), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # models/: pure numerics, Eigen only.
 add_library(eelab_models
   models/gait.cpp
@@ -119,6 +130,9 @@ target_link_libraries(eelab PRIVATE eelab_sweep)
 if(EELAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(EELAB_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(EELAB_BUILD_BENCH)
   find_package(benchmark QUIET)

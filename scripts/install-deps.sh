@@ -9,6 +9,7 @@ build_pkgs=(
   libeigen3-dev libboost-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libsundials-dev
   googletest libgtest-dev libbenchmark-dev
   wrk chromium
+  clang-14 libclang-rt-14-dev
 )
 runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libstdc++6)
 
