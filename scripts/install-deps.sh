@@ -10,6 +10,7 @@ build_pkgs=(
   googletest libgtest-dev libbenchmark-dev
   wrk chromium
   e2fsprogs mount  # tests/faults/: mkfs.ext4/e2fsck and mount/losetup for the small file systems
+  clang-14 libclang-rt-14-dev  # scripts/fuzz.sh (libFuzzer) and scripts/tsan.sh
 )
 runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libstdc++6)
 
