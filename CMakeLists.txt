@@ -98,6 +98,7 @@ add_library(eelab_server
   server/run_service.cpp
   server/live_session.cpp
   server/ws_session.cpp
+  server/stream_message.cpp
   server/stream_service.cpp
   server/sweep_results.cpp
   server/sweep_service.cpp)

@@ -13,6 +13,23 @@ namespace eelab::server {
 namespace beast = boost::beast;
 namespace http = beast::http;
 
+std::optional<HttpResponse> read_request_head(const UpgradeRequest& msg, HttpRequest& req) {
+  req.method = std::string(msg.method_string());
+  if (!parse_target(std::string(msg.target()), req.path, req.query))
+    return problem_response(400, "Bad request", "malformed percent-encoding in the request target");
+  if (!api::is_valid_utf8(req.path))
+    return problem_response(400, "Bad request", "the request path is not valid UTF-8 after percent-decoding");
+  for (const auto& [k, v] : req.query)
+    if (!api::is_valid_utf8(k) || !api::is_valid_utf8(v))
+      return problem_response(400, "Bad request", "a query parameter is not valid UTF-8 after percent-decoding");
+  for (const auto& f : msg) {
+    std::string name(f.name_string());
+    for (auto& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    req.headers[name] = std::string(f.value());
+  }
+  return std::nullopt;
+}
+
 HttpSession::HttpSession(boost::asio::ip::tcp::socket&& socket, const ServerConfig& config,
                          const RequestHandler& handler, const UpgradeHandler& upgrade,
                          std::shared_ptr<ConnectionSlot> slot, bool over_limit)
@@ -71,20 +88,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
     return send(std::move(r), false);
   }
   HttpRequest req;
-  req.method = std::string(msg.method_string());
-  if (!parse_target(std::string(msg.target()), req.path, req.query))
-    return send(problem_response(400, "Bad request", "malformed percent-encoding in the request target"), keep_alive);
-  if (!api::is_valid_utf8(req.path))
-    return send(problem_response(400, "Bad request", "the request path is not valid UTF-8 after percent-decoding"), keep_alive);
-  for (const auto& [k, v] : req.query)
-    if (!api::is_valid_utf8(k) || !api::is_valid_utf8(v))
-      return send(problem_response(400, "Bad request", "a query parameter is not valid UTF-8 after percent-decoding"),
-                  keep_alive);
-  for (const auto& f : msg) {
-    std::string name(f.name_string());
-    for (auto& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    req.headers[name] = std::string(f.value());
-  }
+  if (auto refused = read_request_head(msg, req)) return send(std::move(*refused), keep_alive);
   head_ = req.method == "HEAD";
   keep_alive_ = keep_alive;
   auto self = shared_from_this();

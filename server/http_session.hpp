@@ -46,6 +46,11 @@ struct UpgradeDecision {
 using Decide = std::function<void(UpgradeDecision)>;  // callable from any thread, once
 using UpgradeHandler = std::function<void(HttpRequest&& parsed, Decide decide)>;
 
+// The plain request of a parsed Beast message (method, decoded path and query, lower-case
+// headers; not the body): the answer that refuses it (400 for a malformed escape or a path or
+// query that is not UTF-8 once decoded), or nothing when `out` is ready.
+std::optional<HttpResponse> read_request_head(const UpgradeRequest& msg, HttpRequest& out);
+
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(boost::asio::ip::tcp::socket&& socket, const ServerConfig& config, const RequestHandler& handler,

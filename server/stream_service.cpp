@@ -6,6 +6,7 @@
 #include "api/json_text.hpp"
 #include "server/auth.hpp"
 #include "server/router.hpp"
+#include "server/stream_message.hpp"
 
 namespace eelab::server {
 
@@ -100,7 +101,7 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
                                                                       std::shared_ptr<ConnectionSlot> slot) {
       auto ws = std::make_shared<WsSession>(std::move(stream), limits, std::move(slot));
       ws->options = opts;
-      ws->write_authorised = write_authorised;
+      ws->client.write_authorised = write_authorised;
       ws->run(
           std::move(req), [live](std::shared_ptr<WsSession> self) { live->subscribe(self); },
           [this, id](std::shared_ptr<WsSession> self, const std::string& text) { on_message(id, self, text); },
@@ -170,61 +171,8 @@ WsSession::Source StreamService::replay_source(db::RunRecord rec, std::shared_pt
 }
 
 void StreamService::on_message(const std::string& run_id, const std::shared_ptr<WsSession>& ws, const std::string& text) {
-  api::JsonText parsed = api::parse_json_text(text);
-  if (!parsed.ok()) {
-    ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "messages must be JSON: " + parsed.error}}));
-    return;
-  }
-  json msg = std::move(parsed.value);
-  if (msg.is_object() && msg.contains("auth")) {
-    HttpRequest probe;
-    probe.method = "POST";
-    probe.headers["authorization"] = "Bearer " + (msg["auth"].is_string() ? msg["auth"].get<std::string>() : std::string());
-    ws->write_authorised = ws->write_authorised || !check_auth(config_, probe);
-    ws->send_text(api::dump_json_text(json{{"type", "auth"}, {"ok", ws->write_authorised}}));
-    return;
-  }
-  if (!ws->write_authorised) {
-    ws->send_text(api::dump_json_text(json{{"type", "error"}, {"status", 401},
-                                           {"detail", "control messages need the write token: connect with "
-                                                      "Authorization: Bearer <token>, or send {\"auth\": \"<token>\"} first"}}));
-    return;
-  }
-  auto session = manager_.session(run_id);
-  if (!session) {
-    ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "the run is not running"}}));
-    return;
-  }
-  if (msg.is_object() && msg.contains("action") && msg["action"].is_string()) {
-    const std::string a = msg["action"];
-    auto answer = [ws, a](std::string err) {
-      ws->send_text(api::dump_json_text(json{{"type", "control"}, {"action", a}, {"ok", err.empty()}, {"detail", err}}));
-    };
-    if (a == "rate") {
-      const json f = msg.value("realtime_factor", json(nullptr));
-      if (!f.is_number() || !(f.get<double>() > 0 && f.get<double>() <= 1000)) {
-        ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "rate needs 0 < realtime_factor <= 1000"}, {"value", f}}));
-        return;
-      }
-      session->set_rate(f.get<double>(), answer);
-      return;
-    }
-    LiveSession::Action action;
-    if (a == "pause") action = LiveSession::Action::pause;
-    else if (a == "resume") action = LiveSession::Action::resume;
-    else if (a == "stop") action = LiveSession::Action::stop;
-    else {
-      ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "action must be pause, resume, stop or rate"}, {"value", a}}));
-      return;
-    }
-    session->control(action, answer);
-  } else if (msg.is_object() && msg.contains("inputs")) {
-    session->change_inputs(msg["inputs"], [ws](json /*event: streamed to every subscriber*/, std::optional<api::Problem> p) {
-      if (p) ws->send_text(api::dump_json_text(json{{"type", "error"}, {"problem", p->to_json()}}));
-    });
-  } else {
-    ws->send_text(api::dump_json_text(json{{"type", "error"}, {"detail", "expected {\"action\": ...} or {\"inputs\": {...}}"}}));
-  }
+  handle_stream_message(config_, manager_.session(run_id), ws->client, text,
+                        [ws](std::string reply) { ws->send_text(std::move(reply)); });
 }
 
 }  // namespace eelab::server

@@ -26,6 +26,7 @@
 #include <mutex>
 
 #include "server/live_session.hpp"
+#include "server/stream_message.hpp"
 
 namespace eelab::server {
 
@@ -61,7 +62,7 @@ class WsSession : public Subscriber, public std::enable_shared_from_this<WsSessi
   using Source = std::function<bool(WsSession&)>;
   void set_source(Source source) { source_ = std::move(source); }
   void push(std::shared_ptr<const std::string> bytes, bool binary, FrameKind kind);  // on the strand
-  bool write_authorised = false;  // may send control actions (the write token, when one is set)
+  StreamClient client;  // what the client may do (server/stream_message.hpp)
   std::uint64_t dropped() const { return dropped_total_; }
 
  private:

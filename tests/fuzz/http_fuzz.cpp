@@ -1,9 +1,9 @@
 // libFuzzer target: raw HTTP bytes through the path a connection takes, without a socket.
-// Beast's request_parser (with the server's header and body limits) -> server::parse_target ->
-// an HttpRequest -> check_auth -> the real Router with the real RunService, SweepService,
-// meta routes and fallback over a temporary SQLite store, assembled as cli/serve_command.cpp
-// does. WebSocket upgrades go to StreamService::upgrade with an unconnected tcp_stream (its
-// refusals are checked; an accepted upgrade fails on the closed socket). The literal "@RUN@"
+// Beast's request_parser (with the server's header and body limits) -> server::read_request_head
+// (as HttpSession) -> the Host and Origin checks -> check_auth -> the real Router with the real
+// RunService, SweepService, meta routes and fallback over a temporary SQLite store, assembled
+// as cli/serve_command.cpp does. WebSocket upgrades go to StreamService::decide (its refusals
+// are checked; an accepted upgrade is run on an unconnected tcp_stream and fails on it). The literal "@RUN@"
 // in the input is replaced by the id of a completed run made at start-up, so the fuzzer can
 // reach the per-run routes. A finding: an exception escaping what the server would call, a
 // 500, or a sanitizer report (a 503 from a full queue or a busy store is allowed).
@@ -22,7 +22,9 @@
 #include "db/run_store.hpp"
 #include "fuzz_util.hpp"
 #include "server/auth.hpp"
+#include "server/http_session.hpp"
 #include "server/meta_handlers.hpp"
+#include "server/origin_check.hpp"
 #include "server/router.hpp"
 #include "server/run_manager.hpp"
 #include "server/run_service.hpp"
@@ -77,6 +79,8 @@ struct Server {
   }
   // As serve_command.cpp's request handler.
   server::HttpResponse handle(server::HttpRequest& req) {
+    if (auto refused = server::check_host(config, req)) return *refused;
+    if (auto refused = server::check_origin(config, req, false)) return *refused;
     if (auto denied = server::check_auth(config, req)) return *denied;
     try {
       return router.dispatch(req);
@@ -151,18 +155,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   auto& msg = parser.get();
   server::HttpRequest req;
-  req.method = std::string(msg.method_string());
-  if (!server::parse_target(std::string(msg.target()), req.path, req.query)) return 0;  // 400
-  for (const auto& f : msg) {
-    std::string name(f.name_string());
-    for (auto& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    req.headers[name] = std::string(f.value());
-  }
   try {
+    if (auto refused = server::read_request_head(msg, req)) {
+      check_response(*refused, "the request head");
+      return 0;
+    }
     if (boost::beast::websocket::is_upgrade(msg)) {
+      if (auto refused = server::check_host(g_server->config, req)) return check_response(*refused, "Host"), 0;
+      if (auto refused = server::check_origin(g_server->config, req, true)) return check_response(*refused, "Origin"), 0;
+      server::UpgradeDecision d = g_server->streams.decide(req);
+      if (d.refused) {
+        check_response(*d.refused, "the WebSocket upgrade");
+        return 0;
+      }
       boost::asio::io_context io;
       boost::beast::tcp_stream stream(io);  // never connected
-      if (auto refused = g_server->streams.upgrade(stream, msg, req)) check_response(*refused, "the WebSocket upgrade");
+      d.accept(std::move(stream), std::move(msg), nullptr);
       io.run_for(std::chrono::milliseconds(50));  // the accepted session fails on the closed socket and ends
       return 0;
     }
