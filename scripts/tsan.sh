@@ -24,7 +24,7 @@ logs="$PWD/$BUILD/tsan-logs"
 rm -rf "$logs"
 mkdir -p "$logs"
 # log_path: one file per process (the servers the Node tests start write theirs there too).
-export TSAN_OPTIONS="log_path=$logs/tsan halt_on_error=0 second_deadlock_stack=1 history_size=4"
+export TSAN_OPTIONS="log_path=$logs/tsan halt_on_error=0 second_deadlock_stack=1 history_size=4 suppressions=$PWD/tests/tsan.supp"
 rc=0
 echo "== unit tests under TSan"
 ctest --test-dir "$BUILD" -L unit --output-on-failure -j2 --timeout 600 || rc=1
