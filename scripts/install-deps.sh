@@ -25,7 +25,7 @@ test_pkgs=(chromium wrk ca-certificates)
 # SQLite, yaml-cpp and the C++ runtime.
 runtime_pkgs=(
   libsundials-cvodes6 libsundials-nvecserial6 libsundials-sunlinsol3 libsundials-sunmatrix4
-  libsundials-sunnonlinsol3 libsqlite3-0 libyaml-cpp0.7 libstdc++6
+  libsqlite3-0 libyaml-cpp0.7 libstdc++6
 )
 
 # Node.js: the tests need >= 20 (Playwright 1.66, the lockfile's tooling); Debian 12 ships 18.
