@@ -2,6 +2,11 @@
 #   docker build -f docker/Dockerfile -t eelab .
 #   docker run --rm eelab simulate --preset snake --pretty
 # Both stages install their packages with scripts/install-deps.sh, as README and CI do.
+# No Docker engine on the development and CI machines: this file has not been built there.
+# scripts/fresh-machine-test.sh stands in for it (the same install-deps.sh in an empty
+# debootstrapped bookworm root, then the README's commands), and scripts/check-deps.sh checks the
+# lists against what a build used, the runtime list (EELAB_DEPS=runtime) against `ldd eelab`.
+# See docker/README.md.
 
 FROM debian:bookworm AS build
 WORKDIR /src
