@@ -21,12 +21,10 @@ native_pkgs=(
 # Tests and tools beyond the C++ unit tests: Chromium for Playwright, wrk for the load scripts,
 # ca-certificates for npm's HTTPS.
 test_pkgs=(chromium wrk ca-certificates)
-# `ldd build/eelab`: SUNDIALS (CVODES, the serial N_Vector, the dense matrix and linear solver),
-# SQLite, yaml-cpp and the C++ runtime.
-runtime_pkgs=(
-  libsundials-cvodes6 libsundials-nvecserial6 libsundials-sunlinsol3 libsundials-sunmatrix4
-  libsqlite3-0 libyaml-cpp0.7 libstdc++6
-)
+# The shared libraries of build/eelab (its NEEDED entries; CVODES carries the serial N_Vector, the
+# dense matrix and solvers in Debian's libsundials_cvodes.so.6). scripts/check-deps.sh checks this
+# list against `ldd build/eelab`.
+runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libstdc++6)
 
 # Node.js: the tests need >= 20 (Playwright 1.66, the lockfile's tooling); Debian 12 ships 18.
 # When `node` is missing or older, Debian's nodejs + npm are installed, and with that npm the
