@@ -171,6 +171,9 @@ mkdir -p "$root/usr/local/share/ca-certificates"
 for crt in /usr/local/share/ca-certificates/*.crt; do [ -f "$crt" ] && cp "$crt" "$root/usr/local/share/ca-certificates/"; done
 printf '#!/bin/sh\n# fresh-machine-test: no services start in the root\nexit 101\n' >"$root/usr/sbin/policy-rc.d"
 chmod 755 "$root/usr/sbin/policy-rc.d"
+# A throwaway root: dpkg need not fsync every file it unpacks (Debian's Docker images do the same);
+# what is installed does not change.
+printf 'force-unsafe-io\n' >"$root/etc/dpkg/dpkg.cfg.d/fresh-machine-test-unsafe-io"
 [ -s "$root/etc/hosts" ] || printf '127.0.0.1\tlocalhost\n::1\tlocalhost ip6-localhost ip6-loopback\n' >"$root/etc/hosts"
 mkdir -p "$root/root/.npm"
 
