@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# shellcheck disable=SC2317  # cleanup and print_phases run from the EXIT trap
 # The README's two commands on a fresh Debian 12 machine (issue 10), which this machine's own
 # state cannot fake:
 #   1. a minimal Debian 12 root: `debootstrap --variant=minbase bookworm` from the mirror in this
@@ -21,7 +22,9 @@
 # Other settings: EELAB_FRESH_WORK (where the root is made, default /var/tmp),
 # EELAB_FRESH_TEST_TIMEOUT (s, default 4200), EELAB_FRESH_KEEP=1 (keep the root for a look).
 set -euo pipefail
-
+# All of it is one { … } block, which bash reads in full before it runs any of it: a checkout that
+# changes under a running test (this file edited, a branch switched) cannot change what it does.
+{
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 cache="${EELAB_FRESH_CACHE:-${XDG_CACHE_HOME:-/var/cache}/eelab-fresh}"
 port="${EELAB_FRESH_PORT:-8080}"
@@ -47,8 +50,8 @@ print_phases() {
   phase ""
   say "phase timings:"
   local i
-  for i in "${!phase_names[@]}"; do printf '  %-44s %6d s\n' "${phase_names[$i]}" "${phase_secs[$i]}"; done
-  printf '  %-44s %6d s\n' "total" $((SECONDS - t_start))
+  for i in "${!phase_names[@]}"; do printf '  %-52s %6d s\n' "${phase_names[$i]}" "${phase_secs[$i]}"; done
+  printf '  %-52s %6d s\n' "total" $((SECONDS - t_start))
 }
 
 # --- cleanup on every exit path ----------------------------------------------------------------
@@ -237,3 +240,5 @@ else
   rc=0; wait "$ns_pid" || rc=$?
   say "the server stopped on SIGTERM (exit $rc)"
 fi
+exit 0
+}
