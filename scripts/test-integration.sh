@@ -13,11 +13,11 @@ cd "$(dirname "$0")/.."
 build_dir="${BUILD_DIR:-build}"
 
 for tool in node npm cmake sqlite3; do
-  command -v "$tool" >/dev/null || { echo "test-integration: $tool is missing (scripts/install-deps.sh installs cmake and sqlite3; Node >= 20 with npm is needed)" >&2; exit 1; }
+  command -v "$tool" >/dev/null || { echo "test-integration: $tool is missing (scripts/install-deps.sh installs them, Node.js >= 20 included)" >&2; exit 1; }
 done
 node_major="$(node -p 'process.versions.node.split(".")[0]')"
 if [ "$node_major" -lt 20 ]; then
-  echo "test-integration: Node $(node --version) is too old, 20 or newer is needed" >&2
+  echo "test-integration: Node $(node --version) is too old, 20 or newer is needed (scripts/install-deps.sh installs 20 when node is older)" >&2
   exit 1
 fi
 
