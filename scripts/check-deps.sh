@@ -9,7 +9,7 @@
 #   - the compiler's dependency files (*.o.d, from -MD; or `ninja -t deps`): every header;
 #   - `ldd` of the eelab binary: its shared libraries (checked against EELAB_DEPS=runtime, the
 #     runtime image's list);
-#   - the tools the scripts run: git (CMake), sqlite3 and chromium (tests), node and npm.
+#   - the tools the scripts run: git (CMake), sqlite3 and chromium (tests), wrk (load scripts), node, npm.
 # Each path goes through `dpkg -S` (its realpath when dpkg does not know the path itself: the
 # alternatives, /usr-merge). It fails, naming the package and the paths, when a package is not in
 # the closure of install-deps.sh's list over the installed packages' Depends and Pre-Depends
@@ -59,7 +59,7 @@ n_headers=$(wc -l <"$tmp/headers")
 cat "$tmp/headers" >>"$tmp/used"
 
 # Tools the scripts and tests run.
-for t in git sqlite3 chromium node npm; do
+for t in git sqlite3 chromium wrk node npm; do
   p="$(command -v "$t" 2>/dev/null || true)"
   if [ -z "$p" ]; then
     echo "check-deps: note: $t is not on PATH here (scripts/install-deps.sh installs it)" >&2

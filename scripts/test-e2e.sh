@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The dashboard's end-to-end tests (tests/e2e, Playwright) in Debian's Chromium against the real
-# `eelab serve` (EELAB_BIN, default build/eelab; it is not built here). Installs what is missing:
-# the npm devDependencies (package-lock.json) and the chromium package.
+# `eelab serve` (EELAB_BIN, default build/eelab; it is not built here). Installs the npm
+# devDependencies (package-lock.json) when they are missing; Chromium comes from install-deps.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export EELAB_BIN="${EELAB_BIN:-${BUILD_DIR:-build}/eelab}"
@@ -12,10 +12,10 @@ fi
 if [ ! -d node_modules/@playwright/test ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error
 fi
-if [ ! -x /usr/bin/chromium ]; then
-  SUDO=""
-  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends chromium >/dev/null
+if [ ! -x "${CHROMIUM_BIN:-/usr/bin/chromium}" ]; then
+  # Not installed here on purpose: scripts/install-deps.sh is the one list (a package missing from
+  # it must make scripts/fresh-machine-test.sh fail, not be patched up on the way).
+  echo "test-e2e: ${CHROMIUM_BIN:-/usr/bin/chromium} not found; scripts/install-deps.sh installs Debian's chromium" >&2
+  exit 1
 fi
 exec npx playwright test "$@"
