@@ -231,7 +231,12 @@ done
 say "GET /api/v1/runs/$id: completed, $(jq -c '{robot, time_s: .result.time_s, distance_m: .result.distance_m, energy_j: .result.energy_j, cot: .result.cot}' <<<"$run")"
 
 phase "stop the server"
-init="$(awk '{ print $1 }' "/proc/$ns_pid/task/$ns_pid/children" 2>/dev/null || true)"
+# The namespace's init (the server: run.sh execs it) is the unshare's child in another PID
+# namespace; its other child is the process substitution that stamps the output.
+init="" my_ns="$(readlink /proc/self/ns/pid)"
+for c in $(cat "/proc/$ns_pid/task/$ns_pid/children" 2>/dev/null || true); do
+  [ "$(readlink "/proc/$c/ns/pid" 2>/dev/null || echo "$my_ns")" != "$my_ns" ] && init="$c"
+done
 if [ -n "$init" ]; then kill -TERM "$init" 2>/dev/null || true; fi
 for _ in $(seq 1 150); do kill -0 "$ns_pid" 2>/dev/null || break; sleep 0.1; done
 if kill -0 "$ns_pid" 2>/dev/null; then
