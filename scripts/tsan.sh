@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # ThreadSanitizer: builds the unit tests and eelab with clang-14 -fsanitize=thread in
 # build-tsan/, runs the unit tests (ctest -L unit) and the server's integration tests
-# (tests/stream, tests/sweeps, tests/fuzz/raw_socket.test.mjs with a short budget) against the
+# (tests/stream, tests/sweeps, tests/hardening, tests/fuzz/raw_socket.test.mjs with a short budget) against the
 # TSan eelab (EELAB_BIN). Every TSan report of every process goes to build-tsan/tsan-logs/; the
 # script prints each report's first lines (the two stacks' tops) and exits 1 if there is any
 # report or a test fails.  TSAN_JOBS=2: build parallelism.  TSAN_SKIP_NODE=1: unit tests only.
+# TSAN_NODE_TESTS="tests/stream/": the Node test folders run against the TSan server.
 set -uo pipefail
 cd "$(dirname "$0")/.."
 BUILD=${TSAN_BUILD_DIR:-build-tsan}
@@ -32,7 +33,8 @@ unit_done=$(date +%s)
 echo "tsan: unit tests in $(( unit_done - built )) s"
 if [ "${TSAN_SKIP_NODE:-0}" != 1 ]; then
   echo "== server integration tests against the TSan eelab"
-  EELAB_BIN="$BUILD/eelab" node --test tests/stream/ tests/sweeps/ || rc=1
+  # shellcheck disable=SC2086
+  EELAB_BIN="$BUILD/eelab" node --test ${TSAN_NODE_TESTS:-tests/stream/ tests/sweeps/ tests/hardening/} || rc=1
   EELAB_BIN="$BUILD/eelab" RAW_FUZZ_CASES=${TSAN_RAW_CASES:-200} RAW_FUZZ_SECONDS=${TSAN_RAW_SECONDS:-60} \
     node --test tests/fuzz/raw_socket.test.mjs || rc=1
   echo "tsan: integration tests in $(( $(date +%s) - unit_done )) s"
