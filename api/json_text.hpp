@@ -18,7 +18,7 @@ inline constexpr int kMaxJsonDepth = 64;
 
 struct JsonText {
   nlohmann::json value;
-  std::string error;  // empty when the text parsed
+  std::string error;  // empty when the text parsed; valid UTF-8 (the parser quotes the input)
   bool ok() const { return error.empty(); }
 };
 
@@ -29,6 +29,9 @@ nlohmann::json parse_json_or_problem(std::string_view text, int max_depth = kMax
 
 // Serialises `j` (indent < 0: compact); invalid UTF-8 becomes U+FFFD, never an exception.
 std::string dump_json_text(const nlohmann::json& j, int indent = -1);
+
+// `s` with every byte that does not start a well-formed sequence replaced by U+FFFD.
+std::string to_valid_utf8(std::string_view s);
 
 // True when `s` is well-formed UTF-8 (no overlong forms, surrogates or code points > U+10FFFF).
 bool is_valid_utf8(std::string_view s);

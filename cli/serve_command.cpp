@@ -5,6 +5,7 @@
 #include <iostream>
 #include <thread>
 
+#include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
 #include "db/run_store.hpp"
@@ -32,7 +33,7 @@ int usage_error(const std::string& detail) {
   p.title = "Invalid server configuration";
   p.status = 400;
   p.detail = detail;
-  std::cerr << p.to_json().dump(2) << "\n";
+  std::cerr << api::dump_json_text(p.to_json(), 2) << "\n";
   return 2;
 }
 

@@ -184,7 +184,7 @@ int sweep_command(const std::vector<std::string>& args) {
     sweep::check_axes(spec.axes);
     sweep::grid_size(spec.axes);
     if (print_sweep) {
-      std::cout << sweep::sweep_spec_json(spec).dump(2) << "\n";
+      std::cout << api::dump_json_text(sweep::sweep_spec_json(spec), 2) << "\n";
       return 0;
     }
 

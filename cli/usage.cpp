@@ -1,12 +1,14 @@
 #include "cli/usage.hpp"
 
+#include "api/json_text.hpp"
+
 #include <iostream>
 #include <stdexcept>
 
 namespace eelab::cli {
 
 int print_problem(const api::Problem& problem) {
-  std::cerr << problem.to_json().dump(2) << "\n";
+  std::cerr << api::dump_json_text(problem.to_json(), 2) << "\n";
   return 2;
 }
 

@@ -23,7 +23,7 @@ std::string fnv1a_hex(const std::string& text) {
   return buf;
 }
 
-std::string cell_text(const json& value) { return value.is_string() ? value.get<std::string>() : value.dump(); }
+std::string cell_text(const json& value) { return value.is_string() ? value.get<std::string>() : api::dump_json_text(value); }
 
 void check_axes(const std::vector<Axis>& axes) {
   std::map<std::string, std::string> seen;  // JSON pointer → path as written
@@ -88,7 +88,7 @@ Point make_point(std::size_t index, Columns columns, const json& request) {
   } catch (const api::ProblemError& e) {
     p.problem = e.problem();
     p.invalid_request = request;
-    p.hash = fnv1a_hex(request.dump());
+    p.hash = fnv1a_hex(api::dump_json_text(request));
   }
   return p;
 }
@@ -126,7 +126,7 @@ std::vector<Point> expand(const SweepSpec& spec) {
       p.columns = std::move(columns);
       p.problem = api::invalid_fields({*set_error});
       p.invalid_request = request;
-      p.hash = fnv1a_hex(request.dump());
+      p.hash = fnv1a_hex(api::dump_json_text(request));
       points.push_back(std::move(p));
     } else {
       points.push_back(make_point(index, std::move(columns), request));
@@ -155,7 +155,7 @@ void require_valid(const std::vector<Point>& points) {
     std::vector<api::FieldError> errs = p.problem->errors;
     if (errs.empty()) errs.push_back({"", nullptr, p.problem->detail.empty() ? p.problem->title : p.problem->detail});
     for (const auto& e : errs) {
-      const std::string key = e.field + "|" + e.value.dump() + "|" + e.limit;
+      const std::string key = e.field + "|" + api::dump_json_text(e.value) + "|" + e.limit;
       auto [it, fresh] = distinct.try_emplace(key);
       if (fresh) {
         it->second.first = &p;

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <iterator>
 
+#include "api/json_text.hpp"
+
 namespace eelab::sweep {
 
 using nlohmann::json;
@@ -154,7 +156,7 @@ class JsonlWriter : public RowWriter {
  public:
   explicit JsonlWriter(std::ostream& out) : out_(out) {}
   void write(const Row& row) override {
-    out_ << row_json(row).dump() << '\n';
+    out_ << api::dump_json_text(row_json(row)) << '\n';
     out_.flush();
     if (!out_) throw std::runtime_error("cannot write the output (disk full?)");
   }

@@ -63,3 +63,14 @@ TEST(JsonText, Utf8Check) {
   EXPECT_FALSE(is_valid_utf8("\xF4\x90\x80\x80"));     // above U+10FFFF
   EXPECT_FALSE(is_valid_utf8("\xE2\x82"));             // truncated
 }
+
+TEST(JsonText, InvalidBytesBecomeReplacementCharactersAndParseErrorsAreUtf8) {
+  EXPECT_EQ(to_valid_utf8("a\xFF" "b"), "a\xEF\xBF\xBD" "b");
+  EXPECT_EQ(to_valid_utf8("\xC3\xA9"), "\xC3\xA9");
+  EXPECT_EQ(to_valid_utf8("\xE2\x82"), "\xEF\xBF\xBD\xEF\xBF\xBD");  // truncated: each byte replaced
+  // nlohmann quotes the offending input in its message; the error must still be UTF-8, so any
+  // writer can write the problem document that carries it.
+  const JsonText t = parse_json_text("{\"tags\": [\"\xC3\x28\"]}");
+  ASSERT_FALSE(t.ok());
+  EXPECT_TRUE(is_valid_utf8(t.error)) << t.error;
+}

@@ -98,6 +98,15 @@ TEST(CliSimulate, EachClassOfBadInputExitsTwoWithAProblem) {
   expect_problem(run("simulate --preset snake --set thrust.tau[x]=1"), 400);
 }
 
+// Issue 11: input that used to throw past the CLI (std::terminate, exit by SIGABRT) is a problem.
+TEST(CliSimulate, HostileInputIsAProblemNotAnAbort) {
+  expect_problem(run("simulate -", "{\"tags\": [\"\xC3\x28\"]}"), 400);                         // invalid UTF-8
+  expect_problem(run("simulate -", std::string(200000, '[') + std::string(200000, ']')), 400);  // depth
+  expect_problem(run("simulate -", R"({"snake": {"kp": 1e400}})"), 400);                        // out of range
+  expect_problem(run("simulate --preset snake --set 'gait.pattern=\xFF'"), 422, "gait.pattern");  // echoed bytes
+  expect_problem(run("simulate --preset rov --set 'thrust.tau[200000000]=1'"), 400);           // index bound
+}
+
 TEST(CliSimulate, VersionAndHelp) {
   auto o = run("--version");
   EXPECT_EQ(o.code, 0);

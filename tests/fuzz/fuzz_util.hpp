@@ -7,6 +7,7 @@
 #include <exception>
 #include <string>
 
+#include "api/json_text.hpp"
 #include "api/problem.hpp"
 
 namespace eelab::fuzz {
@@ -27,10 +28,14 @@ inline void unexpected(const std::exception& e, const std::string& where) {
   finding(where + ": an exception escaped: " + what);
 }
 
-// A refusal must be a client error (4xx) whose document can be written as the server would.
+// A refusal must be a client error (4xx) whose document can be written as the server and the
+// CLI write it (api::dump_json_text: echoed invalid UTF-8 becomes U+FFFD), and whose own texts
+// (title, detail, limits) are valid UTF-8 for any writer.
 inline void check_problem(const api::Problem& p, const char* where) {
   if (p.status < 400 || p.status >= 500) finding(std::string(where) + ": a problem with status " + std::to_string(p.status));
-  (void)p.to_json().dump();  // throws (type_error.316) on invalid UTF-8 echoed from the input
+  (void)api::dump_json_text(p.to_json());
+  for (const std::string* t : {&p.title, &p.detail})
+    if (!api::is_valid_utf8(*t)) finding(std::string(where) + ": a problem text is not UTF-8: " + *t);
 }
 
 }  // namespace eelab::fuzz
