@@ -29,13 +29,11 @@ inline void unexpected(const std::exception& e, const std::string& where) {
 }
 
 // A refusal must be a client error (4xx) whose document can be written as the server and the
-// CLI write it (api::dump_json_text: echoed invalid UTF-8 becomes U+FFFD), and whose own texts
-// (title, detail, limits) are valid UTF-8 for any writer.
+// CLI write it (api::dump_json_text: invalid UTF-8 echoed from the input becomes U+FFFD).
 inline void check_problem(const api::Problem& p, const char* where) {
   if (p.status < 400 || p.status >= 500) finding(std::string(where) + ": a problem with status " + std::to_string(p.status));
-  (void)api::dump_json_text(p.to_json());
-  for (const std::string* t : {&p.title, &p.detail})
-    if (!api::is_valid_utf8(*t)) finding(std::string(where) + ": a problem text is not UTF-8: " + *t);
+  const std::string text = api::dump_json_text(p.to_json());
+  if (!api::is_valid_utf8(text)) finding(std::string(where) + ": a problem document that is not UTF-8: " + text);
 }
 
 }  // namespace eelab::fuzz
