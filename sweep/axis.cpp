@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "api/field_path.hpp"
+#include "api/json_text.hpp"
 
 namespace eelab::sweep {
 
@@ -198,6 +199,8 @@ void check_path(const std::string& path, const std::string& where) {
 }  // namespace
 
 Axis parse_axis(const std::string& text) {
+  // Axis text comes from the command line: invalid UTF-8 would reach every document it fills.
+  if (!api::is_valid_utf8(text)) sweep_error("axis", api::to_valid_utf8(text), "an axis must be UTF-8 text");
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     sweep_error("axis", text, "an axis is PATH=VALUES, e.g. links=5,10,20 or gait.alpha_deg=10:90:10");

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <string>
 
+#include "api/json_text.hpp"
 #include "fuzz_util.hpp"
 #include "sweep/grid.hpp"
 
@@ -32,7 +33,7 @@ void expand_and_check(const sweep::SweepSpec& spec) {
   }
   // The file form of an accepted sweep is itself an accepted sweep of the same size.
   const nlohmann::json file = sweep::sweep_spec_json(spec);
-  const std::string text = file.dump();
+  const std::string text = api::dump_json_text(file);  // as `eelab sweep --print` writes it
   const auto again = sweep::parse_sweep_spec(file);
   if (sweep::grid_size(again.axes) != n) fuzz::finding("sweep_spec_json does not round-trip: " + text);
 }

@@ -184,3 +184,17 @@ TEST(AxisJson, ErrorsNameTheAxisEntry) {
   EXPECT_EQ(field_of(json::parse(R"({"path": "x", "range": {"from": "1", "to": 2, "step": 1}})")), "axes[2].range.from");
   EXPECT_EQ(field_of(json::parse(R"({"path": "x", "range": {"from": 1, "to": 2, "step": 0}})")), "x");
 }
+
+// Issue 11: axis text from the command line that is not UTF-8 is refused at the axis (a 422
+// problem naming it), before it can reach a request, a hash or a document.
+TEST(Axis, TextThatIsNotUtf8IsRefused) {
+  try {
+    parse_axis("gait.pattern=lateral,e\xDEl");
+    FAIL() << "accepted";
+  } catch (const ProblemError& e) {
+    EXPECT_EQ(e.problem().status, 422);
+    ASSERT_EQ(e.problem().errors.size(), 1u);
+    EXPECT_EQ(e.problem().errors[0].field, "axis");
+    EXPECT_NE(e.problem().errors[0].limit.find("UTF-8"), std::string::npos);
+  }
+}
