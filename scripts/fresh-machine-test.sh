@@ -6,7 +6,7 @@
 #      machine's apt sources (`apt-get indextargets`), plus bookworm-updates and bookworm-security;
 #      this machine's apt configuration, resolv.conf and extra CA certificates are copied in;
 #   2. a clean `git clone` of this repository's HEAD copied into it (tar: the checkout is untouched);
-#   3. inside `unshare --mount --pid --fork` (proc, sysfs read-only, /dev, a tmpfs on /tmp) and
+#   3. inside `unshare --mount --pid --fork` (proc, sysfs, /dev, a tmpfs on /tmp) and
 #      `chroot … env -i`, exactly the README's commands: `scripts/test.sh` in full, then
 #      `scripts/run.sh` in the background until GET /api/v1/health answers 200 and a
 #      POST /api/v1/runs with {} is completed;
@@ -96,7 +96,9 @@ enter() {
     set -e
     root=$1 cache=$2
     mount -t proc proc "$root/proc"
-    mount -t sysfs -o ro sysfs "$root/sys"
+    # Read-write, as on a real machine: tests/faults/ turns its own loop-mounted ext4 read-only
+    # through /sys/fs/ext4/<loop>/trigger_fs_error (nothing else in the root writes to /sys).
+    mount -t sysfs sysfs "$root/sys"
     mount --rbind /dev "$root/dev"
     mount -t tmpfs -o mode=1777 tmpfs "$root/tmp"
     mount --bind "$cache/debs" "$root/var/cache/apt/archives"
