@@ -79,16 +79,18 @@ std::vector<double> sample_values(const std::vector<Sample>& samples) {
   return v;
 }
 
-void write_table_csv(std::ostream& out, const std::vector<std::string>& columns, const std::vector<double>& values,
-                     std::size_t every) {
-  const std::size_t nc = columns.size();
-  for (std::size_t c = 0; c < nc; ++c) out << (c ? "," : "") << columns[c];
+void write_table_csv_header(std::ostream& out, const std::vector<std::string>& columns) {
+  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
   out << "\n";
+}
+
+void write_table_csv_rows(std::ostream& out, std::size_t nc, const std::vector<double>& values, std::size_t every,
+                          std::size_t first, std::size_t last) {
   if (nc == 0) return;
   const std::size_t rows = values.size() / nc;
   if (every == 0) every = 1;
   char num[32];
-  for (std::size_t r = 0; r < rows; ++r) {
+  for (std::size_t r = first; r < last && r < rows; ++r) {
     if (r % every != 0 && r + 1 != rows) continue;
     for (std::size_t c = 0; c < nc; ++c) {
       std::snprintf(num, sizeof num, "%.17g", values[r * nc + c]);
@@ -97,6 +99,13 @@ void write_table_csv(std::ostream& out, const std::vector<std::string>& columns,
     }
     out << '\n';
   }
+}
+
+void write_table_csv(std::ostream& out, const std::vector<std::string>& columns, const std::vector<double>& values,
+                     std::size_t every) {
+  write_table_csv_header(out, columns);
+  const std::size_t nc = columns.size();
+  write_table_csv_rows(out, nc, values, every, 0, nc ? values.size() / nc : 0);
 }
 
 void write_samples_csv(std::ostream& out, const std::vector<Sample>& samples) {

@@ -19,6 +19,11 @@ std::vector<double> sample_values(const std::vector<Sample>& samples);
 // CSV with one header row; `every` keeps every N-th row and always the last one.
 void write_table_csv(std::ostream& out, const std::vector<std::string>& columns, const std::vector<double>& values,
                      std::size_t every = 1);
+// The same in parts: the header row, then the kept rows among rows [first, last) of the table
+// (`every` counts from row 0 and the table's last row is always kept).
+void write_table_csv_header(std::ostream& out, const std::vector<std::string>& columns);
+void write_table_csv_rows(std::ostream& out, std::size_t columns, const std::vector<double>& values, std::size_t every,
+                          std::size_t first, std::size_t last);
 void write_samples_csv(std::ostream& out, const std::vector<Sample>& samples);
 
 }  // namespace eelab::api

@@ -139,7 +139,8 @@ int serve_command(const std::vector<std::string>& args) {
           }
           decide(std::move(d));
         });
-      });
+      },
+      [&blocking](std::function<void()> work) { blocking.post(std::move(work)); });
   unsigned short port = 0;
   try {
     port = http.listen();

@@ -33,6 +33,14 @@ HttpResponse json_response(int status, const nlohmann::json& body) {
   return r;
 }
 
+std::string whole_body(HttpResponse& r) {
+  if (!r.chunks) return r.body;
+  std::string all;
+  while (r.chunks(all)) {
+  }
+  return all;
+}
+
 HttpResponse problem_response(const api::Problem& problem) {
   HttpResponse r;
   r.status = problem.status;

@@ -2,6 +2,7 @@
 // Plain HTTP request/response values. Handlers take and return these, so they can be tested
 // without sockets; server/http_session.cpp converts to and from Boost.Beast messages.
 
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -24,16 +25,25 @@ struct HttpRequest {
   std::optional<std::string> query_value(const std::string& name) const;
 };
 
+// A body made in pieces: each call appends the next piece (some tens of KiB) to `piece` and
+// returns false once the body has ended. Called one call at a time, off the io threads.
+using BodyChunks = std::function<bool(std::string& piece)>;
+
 struct HttpResponse {
   int status = 200;
   std::vector<std::pair<std::string, std::string>> headers;
   std::string content_type = "application/json";
   std::string body;
+  // When set, the body is these pieces instead of `body`, sent with chunked transfer encoding
+  // as they are made (a large export never sits whole in memory).
+  BodyChunks chunks;
 
   void set_header(const std::string& name, const std::string& value);
 };
 
 HttpResponse json_response(int status, const nlohmann::json& body);
+// The whole body of a response: `body`, or every piece of `chunks` (tests, the fuzz target).
+std::string whole_body(HttpResponse& response);
 // An optional value in a response document: the value, or null.
 template <class T>
 nlohmann::json json_or_null(const std::optional<T>& v) {

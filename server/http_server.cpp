@@ -12,8 +12,8 @@ namespace eelab::server {
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
-HttpServer::HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade)
-    : config_(config), handler_(std::move(handler)), upgrade_(std::move(upgrade)), ioc_(config.io_threads), acceptor_(asio::make_strand(ioc_)),
+HttpServer::HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade, Offload offload)
+    : config_(config), handler_(std::move(handler)), upgrade_(std::move(upgrade)), offload_(std::move(offload)), ioc_(config.io_threads), acceptor_(asio::make_strand(ioc_)),
       accept_timer_(acceptor_.get_executor()), connections_(std::make_shared<std::atomic<int>>(0)) {}
 
 HttpServer::~HttpServer() {
@@ -37,7 +37,7 @@ void HttpServer::do_accept() {
     if (ec == asio::error::operation_aborted || !acceptor_.is_open()) return;
     if (ec) return accept_later();
     const int n = connections_->fetch_add(1) + 1;
-    std::make_shared<HttpSession>(std::move(socket), config_, handler_, upgrade_,
+    std::make_shared<HttpSession>(std::move(socket), config_, handler_, upgrade_, offload_,
                                   std::make_shared<ConnectionSlot>(connections_), n > config_.max_connections)
         ->run();
     do_accept();

@@ -25,7 +25,8 @@ long raise_open_file_limit();
 
 class HttpServer {
  public:
-  HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade = {});
+  // `offload` runs work off the io threads (the pieces of a chunked body); empty: in place.
+  HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade = {}, Offload offload = {});
   ~HttpServer();
 
   // Binds and starts listening; returns the bound port (useful with port 0).
@@ -44,6 +45,7 @@ class HttpServer {
   const ServerConfig& config_;
   RequestHandler handler_;
   UpgradeHandler upgrade_;
+  Offload offload_;
   boost::asio::io_context ioc_;
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer accept_timer_;

@@ -5,6 +5,7 @@
 #include <boost/asio/post.hpp>
 #include <boost/beast/version.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
+#include <iostream>
 
 #include "api/json_text.hpp"
 
@@ -31,10 +32,10 @@ std::optional<HttpResponse> read_request_head(const UpgradeRequest& msg, HttpReq
 }
 
 HttpSession::HttpSession(boost::asio::ip::tcp::socket&& socket, const ServerConfig& config,
-                         const RequestHandler& handler, const UpgradeHandler& upgrade,
+                         const RequestHandler& handler, const UpgradeHandler& upgrade, const Offload& offload,
                          std::shared_ptr<ConnectionSlot> slot, bool over_limit)
-    : stream_(std::move(socket)), config_(config), handler_(handler), upgrade_(upgrade), slot_(std::move(slot)),
-      over_limit_(over_limit) {}
+    : stream_(std::move(socket)), config_(config), handler_(handler), upgrade_(upgrade), offload_(offload),
+      slot_(std::move(slot)), over_limit_(over_limit) {}
 
 void HttpSession::run() {
   boost::asio::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
@@ -119,6 +120,7 @@ void HttpSession::on_upgrade_decided(UpgradeDecision d) {
 }
 
 void HttpSession::send(HttpResponse r, bool keep_alive) {
+  if (r.chunks) return send_chunked(std::move(r), keep_alive);
   auto res = std::make_shared<http::response<http::string_body>>();
   res->version(11);
   res->result(static_cast<http::status>(r.status));
@@ -131,6 +133,77 @@ void HttpSession::send(HttpResponse r, bool keep_alive) {
   response_ = res;
   stream_.expires_after(config_.body_timeout);
   http::async_write(stream_, *res, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), keep_alive));
+}
+
+struct HttpSession::Chunked {
+  http::response<http::empty_body> header;
+  std::optional<http::response_serializer<http::empty_body>> serializer;
+  BodyChunks next;
+  std::string piece;  // the piece being written
+};
+
+void HttpSession::send_chunked(HttpResponse r, bool keep_alive) {
+  chunked_ = std::make_shared<Chunked>();
+  auto& res = chunked_->header;
+  res.version(11);
+  res.result(static_cast<http::status>(r.status));
+  res.set(http::field::server, "eelab");
+  res.set(http::field::content_type, r.content_type);
+  for (const auto& [k, v] : r.headers) res.set(k, v);
+  res.keep_alive(keep_alive);
+  res.chunked(true);
+  chunked_->next = std::move(r.chunks);
+  chunked_->serializer.emplace(res);
+  stream_.expires_after(config_.body_timeout);
+  http::async_write_header(stream_, *chunked_->serializer,
+                           [self = shared_from_this(), keep_alive](beast::error_code ec, std::size_t n) {
+                             if (ec) return self->do_close();
+                             if (self->head_) {
+                               self->chunked_.reset();
+                               return self->on_write(keep_alive, ec, n);
+                             }
+                             self->make_chunk(keep_alive);
+                           });
+}
+
+void HttpSession::make_chunk(bool keep_alive) {
+  // Between two writes only this task touches chunked_ (no write is in flight).
+  auto make = [self = shared_from_this(), keep_alive] {
+    std::string piece;
+    bool more = false;
+    try {
+      more = self->chunked_->next(piece);
+    } catch (const std::exception& e) {  // the header is sent: all that is left is to cut the body short
+      std::cerr << "eelab serve: a response body failed midway (" << e.what() << "); closing the connection\n";
+      return boost::asio::post(self->stream_.get_executor(), [self] { self->stream_.close(); });
+    }
+    boost::asio::post(self->stream_.get_executor(), [self, piece = std::move(piece), more, keep_alive]() mutable {
+      self->write_chunk(std::move(piece), more, keep_alive);
+    });
+  };
+  if (offload_) offload_(std::move(make));
+  else make();
+}
+
+void HttpSession::write_chunk(std::string piece, bool more, bool keep_alive) {
+  auto self = shared_from_this();
+  auto last = [self, keep_alive] {
+    self->stream_.expires_after(self->config_.body_timeout);
+    boost::asio::async_write(self->stream_, http::make_chunk_last(),
+                             [self, keep_alive](beast::error_code ec, std::size_t n) {
+                               self->chunked_.reset();
+                               self->on_write(keep_alive, ec, n);
+                             });
+  };
+  if (piece.empty()) return more ? make_chunk(keep_alive) : last();
+  chunked_->piece = std::move(piece);
+  stream_.expires_after(config_.body_timeout);
+  boost::asio::async_write(stream_, http::make_chunk(boost::asio::buffer(chunked_->piece)),
+                           [self, more, keep_alive, last](beast::error_code ec, std::size_t) {
+                             if (ec) return self->do_close();
+                             if (more) return self->make_chunk(keep_alive);
+                             last();
+                           });
 }
 
 void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {

@@ -5,7 +5,8 @@
 // another thread (the blocking pool); the answer is written on the connection's strand, so an
 // io thread never waits for a handler. An upgrade to WebSocket is decided the same way and then
 // takes over the stream and the connection's slot (so WebSocket connections count against
-// --max-connections too).
+// --max-connections too). A body in pieces (HttpResponse::chunks) is sent with chunked transfer
+// encoding: each piece is made off the io thread and written before the next is made.
 
 #include <atomic>
 #include <boost/asio/ip/tcp.hpp>
@@ -45,6 +46,8 @@ struct UpgradeDecision {
 };
 using Decide = std::function<void(UpgradeDecision)>;  // callable from any thread, once
 using UpgradeHandler = std::function<void(HttpRequest&& parsed, Decide decide)>;
+// Runs work off the io threads (the server's blocking pool); empty: run it in place (tests).
+using Offload = std::function<void(std::function<void()>)>;
 
 // The plain request of a parsed Beast message (method, decoded path and query, lower-case
 // headers; not the body): the answer that refuses it (400 for a malformed escape or a path or
@@ -54,7 +57,8 @@ std::optional<HttpResponse> read_request_head(const UpgradeRequest& msg, HttpReq
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
   HttpSession(boost::asio::ip::tcp::socket&& socket, const ServerConfig& config, const RequestHandler& handler,
-              const UpgradeHandler& upgrade, std::shared_ptr<ConnectionSlot> slot, bool over_limit);
+              const UpgradeHandler& upgrade, const Offload& offload, std::shared_ptr<ConnectionSlot> slot,
+              bool over_limit);
   void run();
 
  private:
@@ -62,6 +66,11 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void on_read_header(boost::beast::error_code ec, std::size_t);
   void on_read(boost::beast::error_code ec, std::size_t);
   void send(HttpResponse response, bool keep_alive);
+  // A body in pieces: the header (chunked), then each piece made by offload_ and written as one
+  // chunk before the next is made, then the last chunk.
+  void send_chunked(HttpResponse response, bool keep_alive);
+  void make_chunk(bool keep_alive);
+  void write_chunk(std::string piece, bool more, bool keep_alive);
   void on_upgrade_decided(UpgradeDecision decision);
   void on_write(bool keep_alive, boost::beast::error_code ec, std::size_t);
   void do_close();
@@ -72,12 +81,15 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   const ServerConfig& config_;
   const RequestHandler& handler_;
   const UpgradeHandler& upgrade_;
+  const Offload& offload_;
   std::shared_ptr<ConnectionSlot> slot_;
   bool over_limit_;
   bool head_ = false, keep_alive_ = false;  // of the request being answered
   std::optional<UpgradeRequest> upgrade_request_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
   std::shared_ptr<void> response_;  // keeps the message alive during async_write
+  struct Chunked;                    // the response being sent in pieces
+  std::shared_ptr<Chunked> chunked_;
 };
 
 }  // namespace eelab::server

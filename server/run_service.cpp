@@ -3,11 +3,11 @@
 #include <cstdio>
 #include <future>
 #include <set>
-#include <sstream>
 
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
 #include "api/version.hpp"
+#include "server/run_export.hpp"
 
 namespace eelab::server {
 
@@ -42,28 +42,6 @@ std::vector<std::pair<std::string, std::string>> query_pairs(const HttpRequest& 
   for (const auto& [k, v] : req.query)
     if (!skip.count(k)) out.emplace_back(k, v);
   return out;
-}
-
-// Flattens a normalized request into dotted paths ("gait.alpha_deg", "thrust.tau[0]").
-void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, json>>& out) {
-  if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) flatten(*it, prefix.empty() ? it.key() : prefix + "." + it.key(), out);
-  } else if (j.is_array()) {
-    for (std::size_t i = 0; i < j.size(); ++i) flatten(j[i], prefix + "[" + std::to_string(i) + "]", out);
-  } else {
-    out.emplace_back(prefix, j);
-  }
-}
-
-std::string csv_cell(const json& v) {
-  if (v.is_null()) return "";
-  std::string s = v.is_string() ? v.get<std::string>() : v.dump();
-  if (s.find_first_of(",\"\n\r") != std::string::npos) {
-    std::string q = "\"";
-    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return q + "\"";
-  }
-  return s;
 }
 
 // Records a run's end. A store that cannot take it (full, read-only, locked by another process)
@@ -305,56 +283,23 @@ HttpResponse RunService::export_runs(HttpRequest& req) {
   db::RunQuery q = db::parse_run_query(query_pairs(req, {"format"}));
   q.limit = db::kMaxListLimit;
   q.include_documents = true;
-  std::vector<db::RunRecord> all;
-  for (;;) {
-    db::RunPage page = store_.list_runs(q);
-    for (auto& r : page.items) all.push_back(std::move(r));
-    if (!page.next_cursor) break;
-    q.cursor = page.next_cursor;
-  }
   HttpResponse resp;
-  std::ostringstream out;
+  db::RunPage page = store_.list_runs(q);
   if (format == "jsonl") {
     resp.content_type = "application/x-ndjson";
-    for (const auto& r : all) {
-      json line = summary_document(r);
-      line["request"] = json::parse(r.normalized_request_json);
-      line["result"] = r.result_json && !r.result_json->empty() ? json::parse(*r.result_json) : json(nullptr);
-      out << line.dump() << "\n";
-    }
-  } else {
-    resp.content_type = "text/csv; charset=utf-8";
-    // Summary columns, then every request parameter (union over the runs, in order of appearance).
-    const json first_summary = summary_document(db::RunRecord{});
-    std::vector<std::string> columns;
-    for (auto it = first_summary.begin(); it != first_summary.end(); ++it) columns.push_back(it.key());
-    std::vector<std::vector<std::pair<std::string, json>>> params(all.size());
-    std::vector<std::string> param_cols;
-    std::set<std::string> seen;
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      flatten(json::parse(all[i].normalized_request_json), "", params[i]);
-      for (const auto& [k, v] : params[i])
-        if (seen.insert(k).second) param_cols.push_back(k);
-    }
-    for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
-    for (const auto& p : param_cols) out << ",request." << p;
-    out << "\r\n";
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      const json s = summary_document(all[i]);
-      for (std::size_t c = 0; c < columns.size(); ++c) {
-        const json& v = s[columns[c]];
-        out << (c ? "," : "") << csv_cell(v.is_array() ? json(v.dump()) : v);
-      }
-      std::map<std::string, json> by_key(params[i].begin(), params[i].end());
-      for (const auto& p : param_cols) {
-        auto it = by_key.find(p);
-        out << "," << (it == by_key.end() ? "" : csv_cell(it->second));
-      }
-      out << "\r\n";
-    }
-    resp.set_header("Content-Disposition", "attachment; filename=\"eelab-runs.csv\"");
+    resp.chunks = runs_jsonl_body(store_, std::move(q), std::move(page));
+    return resp;
   }
-  resp.body = out.str();
+  // CSV's header names every request parameter of every run: all runs are read first.
+  std::vector<db::RunRecord> all = std::move(page.items);
+  while (page.next_cursor) {
+    q.cursor = page.next_cursor;
+    page = store_.list_runs(q);
+    for (auto& r : page.items) all.push_back(std::move(r));
+  }
+  resp.content_type = "text/csv; charset=utf-8";
+  resp.set_header("Content-Disposition", "attachment; filename=\"eelab-runs.csv\"");
+  resp.chunks = runs_csv_body(std::move(all));
   return resp;
 }
 
@@ -440,25 +385,16 @@ HttpResponse RunService::samples(HttpRequest& req) {
   if (!db::is_terminal(rec->status))
     return problem_response(409, "Run not finished", "samples are stored when run " + id + " ends; it is " +
                                                          db::to_string(rec->status));
-  const auto table = store_.get_samples(id);
-  const std::vector<std::string> columns = table ? table->columns : api::sample_columns();
-  const std::vector<double> empty;
-  const std::vector<double>& values = table ? table->values : empty;
+  auto stored = store_.get_samples(id);
+  auto table = std::make_shared<const db::SampleTable>(stored ? std::move(*stored) : db::SampleTable{api::sample_columns(), {}});
   HttpResponse resp;
   if (format == "csv") {
-    std::ostringstream out;
-    api::write_table_csv(out, columns, values, every);
     resp.content_type = "text/csv; charset=utf-8";
-    resp.body = out.str();
-    return resp;
+    resp.chunks = table_csv_body(std::move(table), every);
+  } else {
+    resp.chunks = table_json_body(std::move(table), every);
   }
-  json rows = json::array();
-  const std::size_t nc = columns.size(), nr = nc ? values.size() / nc : 0;
-  for (std::size_t r = 0; r < nr; ++r) {
-    if (r % every != 0 && r + 1 != nr) continue;
-    rows.push_back(std::vector<double>(values.begin() + r * nc, values.begin() + (r + 1) * nc));
-  }
-  return json_response(200, {{"columns", columns}, {"rows", rows}});
+  return resp;
 }
 
 HttpResponse RunService::control(HttpRequest& req) {

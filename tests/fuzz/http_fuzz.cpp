@@ -110,16 +110,16 @@ void make_completed_run() {
   fuzz::finding("setup: the run did not finish in 60 s");
 }
 
-void check_response(const server::HttpResponse& r, const std::string& what) {
+void check_response(server::HttpResponse r, const std::string& what) {
   if (r.status < 100 || r.status > 599 || r.status == 500 || (r.status > 503 && r.status < 600))
     fuzz::finding(what + " answered " + std::to_string(r.status) + ": " + r.body);
-  // As HttpSession::send writes it.
+  // As HttpSession::send writes it (a body in pieces: every piece made).
   http::response<http::string_body> res;
   res.version(11);
   res.result(static_cast<http::status>(r.status));
   res.set(http::field::content_type, r.content_type);
   for (const auto& [k, v] : r.headers) res.set(k, v);
-  res.body() = r.body;
+  res.body() = server::whole_body(r);
   res.prepare_payload();
 }
 

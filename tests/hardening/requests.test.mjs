@@ -127,6 +127,31 @@ describe('sizes bounded at validation (items 4, 5)', () => {
   });
 });
 
+describe('sample export in pieces (item 6)', () => {
+  test('15 000 samples: CSV and JSON are chunked, whole, and end at the run\'s end', async () => {
+    const r = await fetch(`${server.base}/api/v1/runs`, json(JSON.stringify({ output: { rate_hz: 1000 }, stop: { distance_m: 8, max_time_s: 100 } })));
+    assert.equal(r.status, 201, await r.clone().text());
+    const { id } = await r.json();
+    let run;
+    for (let i = 0; i < 600; ++i) {
+      run = await (await fetch(`${server.base}/api/v1/runs/${id}`)).json();
+      if (run.finished_at) break;
+      await new Promise((res) => setTimeout(res, 100));
+    }
+    assert.equal(run.status, 'completed');
+    const csv = await fetch(`${server.base}/api/v1/runs/${id}/samples?format=csv`);
+    assert.equal(csv.headers.get('transfer-encoding'), 'chunked');
+    const lines = (await csv.text()).trim().split('\n');
+    const doc = await (await fetch(`${server.base}/api/v1/runs/${id}/samples?format=json`)).json();
+    // 1000 Hz over the run's time_s (about 15 s): a sample every 1 ms from t = 0, and the last at the end.
+    assert.ok(Math.abs(doc.rows.length - (Math.floor(run.result.time_s * 1000) + 1)) <= 1, `${doc.rows.length} rows`);
+    assert.equal(lines.length, doc.rows.length + 1);
+    assert.deepEqual(lines[0].split(','), doc.columns);
+    assert.ok(Math.abs(doc.rows.at(-1)[0] - run.result.time_s) < 1e-9, `${doc.rows.at(-1)[0]} vs ${run.result.time_s}`);
+    assert.equal(Number(lines.at(-1).split(',')[0]), doc.rows.at(-1)[0]);
+  });
+});
+
 describe('who gets in (item 15)', () => {
   test('DNS rebinding: a Host that is not a name of this server gets 403', async () => {
     const raw = await rawExchange(server.base, 'GET /api/v1/runs HTTP/1.1\r\nHost: evil.example:8080\r\nConnection: close\r\n\r\n');

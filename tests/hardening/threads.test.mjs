@@ -68,8 +68,27 @@ describe('no handler blocks an io thread (item 10)', () => {
     await Promise.all(exports);
     console.log(`# health latency during two exports (ms): ${latencies.map((x) => x.toFixed(1)).join(' ')}`);
     assert.equal(doneWhenHealthy, 0, 'health waited for an export');
-    // A loose bound (the machine is shared); docs/reliability.md records the measured figures.
-    assert.ok(Math.min(...latencies) < 250, `health took ${latencies.join(', ')} ms`);
+    // The issue's bound, on the median (one sample on this shared 2-core machine can be a
+    // scheduling stall; docs/reliability.md records the figures).
+    const sorted = [...latencies].sort((a, b) => a - b);
+    assert.ok(sorted[Math.floor(sorted.length / 2)] < 50, `health took ${latencies.join(', ')} ms`);
+  });
+
+  test('an export is sent in pieces as it is made (item 6): JSON Lines of every run, chunked', async () => {
+    const total = (await (await fetch(`${server.base}/api/v1/runs?limit=1`)).json()).total;
+    const r = await fetch(`${server.base}/api/v1/runs/export?format=jsonl`);
+    assert.equal(r.status, 200);
+    assert.equal(r.headers.get('transfer-encoding'), 'chunked');
+    assert.equal(r.headers.get('content-length'), null);
+    const ids = new Set();
+    let lines = 0;
+    for (const line of (await r.text()).split('\n')) {
+      if (!line) continue;
+      ids.add(JSON.parse(line).id);
+      ++lines;
+    }
+    assert.equal(lines, total);
+    assert.equal(ids.size, total);
   });
 });
 
