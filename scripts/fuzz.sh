@@ -7,6 +7,9 @@
 # target crashed, leaked, timed out or ran out of memory, or a reproducer still fails.
 #   FUZZ_TARGETS="http_fuzz codec_fuzz"   a subset        FUZZ_JOBS=2   build parallelism
 #   FUZZ_NO_REGRESSIONS=1                 skip the replay of saved reproducers
+#   FUZZ_UNIT_TESTS=1                     also build the unit tests in the same ASan+UBSan build
+#                                         and run them (ctest -L unit) before fuzzing: CI's
+#                                         sanitizer stage, one instrumented build for both
 #   FUZZ_IGNORE_KNOWN=1                   (by hand, never in CI) let the known invalid-UTF-8 and
 #                                         number-overflow exceptions through, to explore past them
 set -uo pipefail
@@ -18,12 +21,25 @@ export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
+UNIT=${FUZZ_UNIT_TESTS:-0}
+tests_opt=OFF
+[ "$UNIT" = 1 ] && tests_opt=ON
+
 start=$(date +%s)
 cmake -S . -B "$BUILD" -DCMAKE_CXX_COMPILER=clang++-14 "${launcher[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DEELAB_BUILD_BENCH=OFF -DEELAB_BUILD_TESTS=OFF -DEELAB_FUZZ=ON >/dev/null || exit 1
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DEELAB_BUILD_BENCH=OFF -DEELAB_BUILD_TESTS=$tests_opt -DEELAB_FUZZ=ON >/dev/null || exit 1
 # shellcheck disable=SC2086
 cmake --build "$BUILD" -j"${FUZZ_JOBS:-2}" --target $TARGETS || exit 1
+[ "$UNIT" = 1 ] && { cmake --build "$BUILD" -j"${FUZZ_JOBS:-2}" || exit 1; }
 echo "fuzz: built in $(( $(date +%s) - start )) s"
+
+if [ "$UNIT" = 1 ]; then
+  echo "== unit tests under -fsanitize=address,undefined (the fuzz build)"
+  t0=$(date +%s)
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir "$BUILD" -L unit --output-on-failure -j2 || { echo "fuzz: the unit tests failed under ASan+UBSan"; exit 1; }
+  echo "fuzz: unit tests in $(( $(date +%s) - t0 )) s"
+fi
 
 max_len_of() {
   case "$1" in
