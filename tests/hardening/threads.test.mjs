@@ -29,6 +29,17 @@ async function waitStatus(server, id, ok, ms = 60000) {
     await sleep(50);
   }
 }
+// How many of the process's threads are runnable (state R: on a core or waiting for one) now.
+function runnableThreads(pid) {
+  let n = 0;
+  for (const tid of fs.readdirSync(`/proc/${pid}/task`)) {
+    try {
+      const f = fs.readFileSync(`/proc/${pid}/task/${tid}/stat`, 'utf8');
+      if (f[f.lastIndexOf(')') + 2] === 'R') ++n;
+    } catch { /* the thread ended */ }
+  }
+  return n;
+}
 // CPU seconds the process has used (utime + stime from /proc, clock ticks of 100 Hz).
 function cpuSeconds(pid) {
   const f = fs.readFileSync(`/proc/${pid}/stat`, 'utf8');
@@ -130,6 +141,16 @@ describe('one CPU budget for runs and sweeps (item 12)', () => {
     const cores = (cpuSeconds(server.child.pid) - c0) / ((performance.now() - t0) / 1000);
     console.log(`# cores used with --workers 1 (a run and a sweep): ${cores.toFixed(2)}`);
     assert.ok(cores < 1.35, `${cores.toFixed(2)} cores with --workers 1`);
+    // Independent of the machine's load: a runnable thread waiting for a core still reads R, so
+    // two simulations at once show as two R threads however busy the cores are.
+    const counts = [];
+    for (let i = 0; i < 120; ++i) {
+      counts.push(runnableThreads(server.child.pid));
+      await sleep(25);
+    }
+    const twoOrMore = counts.filter((n) => n >= 2).length / counts.length;
+    console.log(`# runnable threads with --workers 1: max ${Math.max(...counts)}, >= 2 in ${(100 * twoOrMore).toFixed(0)} % of ${counts.length} samples`);
+    assert.ok(twoOrMore < 0.1, `two or more threads runnable in ${(100 * twoOrMore).toFixed(0)} % of the samples`);
     await fetch(`${server.base}/api/v1/sweeps/${sw.id}`, { method: 'DELETE' });
     await fetch(`${server.base}/api/v1/runs/${run.id}/control`, jsonPost({ action: 'stop' }));
   });
