@@ -105,14 +105,15 @@ add_library(eelab_server
   server/sweep_service.cpp)
 target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep Boost::headers Threads::Threads)
 
-# db/: the SQLite run store (sqlite3.h stays private to db/).
+# db/: the result store (db/store.hpp) with its SQLite backend (sqlite3.h stays private to db/).
 find_package(SQLite3 REQUIRED)
 add_library(eelab_db
   db/errors.cpp
   db/records.cpp
   db/summary.cpp
   db/run_query.cpp
-  db/run_store.cpp
+  db/open_store.cpp
+  db/sqlite_store.cpp
   db/internal/sqlite.cpp
   db/internal/codec.cpp
   db/internal/query_plan.cpp

@@ -8,7 +8,7 @@
 #include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
-#include "db/run_store.hpp"
+#include "db/open_store.hpp"
 #include "server/auth.hpp"
 #include "server/blocking_pool.hpp"
 #include "server/cpu_budget.hpp"
@@ -69,11 +69,11 @@ int serve_command(const std::vector<std::string>& args) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
-  std::optional<db::RunStore> store;
+  std::unique_ptr<db::Store> store;
   try {
-    store.emplace(db::RunStore::open(config.db_path));
+    store = db::open_store(config.db_path);
   } catch (const db::OpenError& e) {
-    std::cerr << "eelab serve: cannot use the database \"" << config.db_path << "\": " << e.what() << "\n";
+    std::cerr << "eelab serve: cannot use the database \"" << db::redacted_url(config.db_path) << "\": " << e.what() << "\n";
     return 1;
   }
   const auto cancelled = store->mark_unfinished_as_cancelled();
@@ -149,7 +149,7 @@ int serve_command(const std::vector<std::string>& args) {
     return 1;
   }
   http.start();
-  std::cout << "eelab serve: listening on http://" << config.host << ":" << port << " (db " << config.db_path
+  std::cout << "eelab serve: listening on http://" << config.host << ":" << port << " (db " << db::redacted_url(config.db_path)
             << ", " << config.workers << " workers)" << std::endl;
 
   int sig = 0;

@@ -29,6 +29,8 @@ const char* to_string(OpenError::Reason reason) {
     case OpenError::Reason::foreign_database: return "foreign_database";
     case OpenError::Reason::io: return "io";
     case OpenError::Reason::locked: return "locked";
+    case OpenError::Reason::unsupported: return "unsupported";
+    case OpenError::Reason::connect: return "connect";
   }
   return "unknown";
 }
@@ -36,16 +38,9 @@ const char* to_string(OpenError::Reason reason) {
 OpenError::OpenError(Reason reason, std::string path, const std::string& detail)
     : StoreError("cannot open run store " + path + ": " + detail), reason_(reason), path_(std::move(path)) {}
 
-DatabaseError::DatabaseError(int code, const std::string& message)
-    : StoreError("SQLite error " + std::to_string(code) + ": " + message), code_(code) {}
-
-bool DatabaseError::busy() const {
-  const int primary = code_ & 0xff;
-  return primary == SQLITE_BUSY || primary == SQLITE_LOCKED;
-}
-
-std::string DatabaseError::cause() const {
-  switch (code_ & 0xff) {
+namespace {
+std::string sqlite_cause(int code) {
+  switch (code & 0xff) {
     case SQLITE_FULL: return "the disk or the store's size limit is full";
     case SQLITE_BUSY:
     case SQLITE_LOCKED: return "the database's write lock was held by another connection for longer than the busy timeout";
@@ -59,5 +54,15 @@ std::string DatabaseError::cause() const {
   }
   return "a database error";
 }
+}  // namespace
+
+DatabaseError::DatabaseError(int code, const std::string& message)
+    : StoreError("SQLite error " + std::to_string(code) + ": " + message),
+      code_(code),
+      busy_((code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED),
+      cause_(sqlite_cause(code)) {}
+
+DatabaseError::DatabaseError(const std::string& message, std::string cause, bool busy)
+    : StoreError(message), busy_(busy), cause_(std::move(cause)) {}
 
 }  // namespace eelab::db

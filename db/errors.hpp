@@ -81,6 +81,8 @@ class OpenError : public StoreError {
     foreign_database,  // a valid SQLite database that is not an eelab run store
     io,                // cannot open, lock, or switch to WAL
     locked,            // another process has the store open (its lock file <path>.lock is held)
+    unsupported,       // a PostgreSQL URL given to an eelab built without PostgreSQL
+    connect,           // the PostgreSQL server cannot be reached or refuses the connection
   };
   OpenError(Reason reason, std::string path, const std::string& detail);
   Reason reason() const { return reason_; }
@@ -92,20 +94,26 @@ class OpenError : public StoreError {
 };
 const char* to_string(OpenError::Reason reason);
 
-// An SQLite failure that is not the caller's fault (I/O error, disk full, busy for longer
-// than busy_timeout...). code() is SQLite's extended result code.
+// A store failure that is not the caller's fault (I/O error, disk full, busy for longer than
+// the busy timeout, the database server gone...).
 class DatabaseError : public StoreError {
  public:
+  // SQLite's: `code` is its extended result code.
   DatabaseError(int code, const std::string& message);
-  int code() const { return code_; }
-  bool busy() const;  // SQLITE_BUSY or SQLITE_LOCKED: worth retrying (HTTP 503)
+  // Another backend's: its message, the cause in words (as cause() below) and whether a retry
+  // may succeed.
+  DatabaseError(const std::string& message, std::string cause, bool busy);
+  int code() const { return code_; }  // SQLite's extended result code; 0 for other backends
+  bool busy() const { return busy_; }  // worth retrying (HTTP 503 with a short Retry-After)
   // What went wrong, in words for a run's message or a problem's title: "the disk or the
   // store's size limit is full", "the database is read-only", "the write lock was held by
   // another connection for longer than the busy timeout", "a value is too big", ...
-  std::string cause() const;
+  const std::string& cause() const { return cause_; }
 
  private:
-  int code_;
+  int code_ = 0;
+  bool busy_ = false;
+  std::string cause_;
 };
 
 }  // namespace eelab::db

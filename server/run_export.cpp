@@ -91,7 +91,7 @@ BodyChunks runs_csv_body(std::vector<db::RunRecord> runs) {
   };
 }
 
-BodyChunks runs_jsonl_body(const db::RunStore& store, db::RunQuery query, db::RunPage first) {
+BodyChunks runs_jsonl_body(const db::Store& store, db::RunQuery query, db::RunPage first) {
   struct State {
     db::RunQuery query;
     db::RunPage page;

@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "db/run_store.hpp"
+#include "db/store.hpp"
 #include "server/http_message.hpp"
 
 namespace eelab::server {
@@ -19,7 +19,7 @@ constexpr std::size_t kPieceBytes = 64 * 1024;
 BodyChunks runs_csv_body(std::vector<db::RunRecord> runs);
 // JSON Lines of every run `query` matches: `first` is its first page (read by the handler, so that
 // a store error is still a problem answer); the next pages are read as the body is sent.
-BodyChunks runs_jsonl_body(const db::RunStore& store, db::RunQuery query, db::RunPage first);
+BodyChunks runs_jsonl_body(const db::Store& store, db::RunQuery query, db::RunPage first);
 
 // A sample table: CSV with a header row, or {"columns": [...], "rows": [[...], ...]}; `every`
 // keeps every N-th row and always the last one.

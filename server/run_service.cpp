@@ -46,8 +46,8 @@ std::vector<std::pair<std::string, std::string>> query_pairs(const HttpRequest& 
 
 // Records a run's end. A store that cannot take it (full, read-only, locked by another process)
 // never throws into the worker: the store then records the run failed, at once or once it can
-// (db/run_store.hpp), and this logs what was lost.
-void record_finish(db::RunStore& store, const std::string& id, db::FinishRun f) {
+// (db/sqlite_store.hpp), and this logs what was lost.
+void record_finish(db::Store& store, const std::string& id, db::FinishRun f) {
   try {
     try {
       store.finish_run(id, std::move(f)).get();
@@ -96,7 +96,7 @@ HttpResponse problem_for_current_exception() {
   }
 }
 
-RunService::RunService(db::RunStore& store, const ServerConfig& config) : store_(store), config_(config) {}
+RunService::RunService(db::Store& store, const ServerConfig& config) : store_(store), config_(config) {}
 
 RunCallbacks RunService::callbacks() {
   RunCallbacks cb;

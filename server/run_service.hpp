@@ -1,14 +1,14 @@
 #pragma once
 // The /api/v1/runs endpoints: create (POST), read, list, export, patch, cancel/purge, samples.
 // Handlers take and return plain HttpRequest/HttpResponse values; runs are executed by the
-// RunManager and stored by the db::RunStore. A run is answered `completed` only once its
+// RunManager and stored by the db::Store. A run is answered `completed` only once its
 // result is committed.
 
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
-#include "db/run_store.hpp"
+#include "db/store.hpp"
 #include "server/router.hpp"
 #include "server/run_manager.hpp"
 #include "server/server_config.hpp"
@@ -17,7 +17,7 @@ namespace eelab::server {
 
 class RunService {
  public:
-  RunService(db::RunStore& store, const ServerConfig& config);
+  RunService(db::Store& store, const ServerConfig& config);
 
   // The callbacks the RunManager calls on its workers.
   RunCallbacks callbacks();
@@ -41,7 +41,7 @@ class RunService {
  private:
   void forget(const std::string& id);  // drops a cached document
 
-  db::RunStore& store_;
+  db::Store& store_;
   const ServerConfig& config_;
   RunManager* manager_ = nullptr;
   static constexpr std::size_t kDocCacheEntries = 10'000;

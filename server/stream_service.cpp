@@ -63,7 +63,7 @@ std::optional<api::Problem> parse_stream_options(const HttpRequest& req, StreamO
   return p;
 }
 
-StreamService::StreamService(db::RunStore& store, RunManager& manager, const ServerConfig& config, WsLimits limits)
+StreamService::StreamService(db::Store& store, RunManager& manager, const ServerConfig& config, WsLimits limits)
     : store_(store), manager_(manager), config_(config), limits_(limits) {}
 
 UpgradeDecision StreamService::decide(HttpRequest& parsed) {

@@ -12,7 +12,7 @@
 #include <boost/beast/http.hpp>
 #include <optional>
 
-#include "db/run_store.hpp"
+#include "db/store.hpp"
 #include "server/http_message.hpp"
 #include "server/http_session.hpp"
 #include "server/run_manager.hpp"
@@ -26,7 +26,7 @@ std::optional<api::Problem> parse_stream_options(const HttpRequest& req, StreamO
 
 class StreamService {
  public:
-  StreamService(db::RunStore& store, RunManager& manager, const ServerConfig& config, WsLimits limits = {});
+  StreamService(db::Store& store, RunManager& manager, const ServerConfig& config, WsLimits limits = {});
   // Decides an upgrade request (reads the store: call it off the io thread); the accept part
   // of the decision runs on the connection's strand (HttpSession).
   UpgradeDecision decide(HttpRequest& parsed);
@@ -37,7 +37,7 @@ class StreamService {
   static WsSession::Source replay_source(db::RunRecord rec, std::shared_ptr<const db::SampleTable> samples,
                                          const StreamOptions& options);
 
-  db::RunStore& store_;
+  db::Store& store_;
   RunManager& manager_;
   const ServerConfig& config_;
   WsLimits limits_;

@@ -39,7 +39,7 @@ std::vector<sweep::Point> grid_of(const json& spec) {
 }
 }  // namespace
 
-SweepService::SweepService(db::RunStore& store, const ServerConfig& config, CpuBudget* cpu)
+SweepService::SweepService(db::Store& store, const ServerConfig& config, CpuBudget* cpu)
     : cpu_(cpu), store_(store), config_(config) {}
 
 sweep::Runner SweepService::runner() const {

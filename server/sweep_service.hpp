@@ -25,7 +25,7 @@
 #include <optional>
 #include <thread>
 
-#include "db/run_store.hpp"
+#include "db/store.hpp"
 #include "server/cpu_budget.hpp"
 #include "server/router.hpp"
 #include "server/server_config.hpp"
@@ -36,7 +36,7 @@ namespace eelab::server {
 class SweepService {
  public:
   // `cpu`: the server's --workers budget; every sweep point holds a slot while it runs.
-  SweepService(db::RunStore& store, const ServerConfig& config, CpuBudget* cpu = nullptr);
+  SweepService(db::Store& store, const ServerConfig& config, CpuBudget* cpu = nullptr);
   ~SweepService();  // cancels running sweeps and waits for them
   void add_routes(Router& router);
   void shutdown();
@@ -85,7 +85,7 @@ class SweepService {
   std::size_t pending() const;             // queued or running sweeps; call with mutex_ held
   std::optional<HttpResponse> too_many() const;  // 503 at --max-pending-sweeps; call with mutex_ held
 
-  db::RunStore& store_;
+  db::Store& store_;
   const ServerConfig& config_;
   mutable std::mutex mutex_;
   std::mutex resume_mutex_;  // resumes one at a time

@@ -144,7 +144,7 @@ ListPlan plan_list(const RunQuery& q) {
   check_length(q.sweep_id, "sweep_id", 64);
   if (q.sweep_id) add("r.sweep_id = ?", *q.sweep_id);
   check_length(q.tag, "tag", 64);
-  p.tag = q.tag;  // the store picks how to test it (see RunStore::list_runs)
+  p.tag = q.tag;  // the store picks how to test it (see SqliteStore::list_runs)
   check_length(q.text, "q", 200);
   if (q.text && !q.text->empty()) {
     for (char ch : *q.text)

@@ -24,7 +24,7 @@
 
 #include "db/internal/codec.hpp"
 #include "db/internal/sqlite.hpp"
-#include "db/run_store.hpp"
+#include "db/sqlite_store.hpp"
 
 namespace {
 
@@ -206,7 +206,7 @@ void commit_latency(const std::string& dir, int repeat) {
     remove_db(path);
     StoreOptions o;
     o.durability = d;
-    auto store = RunStore::open(path, o);
+    auto store = SqliteStore::open(path, o);
     const std::string req = g.request().dump();
     const Stats s = time_it(repeat, [&] {
       NewRun in;
@@ -269,13 +269,13 @@ int main(int argc, char** argv) {
       some_run = std::get<std::string>(sql::query_value(c, "SELECT id FROM runs ORDER BY seq DESC LIMIT 1"));
       runs = static_cast<int>(std::get<std::int64_t>(sql::query_value(c, "SELECT count(*) FROM runs")));
     }
-    auto store = RunStore::open(db, options);
+    auto store = SqliteStore::open(db, options);
     const auto t1 = Clock::now();
     store.optimize();
     std::printf("\nreusing %s (%d runs); ANALYZE: %.0f ms\n", db.c_str(), runs, ms_since(t1));
   } else {
   remove_db(db);
-    auto store = RunStore::open(db, options);
+    auto store = SqliteStore::open(db, options);
     Generator g;
     NewSweep sw;
     sw.spec_json = R"({"vary":{"gait.alpha_deg":[10,20,30]}})";
@@ -335,9 +335,9 @@ int main(int argc, char** argv) {
   std::printf("file size: %.1f MB\n", static_cast<double>(std::filesystem::file_size(db)) / 1e6);
 
   const auto t2 = Clock::now();
-  std::optional<RunStore> opened;
-  opened.emplace(RunStore::open(db, options));  // includes quick_check
-  RunStore& store = *opened;
+  std::optional<SqliteStore> opened;
+  opened.emplace(SqliteStore::open(db, options));  // includes quick_check
+  SqliteStore& store = *opened;
   std::printf("open (quick_check + migrations check): %.0f ms\n", ms_since(t2));
 
   struct Case {

@@ -1,5 +1,5 @@
 # Run store tests (temporary files under /tmp, removed afterwards).
-eelab_test(db_test schema_test.cpp run_store_test.cpp list_runs_test.cpp codec_test.cpp fault_test.cpp)
+eelab_test(db_test schema_test.cpp sqlite_store_test.cpp list_runs_test.cpp codec_test.cpp fault_test.cpp)
 target_link_libraries(db_test PRIVATE eelab_db SQLite::SQLite3)
 
 # Summary extraction against the real request/result documents of api/.

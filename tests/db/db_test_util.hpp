@@ -12,7 +12,7 @@
 #include <optional>
 #include <string>
 
-#include "db/run_store.hpp"
+#include "db/sqlite_store.hpp"
 
 namespace eelab::db::test {
 
@@ -97,7 +97,7 @@ inline StoreOptions fast_options() {
   return o;
 }
 
-inline void expect_integrity(const RunStore& store) {
+inline void expect_integrity(const SqliteStore& store) {
   std::vector<std::string> problems;
   EXPECT_TRUE(store.integrity_check(&problems)) << (problems.empty() ? "" : problems.front());
 }

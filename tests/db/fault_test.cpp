@@ -62,7 +62,7 @@ TEST_F(StoreFaultTest, WriteLockHeldPastTheBusyTimeoutFailsTheRunAndIsWrittenLat
   StoreOptions o = fast_options();
   o.busy_timeout = 200ms;
   o.retry_interval = 100ms;
-  auto store = RunStore::open(path, o);
+  auto store = SqliteStore::open(path, o);
   const auto done = store.create_run(new_run(snake_request()));
   store.finish_run(done.id, completed_with_samples(10)).get();
   const auto run = store.create_run(new_run(snake_request()));
@@ -118,7 +118,7 @@ TEST_F(StoreFaultTest, AFailureNotYetWrittenWhenTheStoreClosesReadsCancelledAfte
   std::string id;
   {
     std::optional<sql::Connection> other;  // destroyed after the store: the lock outlives it
-    auto store = RunStore::open(path, o);
+    auto store = SqliteStore::open(path, o);
     id = store.create_run(new_run(snake_request())).id;
     store.mark_running(id).get();
     other.emplace(path, SQLITE_OPEN_READWRITE);
@@ -126,7 +126,7 @@ TEST_F(StoreFaultTest, AFailureNotYetWrittenWhenTheStoreClosesReadsCancelledAfte
     EXPECT_THROW(store.finish_run(id, completed_with_samples(5)).get(), DatabaseError);
     EXPECT_EQ(store.get_run(id)->status, RunState::failed);
   }  // closed with the lock still held: the last retry fails too
-  auto store = RunStore::open(path, o);
+  auto store = SqliteStore::open(path, o);
   EXPECT_EQ(store.get_run(id)->status, RunState::running);
   EXPECT_EQ(store.mark_unfinished_as_cancelled().runs, 1);
   EXPECT_EQ(store.get_run(id)->status, RunState::cancelled);
@@ -137,7 +137,7 @@ TEST_F(StoreFaultTest, ASweepsFinalStatusIsKeptAndWrittenWhenTheLockGoes) {
   StoreOptions o = fast_options();
   o.busy_timeout = 200ms;
   o.retry_interval = 100ms;
-  auto store = RunStore::open(path, o);
+  auto store = SqliteStore::open(path, o);
   NewSweep ns;
   ns.spec_json = R"({"base":{},"axes":[]})";
   ns.total = 4;
@@ -168,7 +168,7 @@ TEST_F(StoreFaultTest, AFullStoreRecordsTheRunFailedWithoutItsResult) {
   std::int64_t pages = 0;
   std::string done_id;
   {
-    auto s = RunStore::open(path, fast_options());
+    auto s = SqliteStore::open(path, fast_options());
     done_id = s.create_run(new_run(snake_request())).id;
     s.finish_run(done_id, completed_with_samples(50)).get();
   }
@@ -178,7 +178,7 @@ TEST_F(StoreFaultTest, AFullStoreRecordsTheRunFailedWithoutItsResult) {
   }
   StoreOptions o = fast_options();
   o.max_page_count = pages + 20;  // room for small writes, not for 200 000 samples (6.4 MB)
-  auto store = RunStore::open(path, o);
+  auto store = SqliteStore::open(path, o);
   const auto run = store.create_run(new_run(snake_request()));
   store.mark_running(run.id).get();
   try {
@@ -209,7 +209,7 @@ TEST_F(StoreFaultTest, AFullStoreRecordsTheRunFailedWithoutItsResult) {
 TEST_F(StoreFaultTest, AValueOverTheLengthLimitRecordsTheRunFailed) {
   StoreOptions o = fast_options();
   o.max_value_bytes = 100'000;
-  auto store = RunStore::open(path, o);
+  auto store = SqliteStore::open(path, o);
   const auto run = store.create_run(new_run(snake_request()));
   try {
     store.finish_run(run.id, completed_with_samples(10'000)).get();  // 320 000 bytes of samples
@@ -226,7 +226,7 @@ TEST_F(StoreFaultTest, AValueOverTheLengthLimitRecordsTheRunFailed) {
 
 // A finish that conflicts (the run has already ended) changes nothing and keeps nothing.
 TEST_F(StoreFaultTest, AConflictingFinishKeepsTheFirstRecord) {
-  auto store = RunStore::open(path, fast_options());
+  auto store = SqliteStore::open(path, fast_options());
   const auto run = store.create_run(new_run(snake_request()));
   store.finish_run(run.id, completed_with_samples(3)).get();
   EXPECT_THROW(store.finish_run(run.id, completed_with_samples(4)).get(), ConflictError);
@@ -237,13 +237,13 @@ TEST_F(StoreFaultTest, AConflictingFinishKeepsTheFirstRecord) {
 
 // --- one process per store (item 8) -------------------------------------------------------------
 TEST_F(StoreFaultTest, ASecondOpenOfTheSameStoreIsRefusedAndChangesNothing) {
-  auto first = RunStore::open(path, fast_options());
+  auto first = SqliteStore::open(path, fast_options());
   const auto run = first.create_run(new_run(snake_request()));
   first.mark_running(run.id).get();
   first.flush();
   const std::string db_before = read_bytes(path), wal_before = read_bytes(path + "-wal");
   try {
-    auto second = RunStore::open(path, fast_options());
+    auto second = SqliteStore::open(path, fast_options());
     FAIL() << "a second store opened on " << path;
   } catch (const OpenError& e) {
     EXPECT_EQ(e.reason(), OpenError::Reason::locked);
@@ -257,8 +257,8 @@ TEST_F(StoreFaultTest, ASecondOpenOfTheSameStoreIsRefusedAndChangesNothing) {
 }
 
 TEST_F(StoreFaultTest, TheLockGoesWithTheStoreAndWithAKilledProcess) {
-  { auto a = RunStore::open(path, fast_options()); }
-  EXPECT_NO_THROW({ auto b = RunStore::open(path, fast_options()); });  // released on close
+  { auto a = SqliteStore::open(path, fast_options()); }
+  EXPECT_NO_THROW({ auto b = SqliteStore::open(path, fast_options()); });  // released on close
 
   int ready[2];
   ASSERT_EQ(pipe(ready), 0);
@@ -267,7 +267,7 @@ TEST_F(StoreFaultTest, TheLockGoesWithTheStoreAndWithAKilledProcess) {
   if (pid == 0) {  // the child holds the store until it is killed
     close(ready[0]);
     try {
-      auto s = RunStore::open(path, fast_options());
+      auto s = SqliteStore::open(path, fast_options());
       if (write(ready[1], "k", 1) != 1) _exit(3);
       for (int i = 0; i < 300; ++i) std::this_thread::sleep_for(100ms);  // 30 s at most
     } catch (...) {
@@ -280,7 +280,7 @@ TEST_F(StoreFaultTest, TheLockGoesWithTheStoreAndWithAKilledProcess) {
   ASSERT_EQ(read(ready[0], &c, 1), 1);
   close(ready[0]);
   try {
-    auto s = RunStore::open(path, fast_options());
+    auto s = SqliteStore::open(path, fast_options());
     ADD_FAILURE() << "opened while another process holds the store";
   } catch (const OpenError& e) {
     EXPECT_EQ(e.reason(), OpenError::Reason::locked);
@@ -289,7 +289,7 @@ TEST_F(StoreFaultTest, TheLockGoesWithTheStoreAndWithAKilledProcess) {
   kill(pid, SIGKILL);
   int status = 0;
   waitpid(pid, &status, 0);
-  EXPECT_NO_THROW({ auto s = RunStore::open(path, fast_options()); });  // kill -9 released it
+  EXPECT_NO_THROW({ auto s = SqliteStore::open(path, fast_options()); });  // kill -9 released it
 }
 
 }  // namespace

@@ -47,7 +47,7 @@ class ListRuns : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    store_ = new RunStore(RunStore::open(dir_->file("list.db"), fast_options()));
+    store_ = new SqliteStore(SqliteStore::open(dir_->file("list.db"), fast_options()));
     std::mt19937_64 rng(20240501);
     auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
     auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<std::uint64_t>(n)); };
@@ -220,12 +220,12 @@ class ListRuns : public ::testing::Test {
 
   static constexpr int kRuns = 10'000;
   static TempDir* dir_;
-  static RunStore* store_;
+  static SqliteStore* store_;
   static std::vector<Ref>* refs_;
   static std::string sweep_a_, sweep_b_;
 };
 TempDir* ListRuns::dir_ = nullptr;
-RunStore* ListRuns::store_ = nullptr;
+SqliteStore* ListRuns::store_ = nullptr;
 std::vector<Ref>* ListRuns::refs_ = nullptr;
 std::string ListRuns::sweep_a_, ListRuns::sweep_b_;
 

@@ -31,7 +31,7 @@ std::int64_t count_objects(const std::string& path, const char* type) {
 
 OpenError::Reason open_error(const std::string& path, StoreOptions options = {}) {
   try {
-    RunStore::open(path, options);
+    SqliteStore::open(path, options);
   } catch (const OpenError& e) {
     EXPECT_EQ(e.path(), path);
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
@@ -44,7 +44,7 @@ OpenError::Reason open_error(const std::string& path, StoreOptions options = {})
 void expect_open_fails_and_file_untouched(const std::string& path, OpenError::Reason reason, const char* words) {
   const std::string before = read_bytes(path);
   try {
-    RunStore::open(path);
+    SqliteStore::open(path);
     ADD_FAILURE() << "opening " << path << " did not fail";
   } catch (const OpenError& e) {
     EXPECT_EQ(e.reason(), reason) << e.what();
@@ -59,11 +59,11 @@ TEST(Schema, NewFileGetsLatestVersionInWalMode) {
   TempDir dir;
   const auto path = dir.file("runs.db");
   {
-    auto store = RunStore::open(path);
-    EXPECT_EQ(store.schema_version(), RunStore::latest_schema_version());
+    auto store = SqliteStore::open(path);
+    EXPECT_EQ(store.schema_version(), SqliteStore::latest_schema_version());
     expect_integrity(store);
   }
-  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), RunStore::latest_schema_version());
+  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), SqliteStore::latest_schema_version());
   EXPECT_EQ(pragma_int(path, "PRAGMA application_id"), detail::kApplicationId);
   EXPECT_EQ(pragma_text(path, "PRAGMA journal_mode"), "wal");
   {
@@ -83,8 +83,8 @@ TEST(Schema, EmptyFileIsMigrated) {
   TempDir dir;
   const auto path = dir.file("empty.db");
   write_bytes(path, "");
-  auto store = RunStore::open(path);
-  EXPECT_EQ(store.schema_version(), RunStore::latest_schema_version());
+  auto store = SqliteStore::open(path);
+  EXPECT_EQ(store.schema_version(), SqliteStore::latest_schema_version());
   const auto run = store.create_run(new_run(snake_request()));
   EXPECT_TRUE(store.get_run(run.id).has_value());
   expect_integrity(store);
@@ -123,8 +123,8 @@ TEST(Schema, OlderDatabaseIsMigratedForwardKeepingItsRows) {
   EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), 1);
   EXPECT_EQ(count_objects(path, "index"), 1);  // run_tags_by_run only
   {
-    auto store = RunStore::open(path);
-    EXPECT_EQ(store.schema_version(), RunStore::latest_schema_version());
+    auto store = SqliteStore::open(path);
+    EXPECT_EQ(store.schema_version(), SqliteStore::latest_schema_version());
     const auto run = store.get_run("01OLDRUN");
     ASSERT_TRUE(run);
     EXPECT_EQ(run->summary.links, 7);
@@ -145,31 +145,31 @@ TEST(Schema, OlderDatabaseIsMigratedForwardKeepingItsRows) {
     EXPECT_EQ(store.list_runs(text).items.at(0).id, fresh.id);
     expect_integrity(store);
   }
-  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), RunStore::latest_schema_version());
+  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), SqliteStore::latest_schema_version());
   EXPECT_GE(count_objects(path, "index"), 20);
 }
 
 TEST(Schema, NewerSchemaIsRefusedWithAClearMessage) {
   TempDir dir;
   const auto path = dir.file("newer.db");
-  { RunStore::open(path).create_run(new_run(snake_request())); }
+  { SqliteStore::open(path).create_run(new_run(snake_request())); }
   {
     sql::Connection c(path, SQLITE_OPEN_READWRITE);
-    c.exec(("PRAGMA user_version = " + std::to_string(RunStore::latest_schema_version() + 5)).c_str());
+    c.exec(("PRAGMA user_version = " + std::to_string(SqliteStore::latest_schema_version() + 5)).c_str());
   }
   const std::string before = read_bytes(path);
   try {
-    RunStore::open(path);
+    SqliteStore::open(path);
     FAIL() << "a newer schema was accepted";
   } catch (const OpenError& e) {
     EXPECT_EQ(e.reason(), OpenError::Reason::schema_too_new);
     const std::string msg = e.what();
     EXPECT_NE(msg.find("newer"), std::string::npos) << msg;
-    EXPECT_NE(msg.find(std::to_string(RunStore::latest_schema_version() + 5)), std::string::npos) << msg;
+    EXPECT_NE(msg.find(std::to_string(SqliteStore::latest_schema_version() + 5)), std::string::npos) << msg;
     EXPECT_NE(msg.find("upgrade eelab"), std::string::npos) << msg;
   }
   EXPECT_EQ(read_bytes(path), before);
-  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), RunStore::latest_schema_version() + 5);
+  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), SqliteStore::latest_schema_version() + 5);
 }
 
 TEST(Schema, NonSqliteFilesAreRefusedAndLeftByteIdentical) {
@@ -190,7 +190,7 @@ TEST(Schema, CorruptDatabaseIsRefusedAndLeftByteIdentical) {
   TempDir dir;
   const auto path = dir.file("corrupt.db");
   {
-    auto store = RunStore::open(path, fast_options());
+    auto store = SqliteStore::open(path, fast_options());
     for (int i = 0; i < 300; ++i) {
       std::string tag = "t";  // (not "t" + to_string(i): GCC 12 warns falsely, -Wrestrict)
       tag += std::to_string(i);
@@ -198,7 +198,7 @@ TEST(Schema, CorruptDatabaseIsRefusedAndLeftByteIdentical) {
     }
     store.flush();
   }
-  { RunStore::open(path); }  // intact, it passes quick_check
+  { SqliteStore::open(path); }  // intact, it passes quick_check
   std::string bytes = read_bytes(path);
   ASSERT_GT(bytes.size(), 40u * 4096) << "need a database of several pages";
   // Garbage over the middle of the file: b-tree pages whose headers no longer make sense.

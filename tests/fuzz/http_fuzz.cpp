@@ -19,7 +19,7 @@
 #include <string>
 #include <thread>
 
-#include "db/run_store.hpp"
+#include "db/sqlite_store.hpp"
 #include "fuzz_util.hpp"
 #include "server/auth.hpp"
 #include "server/http_session.hpp"
@@ -41,7 +41,7 @@ namespace {
 // Built once and never destroyed: worker and sweep threads may still run when libFuzzer exits.
 struct Server {
   server::ServerConfig config;
-  db::RunStore store;
+  db::SqliteStore store;
   server::RunService runs;
   server::RunManager manager;
   server::StreamService streams;
@@ -62,7 +62,7 @@ struct Server {
     return c;
   }
   explicit Server(const std::string& dir)
-      : config(make_config(dir)), store(db::RunStore::open(config.db_path)), runs(store, config),
+      : config(make_config(dir)), store(db::SqliteStore::open(config.db_path)), runs(store, config),
         manager(config.workers, config.max_queued, runs.callbacks(), {}, config.max_sessions),
         streams(store, manager, config), sweeps(store, config), statics(config.web_root) {
     runs.attach(manager);

@@ -81,7 +81,7 @@ TEST(RunExport, SampleCsvInPiecesEqualsTheWholeTableWriter) {
 
 TEST(RunExport, JsonLinesReadEveryPageOfTheStore) {
   eelab::db::test::TempDir dir;
-  auto store = eelab::db::RunStore::open(dir.file("export.db"));
+  auto store = eelab::db::SqliteStore::open(dir.file("export.db"));
   // More runs than two pages of the store's largest page (kMaxListLimit).
   const std::size_t n = 2 * eelab::db::kMaxListLimit + 37;
   std::set<std::string> created;
@@ -114,7 +114,7 @@ TEST(RunExport, JsonLinesReadEveryPageOfTheStore) {
 
 TEST(RunExport, RunsCsvHasOneHeaderAndOneRowPerRun) {
   eelab::db::test::TempDir dir;
-  auto store = eelab::db::RunStore::open(dir.file("export.db"));
+  auto store = eelab::db::SqliteStore::open(dir.file("export.db"));
   std::vector<std::future<eelab::db::RunRecord>> pending;
   for (int i = 0; i < 3000; ++i) {
     eelab::db::NewRun run;

@@ -19,18 +19,18 @@ namespace {
 
 using nlohmann::json;
 
-class RunStoreTest : public ::testing::Test {
+class SqliteStoreTest : public ::testing::Test {
  protected:
-  void SetUp() override { store.emplace(RunStore::open(path, fast_options())); }
+  void SetUp() override { store.emplace(SqliteStore::open(path, fast_options())); }
   void TearDown() override {
-    if (!store) store.emplace(RunStore::open(path, fast_options()));
+    if (!store) store.emplace(SqliteStore::open(path, fast_options()));
     store->flush();
     expect_integrity(*store);
     store.reset();
   }
   void reopen(StoreOptions o = fast_options()) {
     store.reset();
-    store.emplace(RunStore::open(path, o));
+    store.emplace(SqliteStore::open(path, o));
   }
   std::int64_t raw_count(const std::string& sql_text) {
     sql::Connection c(path, SQLITE_OPEN_READWRITE);
@@ -40,10 +40,10 @@ class RunStoreTest : public ::testing::Test {
 
   TempDir dir;
   std::string path = dir.file("runs.db");
-  std::optional<RunStore> store;
+  std::optional<SqliteStore> store;
 };
 
-TEST_F(RunStoreTest, CreateGetFinishRoundTripKeepsDocumentsByteIdentical) {
+TEST_F(SqliteStoreTest, CreateGetFinishRoundTripKeepsDocumentsByteIdentical) {
   const json req = snake_request(12, "eel", 35.5, 90, 30, 2.5, "adams", 1e-7);
   NewRun in = new_run(req, {"paper", "eel"}, "first try");
   in.request_json = "{ \"robot\" : \"snake\",\n  \"snake\": {\"links\": 12} }";  // as sent, odd spacing
@@ -104,7 +104,7 @@ TEST_F(RunStoreTest, CreateGetFinishRoundTripKeepsDocumentsByteIdentical) {
   EXPECT_FALSE(store->get_run("01NOSUCHRUN0000000000000000"));
 }
 
-TEST_F(RunStoreTest, RovSummaryAndIdsAreTimeOrdered) {
+TEST_F(SqliteStoreTest, RovSummaryAndIdsAreTimeOrdered) {
   std::vector<std::string> ids;
   for (int i = 0; i < 50; ++i) ids.push_back(store->create_run(new_run(rov_request(1000 + i))).id);
   for (std::size_t i = 1; i < ids.size(); ++i) EXPECT_LT(ids[i - 1], ids[i]);
@@ -116,7 +116,7 @@ TEST_F(RunStoreTest, RovSummaryAndIdsAreTimeOrdered) {
   EXPECT_FALSE(r->summary.pattern);
 }
 
-TEST_F(RunStoreTest, SamplesRoundTripBitExact) {
+TEST_F(SqliteStoreTest, SamplesRoundTripBitExact) {
   const auto run = store->create_run(new_run(snake_request()));
   SampleTable t;
   t.columns = {"t_s", "x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad", "speed_m_s", "power_w", "energy_j", "distance_m"};
@@ -143,7 +143,7 @@ TEST_F(RunStoreTest, SamplesRoundTripBitExact) {
   EXPECT_EQ(store->get_run(run.id)->sample_rows, 2000);
 }
 
-TEST_F(RunStoreTest, IdempotencyKeyConflictReturnsTheExistingRun) {
+TEST_F(SqliteStoreTest, IdempotencyKeyConflictReturnsTheExistingRun) {
   NewRun in = new_run(snake_request());
   in.idempotency_key = "client-42";
   const auto first = store->create_run(in);
@@ -163,7 +163,7 @@ TEST_F(RunStoreTest, IdempotencyKeyConflictReturnsTheExistingRun) {
   EXPECT_EQ(store->list_runs({}).total, 4);
 }
 
-TEST_F(RunStoreTest, TagFilterAndPatch) {
+TEST_F(SqliteStoreTest, TagFilterAndPatch) {
   const auto a = store->create_run(new_run(snake_request(), {"paper", "fig3"}));
   const auto b = store->create_run(new_run(snake_request(), {"paper2"}));
   store->create_run(new_run(snake_request(), {}));
@@ -204,7 +204,7 @@ TEST_F(RunStoreTest, TagFilterAndPatch) {
   EXPECT_THROW(store->patch_run("nope", p), NotFoundError);
 }
 
-TEST_F(RunStoreTest, DeleteCascadesToDocumentsTagsAndSamples) {
+TEST_F(SqliteStoreTest, DeleteCascadesToDocumentsTagsAndSamples) {
   const auto run = store->create_run(new_run(snake_request(), {"x", "y"}));
   const auto keep = store->create_run(new_run(snake_request(), {"x"}));
   FinishRun fin;
@@ -224,7 +224,7 @@ TEST_F(RunStoreTest, DeleteCascadesToDocumentsTagsAndSamples) {
   EXPECT_TRUE(store->get_samples(keep.id));
 }
 
-TEST_F(RunStoreTest, StateRules) {
+TEST_F(SqliteStoreTest, StateRules) {
   const auto run = store->create_run(new_run(snake_request()));
   FinishRun fin;
   fin.status = RunState::diverged;
@@ -242,7 +242,7 @@ TEST_F(RunStoreTest, StateRules) {
   EXPECT_THROW(store->finish_run(run.id, fin), ValidationError);
 }
 
-TEST_F(RunStoreTest, ValidationErrorsNameTheField) {
+TEST_F(SqliteStoreTest, ValidationErrorsNameTheField) {
   auto field_of = [&](NewRun in) -> std::string {
     try {
       store->create_run(std::move(in));
@@ -280,7 +280,7 @@ TEST_F(RunStoreTest, ValidationErrorsNameTheField) {
   EXPECT_EQ(store->list_runs({}).total, 1);
 }
 
-TEST_F(RunStoreTest, AFailedWriteLeavesTheRestOfItsBatch) {
+TEST_F(SqliteStoreTest, AFailedWriteLeavesTheRestOfItsBatch) {
   // Hold the write lock from another connection so that every write below queues up and they
   // share a few transactions; the bad ones must fail alone.
   sql::Connection blocker(path, SQLITE_OPEN_READWRITE);
@@ -315,7 +315,7 @@ TEST_F(RunStoreTest, AFailedWriteLeavesTheRestOfItsBatch) {
   EXPECT_LE(stats.batches, 3u);  // one waiting for the lock, then batches of <= 256
 }
 
-TEST_F(RunStoreTest, MarkUnfinishedAsCancelledAfterRestart) {
+TEST_F(SqliteStoreTest, MarkUnfinishedAsCancelledAfterRestart) {
   const auto queued = store->create_run(new_run(snake_request()));
   const auto running = store->create_run(new_run(snake_request()));
   const auto done = store->create_run(new_run(snake_request()));
@@ -344,7 +344,7 @@ TEST_F(RunStoreTest, MarkUnfinishedAsCancelledAfterRestart) {
   EXPECT_EQ(store->mark_unfinished_as_cancelled().runs, 0);
 }
 
-TEST_F(RunStoreTest, CommittedWritesSurviveAProcessCrash) {
+TEST_F(SqliteStoreTest, CommittedWritesSurviveAProcessCrash) {
   store.reset();
   int pipefd[2];
   ASSERT_EQ(pipe(pipefd), 0);
@@ -356,7 +356,7 @@ TEST_F(RunStoreTest, CommittedWritesSurviveAProcessCrash) {
     std::string ids;
     try {
       StoreOptions o;  // synchronous = FULL, the default
-      auto s = RunStore::open(path, o);
+      auto s = SqliteStore::open(path, o);
       const auto a = s.create_run(new_run(snake_request()));
       s.mark_running(a.id).get();
       const auto b = s.create_run(new_run(snake_request()));
@@ -389,7 +389,7 @@ TEST_F(RunStoreTest, CommittedWritesSurviveAProcessCrash) {
   EXPECT_EQ(store->get_run(running_id)->status, RunState::cancelled);
 }
 
-TEST_F(RunStoreTest, ProgressIsInMemoryAndDroppedOnFinish) {
+TEST_F(SqliteStoreTest, ProgressIsInMemoryAndDroppedOnFinish) {
   const auto run = store->create_run(new_run(snake_request()));
   store->update_progress(run.id, RunProgress{1.5, 0.4, 3.0, 0.1});
   EXPECT_FALSE(store->get_run(run.id)->progress);  // queued: no progress shown
@@ -401,7 +401,7 @@ TEST_F(RunStoreTest, ProgressIsInMemoryAndDroppedOnFinish) {
   EXPECT_FALSE(store->get_run(run.id)->progress);
 }
 
-TEST_F(RunStoreTest, FlushMakesQueuedWritesVisible) {
+TEST_F(SqliteStoreTest, FlushMakesQueuedWritesVisible) {
   std::vector<std::string> ids;
   for (int i = 0; i < 100; ++i) ids.push_back(store->create_run(new_run(snake_request())).id);
   for (const auto& id : ids) (void)store->mark_running(id);  // not waited for
@@ -412,7 +412,7 @@ TEST_F(RunStoreTest, FlushMakesQueuedWritesVisible) {
   EXPECT_EQ(store->writer_stats().queued, 0u);
 }
 
-TEST_F(RunStoreTest, Sweeps) {
+TEST_F(SqliteStoreTest, Sweeps) {
   NewSweep in;
   in.spec_json = R"({"base":{"robot":"snake"},"vary":{"gait.alpha_deg":[10,20,30]}})";
   in.total = 3;
@@ -456,7 +456,7 @@ TEST_F(RunStoreTest, Sweeps) {
   EXPECT_EQ(store->list_sweeps().front().id, sw.id);
 }
 
-TEST_F(RunStoreTest, SweepReportIsStoredReplacedAndSurvivesReopen) {
+TEST_F(SqliteStoreTest, SweepReportIsStoredReplacedAndSurvivesReopen) {
   NewSweep in;
   in.spec_json = R"({"study":"paper","quick":true})";
   in.total = 1;
@@ -490,7 +490,7 @@ TEST_F(RunStoreTest, SweepReportIsStoredReplacedAndSurvivesReopen) {
   EXPECT_EQ(json::parse(*store->get_sweep_report(sw.id)), json::parse(R"({"claims":[1,2]})"));
 }
 
-TEST_F(RunStoreTest, QueryErrorsCarryFieldValueAndLimit) {
+TEST_F(SqliteStoreTest, QueryErrorsCarryFieldValueAndLimit) {
   store->create_run(new_run(snake_request()));
   auto error_of = [&](RunQuery q) -> std::optional<QueryError> {
     try {
@@ -555,7 +555,7 @@ TEST_F(RunStoreTest, QueryErrorsCarryFieldValueAndLimit) {
   EXPECT_EQ(store->list_runs({}).total, 4);  // and nothing was dropped
 }
 
-TEST_F(RunStoreTest, ParseRunQueryFromUrlParameters) {
+TEST_F(SqliteStoreTest, ParseRunQueryFromUrlParameters) {
   const auto q = parse_run_query({{"robot", "snake"},
                                   {"status", "completed"},
                                   {"links", "10"},
@@ -593,7 +593,7 @@ TEST_F(RunStoreTest, ParseRunQueryFromUrlParameters) {
   EXPECT_EQ(field_of({{"cot_min", "3"}, {"cot_max", "1"}}), "cot_min");
 }
 
-TEST_F(RunStoreTest, ConcurrentReadersWhileTheWriterWrites) {
+TEST_F(SqliteStoreTest, ConcurrentReadersWhileTheWriterWrites) {
   constexpr int kRuns = 400;
   std::atomic<bool> writing{true};
   std::atomic<int> reads{0};
@@ -638,7 +638,7 @@ TEST_F(RunStoreTest, ConcurrentReadersWhileTheWriterWrites) {
   EXPECT_EQ(store->list_runs(RunQuery{}).total, kRuns);
 }
 
-TEST_F(RunStoreTest, FullDurabilityWorksToo) {
+TEST_F(SqliteStoreTest, FullDurabilityWorksToo) {
   reopen(StoreOptions{});
   const auto r = store->create_run(new_run(snake_request()));
   FinishRun fin;
@@ -648,7 +648,7 @@ TEST_F(RunStoreTest, FullDurabilityWorksToo) {
   EXPECT_EQ(store->get_run(r.id)->summary.energy_j, 20);
 }
 
-TEST_F(RunStoreTest, IntegrityCheckReportsProblems) {
+TEST_F(SqliteStoreTest, IntegrityCheckReportsProblems) {
   const auto run = store->create_run(new_run(snake_request(), {"a"}, "some note"));
   std::vector<std::string> problems;
   EXPECT_TRUE(store->integrity_check(&problems));

@@ -1,5 +1,6 @@
 #pragma once
-// The SQLite run store (see docs/database.md).
+// The SQLite backend of the result store (db/store.hpp; see docs/database.md): one file, one
+// process, embedded.
 //
 // Threads: every method may be called from any thread. Writes go to one writer thread that
 // owns the write connection, through a bounded queue (a caller blocks while it is full); the
@@ -37,9 +38,7 @@
 #include <string>
 #include <vector>
 
-#include "db/errors.hpp"
-#include "db/records.hpp"
-#include "db/run_query.hpp"
+#include "db/store.hpp"
 
 namespace eelab::db {
 
@@ -62,10 +61,6 @@ struct StoreOptions {
   std::chrono::milliseconds retry_interval{1000};  // retries of unrecorded failures (see above)
 };
 
-struct CancelledCounts {
-  std::int64_t runs = 0, sweeps = 0;
-};
-
 struct WriterStats {
   std::uint64_t writes = 0;         // writes executed (succeeded or failed)
   std::uint64_t failed_writes = 0;  // writes whose future holds an exception
@@ -75,61 +70,45 @@ struct WriterStats {
   std::uint64_t lost_results = 0;   // finish_run calls whose result could not be stored
 };
 
-class RunStore {
+class SqliteStore final : public Store {
  public:
   // Opens (or creates) the store at `path`: checks the file, migrates its schema forward and
   // starts the writer. Throws OpenError when the file cannot be used; the file is then untouched.
-  static RunStore open(const std::string& path, StoreOptions options = {});
+  static SqliteStore open(const std::string& path, StoreOptions options = {});
 
-  RunStore(RunStore&&) noexcept;
-  RunStore& operator=(RunStore&&) noexcept;
+  SqliteStore(SqliteStore&&) noexcept;
+  SqliteStore& operator=(SqliteStore&&) noexcept;
   // Drains the queue, commits, stops the writer and closes every connection.
-  ~RunStore();
+  ~SqliteStore() override;
 
-  // --- runs -------------------------------------------------------------------------------
-  // A new run, status queued, with a fresh time-ordered id. Waits for the commit.
-  // Throws IdempotencyConflict (with the existing run) when the key is taken, ValidationError
-  // on bad input, NotFoundError when sweep_id names no sweep.
-  RunRecord create_run(NewRun run);
-  std::future<RunRecord> submit_run(NewRun run);  // the same without waiting
+  // The Store interface (db/store.hpp). finish_run: a DatabaseError when the record could not
+  // be written; the run is then recorded failed (at once, or in memory and retried; see the
+  // top of this file).
+  using Store::list_sweeps;
+  using Store::mark_running;
+  using Store::mark_unfinished_as_cancelled;
+  std::future<RunRecord> submit_run(NewRun run) override;
+  std::future<void> mark_running(const std::string& id, Timestamp started_at) override;
+  std::future<void> finish_run(const std::string& id, FinishRun finish) override;
+  void update_progress(const std::string& id, const RunProgress& progress) override;
+  std::optional<RunRecord> get_run(const std::string& id) const override;
+  RunPage list_runs(const RunQuery& query) const override;
+  std::optional<SampleTable> get_samples(const std::string& id) const override;
+  RunRecord patch_run(const std::string& id, const RunPatch& patch) override;
+  bool delete_run(const std::string& id) override;
+  CancelledCounts mark_unfinished_as_cancelled(Timestamp now) override;
+  SweepRecord create_sweep(NewSweep sweep) override;
+  std::future<void> update_sweep(const std::string& id, SweepUpdate update) override;
+  std::optional<SweepRecord> get_sweep(const std::string& id) const override;
+  std::vector<SweepRecord> list_sweeps(std::size_t limit) const override;
+  std::future<void> put_sweep_report(const std::string& id, std::string report_json) override;
+  std::optional<std::string> get_sweep_report(const std::string& id) const override;
+  // PRAGMA integrity_check and foreign_key_check.
+  bool integrity_check(std::vector<std::string>* problems = nullptr) const override;
+  void flush() override;
+  std::string describe() const override { return "SQLite " + path(); }
 
-  // queued -> running. ConflictError if the run is not queued, NotFoundError if there is none.
-  std::future<void> mark_running(const std::string& id, Timestamp started_at = std::chrono::system_clock::now());
-  // queued|running -> a terminal state, with the result document, its summary and the samples.
-  // ConflictError if the run has already finished, NotFoundError if there is none. A
-  // DatabaseError when the record could not be written: the run is then recorded failed (at
-  // once, or in memory and retried; see the top of this file).
-  std::future<void> finish_run(const std::string& id, FinishRun finish);
-  // In memory only; returned with the run by get_run()/list_runs() until it finishes.
-  void update_progress(const std::string& id, const RunProgress& progress);
-
-  std::optional<RunRecord> get_run(const std::string& id) const;
-  RunPage list_runs(const RunQuery& query) const;  // QueryError on bad input
-  std::optional<SampleTable> get_samples(const std::string& id) const;
-
-  // Replaces the tags and/or the note; returns the run as committed. NotFoundError if none.
-  RunRecord patch_run(const std::string& id, const RunPatch& patch);
-  // Purges the run with its documents, tags and samples. False if there was none.
-  bool delete_run(const std::string& id);
-
-  // At startup: every run left queued or running (by a crash, a SIGTERM...) becomes
-  // cancelled, and so does every sweep left queued or running.
-  CancelledCounts mark_unfinished_as_cancelled(Timestamp now = std::chrono::system_clock::now());
-
-  // --- sweeps -----------------------------------------------------------------------------
-  SweepRecord create_sweep(NewSweep sweep);
-  std::future<void> update_sweep(const std::string& id, SweepUpdate update);
-  std::optional<SweepRecord> get_sweep(const std::string& id) const;
-  std::vector<SweepRecord> list_sweeps(std::size_t limit = 100) const;  // newest first
-  // A sweep's report (a JSON document, e.g. the paper study's), replacing any earlier one.
-  // ValidationError when it is not JSON, NotFoundError when there is no such sweep.
-  std::future<void> put_sweep_report(const std::string& id, std::string report_json);
-  std::optional<std::string> get_sweep_report(const std::string& id) const;
-
-  // --- maintenance ------------------------------------------------------------------------
-  // PRAGMA integrity_check and foreign_key_check; the problems found go to `problems`.
-  bool integrity_check(std::vector<std::string>* problems = nullptr) const;
-  void flush();     // returns once every write queued before the call is committed
+  // --- SQLite's own -----------------------------------------------------------------------
   void optimize();  // refreshes the planner's statistics (ANALYZE); also done at open and close
   WriterStats writer_stats() const;
   int schema_version() const;
@@ -138,7 +117,7 @@ class RunStore {
 
  private:
   struct Impl;
-  explicit RunStore(std::unique_ptr<Impl> impl);
+  explicit SqliteStore(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

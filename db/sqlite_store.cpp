@@ -1,4 +1,4 @@
-#include "db/run_store.hpp"
+#include "db/sqlite_store.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -371,7 +371,7 @@ struct Reader {
 }  // namespace
 
 // -----------------------------------------------------------------------------------------------
-struct RunStore::Impl {
+struct SqliteStore::Impl {
   std::string path;
   StoreOptions options;
   int schema_version = 0;
@@ -659,7 +659,7 @@ struct FinishData {
 
 }  // namespace
 
-class RunStore::Impl::FinishTask final : public Task {
+class SqliteStore::Impl::FinishTask final : public Task {
  public:
   FinishTask(Impl& impl, FinishData d) : impl_(impl), d_(std::move(d)) {}
   std::future<void> future() { return promise_.get_future(); }
@@ -739,12 +739,12 @@ class RunStore::Impl::FinishTask final : public Task {
 };
 
 // -----------------------------------------------------------------------------------------------
-RunStore::RunStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-RunStore::RunStore(RunStore&&) noexcept = default;
-RunStore& RunStore::operator=(RunStore&&) noexcept = default;
-RunStore::~RunStore() = default;
+SqliteStore::SqliteStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+SqliteStore::SqliteStore(SqliteStore&&) noexcept = default;
+SqliteStore& SqliteStore::operator=(SqliteStore&&) noexcept = default;
+SqliteStore::~SqliteStore() = default;
 
-int RunStore::latest_schema_version() { return detail::latest_schema_version(); }
+int SqliteStore::latest_schema_version() { return detail::latest_schema_version(); }
 
 namespace {
 
@@ -780,7 +780,7 @@ int lock_store(const std::string& path) {
 
 }  // namespace
 
-RunStore RunStore::open(const std::string& path, StoreOptions options) {
+SqliteStore SqliteStore::open(const std::string& path, StoreOptions options) {
   using R = OpenError::Reason;
   std::error_code ec;
   const bool exists = std::filesystem::exists(path, ec);
@@ -823,11 +823,11 @@ RunStore RunStore::open(const std::string& path, StoreOptions options) {
   }
   Impl* raw = impl.get();
   impl->thread = std::thread([raw] { raw->writer_loop(); });
-  return RunStore(std::move(impl));
+  return SqliteStore(std::move(impl));
 }
 
 // --- runs --------------------------------------------------------------------------------------
-std::future<RunRecord> RunStore::submit_run(NewRun in) {
+std::future<RunRecord> SqliteStore::submit_run(NewRun in) {
   check_text("request_hash", in.request_hash, 128, true);
   check_text("version", in.version, 128, true);
   check_text("note", in.note, 10'000, true);
@@ -894,16 +894,15 @@ std::future<RunRecord> RunStore::submit_run(NewRun in) {
   });
 }
 
-RunRecord RunStore::create_run(NewRun run) { return submit_run(std::move(run)).get(); }
 
-std::future<void> RunStore::mark_running(const std::string& id, Timestamp started_at) {
+std::future<void> SqliteStore::mark_running(const std::string& id, Timestamp started_at) {
   return impl_->enqueue<void>([id, at = format_utc(started_at)](Writer& w) {
     w.mark_running.bind(1, at).bind(2, id).run();
     if (w.conn.changes() == 0) w.refuse(id, "queued");
   });
 }
 
-std::future<void> RunStore::finish_run(const std::string& id, FinishRun f) {
+std::future<void> SqliteStore::finish_run(const std::string& id, FinishRun f) {
   if (!is_terminal(f.status))
     throw ValidationError("status", to_string(f.status), "a terminal status (completed, time_limit, diverged, cancelled, failed)");
   check_text("message", f.message, 10'000, true);
@@ -938,12 +937,12 @@ std::future<void> RunStore::finish_run(const std::string& id, FinishRun f) {
   return fut;
 }
 
-void RunStore::update_progress(const std::string& id, const RunProgress& progress) {
+void SqliteStore::update_progress(const std::string& id, const RunProgress& progress) {
   std::lock_guard lock(impl_->progress_mutex);
   impl_->progress[id] = progress;
 }
 
-std::optional<RunRecord> RunStore::get_run(const std::string& id) const {
+std::optional<RunRecord> SqliteStore::get_run(const std::string& id) const {
   auto r = impl_->reader();
   auto& s = r->get_run;
   sql::Reset reset(s);
@@ -954,7 +953,7 @@ std::optional<RunRecord> RunStore::get_run(const std::string& id) const {
   return rec;
 }
 
-RunPage RunStore::list_runs(const RunQuery& query) const {
+RunPage SqliteStore::list_runs(const RunQuery& query) const {
   const detail::ListPlan plan = detail::plan_list(query);
   const std::string col = "r." + std::string(plan.sort->name);
   const char* dir = plan.desc ? " DESC" : " ASC";
@@ -1088,7 +1087,7 @@ RunPage RunStore::list_runs(const RunQuery& query) const {
   return page;
 }
 
-std::optional<SampleTable> RunStore::get_samples(const std::string& id) const {
+std::optional<SampleTable> SqliteStore::get_samples(const std::string& id) const {
   auto r = impl_->reader();
   auto& s = r->get_samples;
   sql::Reset reset(s);
@@ -1101,7 +1100,7 @@ std::optional<SampleTable> RunStore::get_samples(const std::string& id) const {
   return t;
 }
 
-RunRecord RunStore::patch_run(const std::string& id, const RunPatch& patch) {
+RunRecord SqliteStore::patch_run(const std::string& id, const RunPatch& patch) {
   std::optional<std::vector<std::string>> tags;
   if (patch.tags) tags = checked_tags(*patch.tags);
   if (patch.note) check_text("note", *patch.note, 10'000, true);
@@ -1120,7 +1119,7 @@ RunRecord RunStore::patch_run(const std::string& id, const RunPatch& patch) {
   }).get();
 }
 
-bool RunStore::delete_run(const std::string& id) {
+bool SqliteStore::delete_run(const std::string& id) {
   Impl* impl = impl_.get();
   return impl_->enqueue<bool>([impl, id](Writer& w) {
     w.delete_run.bind(1, id).run();
@@ -1130,7 +1129,7 @@ bool RunStore::delete_run(const std::string& id) {
   }).get();
 }
 
-CancelledCounts RunStore::mark_unfinished_as_cancelled(Timestamp now) {
+CancelledCounts SqliteStore::mark_unfinished_as_cancelled(Timestamp now) {
   return impl_->enqueue<CancelledCounts>([at = format_utc(now)](Writer& w) {
     CancelledCounts n;
     w.cancel_runs.bind(1, at).bind(2, "cancelled: the server stopped before the run finished").run();
@@ -1142,7 +1141,7 @@ CancelledCounts RunStore::mark_unfinished_as_cancelled(Timestamp now) {
 }
 
 // --- sweeps ------------------------------------------------------------------------------------
-SweepRecord RunStore::create_sweep(NewSweep in) {
+SweepRecord SqliteStore::create_sweep(NewSweep in) {
   parse_document("spec", in.spec_json);
   if (in.total < 0) throw ValidationError("total", std::to_string(in.total), ">= 0");
   SweepRecord rec;
@@ -1164,7 +1163,7 @@ SweepRecord RunStore::create_sweep(NewSweep in) {
   }).get();
 }
 
-std::future<void> RunStore::update_sweep(const std::string& id, SweepUpdate u) {
+std::future<void> SqliteStore::update_sweep(const std::string& id, SweepUpdate u) {
   if (u.done && *u.done < 0) throw ValidationError("done", std::to_string(*u.done), ">= 0");
   if (u.failed && *u.failed < 0) throw ValidationError("failed", std::to_string(*u.failed), ">= 0");
   const std::string at = format_utc(std::chrono::system_clock::now());
@@ -1193,7 +1192,7 @@ std::future<void> RunStore::update_sweep(const std::string& id, SweepUpdate u) {
   return fut;
 }
 
-std::optional<SweepRecord> RunStore::get_sweep(const std::string& id) const {
+std::optional<SweepRecord> SqliteStore::get_sweep(const std::string& id) const {
   auto r = impl_->reader();
   auto& s = r->get_sweep;
   sql::Reset reset(s);
@@ -1204,7 +1203,7 @@ std::optional<SweepRecord> RunStore::get_sweep(const std::string& id) const {
   return rec;
 }
 
-std::vector<SweepRecord> RunStore::list_sweeps(std::size_t limit) const {
+std::vector<SweepRecord> SqliteStore::list_sweeps(std::size_t limit) const {
   if (limit < 1 || limit > kMaxListLimit)
     throw QueryError("limit", std::to_string(limit), "1 <= limit <= " + std::to_string(kMaxListLimit));
   auto r = impl_->reader();
@@ -1219,7 +1218,7 @@ std::vector<SweepRecord> RunStore::list_sweeps(std::size_t limit) const {
   return out;
 }
 
-std::future<void> RunStore::put_sweep_report(const std::string& id, std::string report_json) {
+std::future<void> SqliteStore::put_sweep_report(const std::string& id, std::string report_json) {
   parse_document("report", report_json);
   return impl_->enqueue<void>([id, report = std::move(report_json)](Writer& w) {
     {
@@ -1231,7 +1230,7 @@ std::future<void> RunStore::put_sweep_report(const std::string& id, std::string 
   });
 }
 
-std::optional<std::string> RunStore::get_sweep_report(const std::string& id) const {
+std::optional<std::string> SqliteStore::get_sweep_report(const std::string& id) const {
   auto r = impl_->reader();
   auto& s = r->get_report;
   sql::Reset reset(s);
@@ -1241,7 +1240,7 @@ std::optional<std::string> RunStore::get_sweep_report(const std::string& id) con
 }
 
 // --- maintenance -------------------------------------------------------------------------------
-bool RunStore::integrity_check(std::vector<std::string>* problems) const {
+bool SqliteStore::integrity_check(std::vector<std::string>* problems) const {
   std::vector<std::string> found;
   {
     auto r = impl_->reader();
@@ -1264,15 +1263,15 @@ bool RunStore::integrity_check(std::vector<std::string>* problems) const {
   return found.empty();
 }
 
-void RunStore::flush() {
+void SqliteStore::flush() {
   impl_->enqueue<void>([](Writer&) {}).get();
 }
 
-void RunStore::optimize() {
+void SqliteStore::optimize() {
   impl_->enqueue<void>([](Writer& w) { w.conn.exec("ANALYZE"); }).get();
 }
 
-WriterStats RunStore::writer_stats() const {
+WriterStats SqliteStore::writer_stats() const {
   std::lock_guard lock(impl_->queue_mutex);
   WriterStats s = impl_->stats;
   s.queued = impl_->queue.size();
@@ -1281,7 +1280,7 @@ WriterStats RunStore::writer_stats() const {
   return s;
 }
 
-int RunStore::schema_version() const { return impl_->schema_version; }
-const std::string& RunStore::path() const { return impl_->path; }
+int SqliteStore::schema_version() const { return impl_->schema_version; }
+const std::string& SqliteStore::path() const { return impl_->path; }
 
 }  // namespace eelab::db
