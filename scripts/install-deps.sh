@@ -22,11 +22,14 @@ native_pkgs=(
 # ca-certificates for npm's HTTPS, e2fsprogs and mount for tests/faults/ (mkfs.ext4, losetup and
 # mount of small file systems), clang-14 with its runtime for scripts/fuzz.sh (libFuzzer) and
 # scripts/tsan.sh.
-# The Python client (tests/clients/python, issue 13): Debian's Python with python3-venv (the
-# fresh venv of `pip install clients/python`), python3-matplotlib (the plotting example) and
-# python3-websocket (Client.stream).
+# The clients (scripts/test-clients.sh, issue 13): Debian's Python with python3-venv (the fresh
+# venv of `pip install clients/python`), python3-matplotlib (the plotting example) and
+# python3-websocket (Client.stream); GNU Octave with curl (the Octave client's transport: Octave
+# 7's webwrite cannot send JSON), gnuplot-nox (off-screen plotting in octave-cli) and
+# fonts-freefont-otf (the font Octave's text renderer loads; a recommends we do not install).
 test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev
-  python3 python3-venv python3-matplotlib python3-websocket)
+  python3 python3-venv python3-matplotlib python3-websocket
+  octave curl gnuplot-nox fonts-freefont-otf)
 # The shared libraries of build/eelab (its NEEDED entries; CVODES carries the serial N_Vector, the
 # dense matrix and solvers in Debian's libsundials_cvodes.so.6). scripts/check-deps.sh checks this
 # list against `ldd build/eelab`.
