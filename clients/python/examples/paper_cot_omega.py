@@ -12,7 +12,11 @@ import csv
 import os
 import sys
 
-import matplotlib
+try:
+    import matplotlib
+except ImportError:
+    sys.exit("paper_cot_omega.py needs matplotlib: Debian's python3-matplotlib (in a venv made with "
+             "--system-site-packages) or pip install matplotlib")
 matplotlib.use("Agg")  # headless: no display needed
 import matplotlib.pyplot as plt  # noqa: E402
 

@@ -157,6 +157,17 @@ class TestFreshVenv(unittest.TestCase):
                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=180, env=env)
             self.assertEqual(r.returncode, 0, r.stdout)
             self.assertEqual(len(read_csv(path)), 6)
+            # The plotting example from a venv that sees Debian's python3-matplotlib.
+            subprocess.run([PYTHON, "-m", "venv", "--system-site-packages", str(tmp / "venv2")], check=True,
+                           timeout=120)
+            py2 = str(tmp / "venv2" / "bin" / "python")
+            subprocess.run([py2, "-m", "pip", "install", "--no-index", "--disable-pip-version-check", "-q",
+                            str(PKG)], check=True, timeout=180, cwd=tmp)
+            png = tmp / "cot.png"
+            r = subprocess.run([py2, str(EXAMPLES / "paper_cot_omega.py"), "--url", S.base, "--out", str(png)],
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=180, env=env)
+            self.assertEqual(r.returncode, 0, r.stdout)
+            self.assertEqual(harness.png_size(png), (640, 480))
         finally:
             import shutil
             shutil.rmtree(tmp, ignore_errors=True)
