@@ -10,5 +10,7 @@ scripts/test-integration.sh
 # Live sessions, the WebSocket stream, sweeps, the hardening cases and real store faults
 # against the real server.
 EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/ tests/hardening/ tests/faults/
+# The Python and MATLAB/Octave clients against the real server (issue 13).
+EELAB_BIN="${BUILD_DIR:-build}/eelab" scripts/test-clients.sh
 # The dashboard in Debian's Chromium (Playwright).
 EELAB_BIN="${BUILD_DIR:-build}/eelab" scripts/test-e2e.sh
