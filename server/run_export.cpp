@@ -45,26 +45,35 @@ json jsonl_line(const db::RunRecord& r) {
 
 }  // namespace
 
-BodyChunks runs_csv_body(std::vector<db::RunRecord> runs) {
+BodyChunks runs_csv_body(const db::Store& store, db::RunQuery query) {
+  // First pass, here (a store error is still a problem answer): the header's request columns,
+  // the union over every matching run, in order of appearance. Only the names are kept.
   struct State {
-    std::vector<db::RunRecord> runs;
     std::vector<std::string> columns, param_cols;
-    std::vector<std::vector<std::pair<std::string, json>>> params;
+    db::RunQuery query;
+    db::RunPage page;
     std::size_t next = 0;
-    bool header_sent = false;
+    bool header_sent = false, started = false;
   };
   auto st = std::make_shared<State>();
-  st->runs = std::move(runs);
   const json first_summary = RunService::summary_document(db::RunRecord{});
   for (auto it = first_summary.begin(); it != first_summary.end(); ++it) st->columns.push_back(it.key());
-  st->params.resize(st->runs.size());
   std::set<std::string> seen;
-  for (std::size_t i = 0; i < st->runs.size(); ++i) {
-    flatten(json::parse(st->runs[i].normalized_request_json), "", st->params[i]);
-    for (const auto& [k, v] : st->params[i])
-      if (seen.insert(k).second) st->param_cols.push_back(k);
+  for (db::RunQuery q = query;;) {
+    const db::RunPage page = store.list_runs(q);
+    for (const auto& r : page.items) {
+      std::vector<std::pair<std::string, json>> params;
+      flatten(json::parse(r.normalized_request_json), "", params);
+      for (const auto& [k, v] : params)
+        if (seen.insert(k).second) st->param_cols.push_back(k);
+    }
+    if (!page.next_cursor) break;
+    q.cursor = page.next_cursor;
   }
-  return [st](std::string& piece) {
+  st->query = std::move(query);
+  // Second pass, a page at a time as the body is sent. A run created meanwhile may appear; a
+  // request parameter the header does not name (only possible for such a run) is left out.
+  return [st, &store](std::string& piece) {
     std::ostringstream out;
     if (!st->header_sent) {
       for (std::size_t c = 0; c < st->columns.size(); ++c) out << (c ? "," : "") << st->columns[c];
@@ -72,22 +81,35 @@ BodyChunks runs_csv_body(std::vector<db::RunRecord> runs) {
       out << "\r\n";
       st->header_sent = true;
     }
-    for (; st->next < st->runs.size() && out.tellp() < static_cast<std::streamoff>(kPieceBytes); ++st->next) {
-      const json s = RunService::summary_document(st->runs[st->next]);
-      for (std::size_t c = 0; c < st->columns.size(); ++c) {
-        const json& v = s[st->columns[c]];
-        out << (c ? "," : "") << csv_cell(v.is_array() ? json(api::dump_json_text(v)) : v);
+    for (;;) {
+      if (!st->started || (st->next == st->page.items.size() && st->page.next_cursor)) {
+        if (st->started) st->query.cursor = st->page.next_cursor;
+        st->page = store.list_runs(st->query);
+        st->next = 0;
+        st->started = true;
       }
-      std::map<std::string, json> by_key(st->params[st->next].begin(), st->params[st->next].end());
-      for (const auto& p : st->param_cols) {
-        auto it = by_key.find(p);
-        out << "," << (it == by_key.end() ? "" : csv_cell(it->second));
+      for (; st->next < st->page.items.size() && out.tellp() < static_cast<std::streamoff>(kPieceBytes); ++st->next) {
+        const db::RunRecord& run = st->page.items[st->next];
+        const json s = RunService::summary_document(run);
+        for (std::size_t c = 0; c < st->columns.size(); ++c) {
+          const json& v = s[st->columns[c]];
+          out << (c ? "," : "") << csv_cell(v.is_array() ? json(api::dump_json_text(v)) : v);
+        }
+        std::vector<std::pair<std::string, json>> params;
+        flatten(json::parse(run.normalized_request_json), "", params);
+        std::map<std::string, json> by_key(params.begin(), params.end());
+        for (const auto& p : st->param_cols) {
+          auto it = by_key.find(p);
+          out << "," << (it == by_key.end() ? "" : csv_cell(it->second));
+        }
+        out << "\r\n";
       }
-      out << "\r\n";
-      st->runs[st->next] = db::RunRecord{};  // written: its memory goes
+      const bool more = st->next < st->page.items.size() || st->page.next_cursor.has_value();
+      if (!more || out.tellp() >= static_cast<std::streamoff>(kPieceBytes)) {
+        piece += out.str();
+        return more;
+      }
     }
-    piece += out.str();
-    return st->next < st->runs.size();
   };
 }
 

@@ -15,8 +15,10 @@ namespace eelab::server {
 
 constexpr std::size_t kPieceBytes = 64 * 1024;
 
-// CSV of `runs` (the request parameter columns are the union over the runs, in order of appearance).
-BodyChunks runs_csv_body(std::vector<db::RunRecord> runs);
+// CSV of every run `query` matches (with include_documents): summary columns, then the request
+// parameters, the union over the runs in order of appearance. The store is read twice, a page
+// at a time: once here for the header's columns, then as the body is sent.
+BodyChunks runs_csv_body(const db::Store& store, db::RunQuery query);
 // JSON Lines of every run `query` matches: `first` is its first page (read by the handler, so that
 // a store error is still a problem answer); the next pages are read as the body is sent.
 BodyChunks runs_jsonl_body(const db::Store& store, db::RunQuery query, db::RunPage first);

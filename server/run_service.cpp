@@ -284,22 +284,15 @@ HttpResponse RunService::export_runs(HttpRequest& req) {
   q.limit = db::kMaxListLimit;
   q.include_documents = true;
   HttpResponse resp;
-  db::RunPage page = store_.list_runs(q);
   if (format == "jsonl") {
+    db::RunPage page = store_.list_runs(q);
     resp.content_type = "application/x-ndjson";
     resp.chunks = runs_jsonl_body(store_, std::move(q), std::move(page));
     return resp;
   }
-  // CSV's header names every request parameter of every run: all runs are read first.
-  std::vector<db::RunRecord> all = std::move(page.items);
-  while (page.next_cursor) {
-    q.cursor = page.next_cursor;
-    page = store_.list_runs(q);
-    for (auto& r : page.items) all.push_back(std::move(r));
-  }
   resp.content_type = "text/csv; charset=utf-8";
   resp.set_header("Content-Disposition", "attachment; filename=\"eelab-runs.csv\"");
-  resp.chunks = runs_csv_body(std::move(all));
+  resp.chunks = runs_csv_body(store_, std::move(q));
   return resp;
 }
 

@@ -112,7 +112,7 @@ TEST(RunExport, JsonLinesReadEveryPageOfTheStore) {
   EXPECT_EQ(exported, created);
 }
 
-TEST(RunExport, RunsCsvHasOneHeaderAndOneRowPerRun) {
+TEST(RunExport, RunsCsvHasOneHeaderAndOneRowPerRunOverSeveralStorePages) {
   eelab::db::test::TempDir dir;
   auto store = eelab::db::SqliteStore::open(dir.file("export.db"));
   std::vector<std::future<eelab::db::RunRecord>> pending;
@@ -126,7 +126,10 @@ TEST(RunExport, RunsCsvHasOneHeaderAndOneRowPerRun) {
   }
   std::vector<eelab::db::RunRecord> runs;
   for (auto& f : pending) runs.push_back(f.get());
-  const auto parts = pieces(eelab::server::runs_csv_body(runs), 4096);
+  eelab::db::RunQuery q;  // six pages of the store's largest page
+  q.limit = eelab::db::kMaxListLimit;
+  q.include_documents = true;
+  const auto parts = pieces(eelab::server::runs_csv_body(store, q), 4096);
   EXPECT_GT(parts.size(), 1u);
   std::istringstream lines(joined(parts));
   std::string header;
