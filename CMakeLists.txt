@@ -117,9 +117,19 @@ add_library(eelab_db
   db/internal/sqlite.cpp
   db/internal/codec.cpp
   db/internal/query_plan.cpp
-  db/internal/schema.cpp)
+  db/internal/schema.cpp
+  db/internal/validation.cpp)
 target_include_directories(eelab_db PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(eelab_db PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE SQLite::SQLite3)
+# The PostgreSQL backend (libpqxx 6.4 from Debian's libpqxx-dev has no CMake config: pkg-config).
+option(EELAB_POSTGRES "Build the PostgreSQL store backend (libpqxx)" ON)
+if(EELAB_POSTGRES)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx libpq)
+  target_sources(eelab_db PRIVATE db/postgres_store.cpp db/internal/postgres_schema.cpp)
+  target_link_libraries(eelab_db PRIVATE PkgConfig::PQXX)
+  target_compile_definitions(eelab_db PRIVATE EELAB_WITH_POSTGRES=1)
+endif()
 add_executable(eelab_db_seed db/tools/seed_runs.cpp)
 target_link_libraries(eelab_db_seed PRIVATE eelab_db SQLite::SQLite3)
 

@@ -62,6 +62,21 @@ DatabaseError::DatabaseError(int code, const std::string& message)
       busy_((code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED),
       cause_(sqlite_cause(code)) {}
 
+std::string unstored_result_message(const std::string& status, std::exception_ptr error) {
+  std::string cause = "a store error", what;
+  try {
+    std::rethrow_exception(error);
+  } catch (const DatabaseError& e) {
+    cause = e.cause();
+    what = e.what();
+  } catch (const std::exception& e) {
+    what = e.what();
+  } catch (...) {
+  }
+  return "failed: the run ended " + status + " but its result could not be stored: " + cause +
+         (what.empty() ? std::string() : " (" + what + ")");
+}
+
 DatabaseError::DatabaseError(const std::string& message, std::string cause, bool busy)
     : StoreError(message), busy_(busy), cause_(std::move(cause)) {}
 

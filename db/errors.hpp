@@ -4,6 +4,7 @@
 //   NotFoundError -> 404, ConflictError (IdempotencyConflict) -> 409, OpenError -> startup failure,
 //   DatabaseError -> 500 (503 when busy()).
 
+#include <exception>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -115,5 +116,9 @@ class DatabaseError : public StoreError {
   bool busy_ = false;
   std::string cause_;
 };
+
+// The message of a run that ended `status` but whose result could not be stored because of
+// `error`: "failed: the run ended <status> but its result could not be stored: <cause> (<what>)".
+std::string unstored_result_message(const std::string& status, std::exception_ptr error);
 
 }  // namespace eelab::db

@@ -1,6 +1,9 @@
 #include "db/open_store.hpp"
 
 #include "db/sqlite_store.hpp"
+#ifdef EELAB_WITH_POSTGRES
+#include "db/postgres_store.hpp"
+#endif
 
 namespace eelab::db {
 
@@ -19,6 +22,9 @@ bool is_postgres_url(const std::string& target) {
 }
 
 std::unique_ptr<Store> open_store(const std::string& target) {
+#ifdef EELAB_WITH_POSTGRES
+  if (is_postgres_url(target)) return PostgresStore::open(target);
+#endif
   if (is_postgres_url(target))
     throw OpenError(OpenError::Reason::unsupported, redacted_url(target), "this eelab was built without PostgreSQL support");
   return std::make_unique<SqliteStore>(SqliteStore::open(target));

@@ -24,6 +24,7 @@
 #include "db/internal/query_plan.hpp"
 #include "db/internal/schema.hpp"
 #include "db/internal/sqlite.hpp"
+#include "db/internal/validation.hpp"
 #include "db/summary.hpp"
 
 namespace eelab::db {
@@ -31,6 +32,11 @@ namespace eelab::db {
 namespace {
 
 using nlohmann::json;
+using detail::check_samples;
+using detail::check_text;
+using detail::checked_tags;
+using detail::parse_document;
+using detail::parse_tags;
 
 // ---------------------------------------------------------------------------------------------
 // Columns of a run as every read selects them; read_run() depends on this order.
@@ -43,15 +49,6 @@ constexpr const char* kRunColumns =
 constexpr int kDocColumn = 30;  // first column after kRunColumns
 constexpr const char* kDocColumns = ", d.request, d.normalized_request, d.result";
 constexpr const char* kDocJoin = " LEFT JOIN run_documents d ON d.run_id = r.id";
-
-std::vector<std::string> parse_tags(const std::string& text) {
-  std::vector<std::string> tags;
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_array())
-    for (const auto& t : j)
-      if (t.is_string()) tags.push_back(t.get<std::string>());
-  return tags;
-}
 
 RunRecord read_run(const sql::Statement& s, bool docs) {
   RunRecord r;
@@ -120,57 +117,6 @@ std::string get_run_sql() {
 
 // ---------------------------------------------------------------------------------------------
 // Validation of writes (in the caller's thread, before anything is queued).
-
-bool valid_utf8(std::string_view s) {
-  std::size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xe ? 3 : (c >> 3) == 0x1e ? 4 : 0;
-    if (n == 0 || i + n > s.size()) return false;
-    for (std::size_t k = 1; k < n; ++k)
-      if ((static_cast<unsigned char>(s[i + k]) & 0xc0) != 0x80) return false;
-    i += n;
-  }
-  return true;
-}
-
-void check_text(const std::string& field, const std::string& value, std::size_t max, bool allow_empty) {
-  if (!allow_empty && value.empty()) throw ValidationError(field, value, "not empty");
-  if (value.size() > max) throw ValidationError(field, value.substr(0, 80), "at most " + std::to_string(max) + " bytes");
-  if (!valid_utf8(value)) throw ValidationError(field, "", "valid UTF-8");
-}
-
-std::vector<std::string> checked_tags(const std::vector<std::string>& tags) {
-  if (tags.size() > 32) throw ValidationError("tags", std::to_string(tags.size()) + " tags", "at most 32 tags");
-  std::vector<std::string> out;
-  std::unordered_set<std::string> seen;
-  for (std::size_t i = 0; i < tags.size(); ++i) {
-    const std::string field = "tags[" + std::to_string(i) + "]";
-    check_text(field, tags[i], 64, false);
-    for (char ch : tags[i])
-      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
-        throw ValidationError(field, tags[i], "no control characters");
-    if (seen.insert(tags[i]).second) out.push_back(tags[i]);  // duplicates are dropped
-  }
-  return out;
-}
-
-json parse_document(const std::string& field, const std::string& text) {
-  json j = json::parse(text, nullptr, false);
-  if (j.is_discarded()) throw ValidationError(field, text.substr(0, 80), "a JSON document");
-  return j;
-}
-
-void check_samples(const SampleTable& t) {
-  if (t.columns.empty() && !t.values.empty())
-    throw ValidationError("samples.columns", "[]", "at least one column when there are values");
-  if (t.columns.size() > 1000) throw ValidationError("samples.columns", std::to_string(t.columns.size()), "<= 1000 columns");
-  for (std::size_t i = 0; i < t.columns.size(); ++i)
-    check_text("samples.columns[" + std::to_string(i) + "]", t.columns[i], 64, false);
-  if (!t.columns.empty() && t.values.size() % t.columns.size() != 0)
-    throw ValidationError("samples.values", std::to_string(t.values.size()) + " values",
-                          "a multiple of the " + std::to_string(t.columns.size()) + " columns");
-}
 
 // ---------------------------------------------------------------------------------------------
 // Writes queued to the writer thread. A task runs inside its batch's transaction, in its own
@@ -314,22 +260,6 @@ struct Writer {
     finish.bind(11, id).run();
   }
 };
-
-// The message of a run whose result could not be stored.
-std::string failure_message(const std::string& status, std::exception_ptr error) {
-  std::string cause = "a store error", what;
-  try {
-    std::rethrow_exception(error);
-  } catch (const DatabaseError& e) {
-    cause = e.cause();
-    what = e.what();
-  } catch (const std::exception& e) {
-    what = e.what();
-  } catch (...) {
-  }
-  return "failed: the run ended " + status + " but its result could not be stored: " + cause +
-         (what.empty() ? std::string() : " (" + what + ")");
-}
 
 // A finished run whose failure record is not written yet: shown by reads, retried by the writer.
 struct Unrecorded {
@@ -681,7 +611,7 @@ class SqliteStore::Impl::FinishTask final : public Task {
     }
     if (rolled_back(w.conn)) return false;  // nothing to write into: the batch fails, deliver() keeps it
     try {
-      w.write_failure(d_.id, d_.finished_at, failure_message(d_.status, error_));
+      w.write_failure(d_.id, d_.finished_at, unstored_result_message(d_.status, error_));
       failure_written_ = true;
       impl_.drop_progress(d_.id);
       return true;
@@ -697,7 +627,7 @@ class SqliteStore::Impl::FinishTask final : public Task {
     if (store_error || (error_ && failure_written_)) ++impl_.lost_results;
     if (store_error) {
       const std::exception_ptr cause = batch_error && !error_ ? batch_error : error_ ? error_ : batch_error;
-      impl_.keep_unrecorded(d_.id, Unrecorded{d_.finished_at, failure_message(d_.status, cause)});
+      impl_.keep_unrecorded(d_.id, Unrecorded{d_.finished_at, unstored_result_message(d_.status, cause)});
       impl_.drop_progress(d_.id);
       promise_.set_exception(cause);
     } else if (error_) {
@@ -1050,37 +980,7 @@ RunPage SqliteStore::list_runs(const RunQuery& query) const {
   if (page.items.size() > plan.limit) {
     page.items.resize(plan.limit);
     const std::size_t last = plan.limit - 1;
-    detail::Cursor c;
-    c.field = std::string(plan.sort->name);
-    c.desc = plan.desc;
-    c.id = page.items[last].id;
-    c.null_phase = resume_in_null_phase || last >= value_rows;
-    if (!c.null_phase) {
-      const RunRecord& it = page.items[last];
-      const auto& m = it.summary;
-      const std::string_view f = plan.sort->name;
-      auto real = [](const std::optional<double>& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
-      auto text = [](const std::optional<std::string>& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
-      if (f == "id") c.value = it.id;
-      else if (f == "created_at") c.value = it.created_at;
-      else if (f == "started_at") c.value = text(it.started_at);
-      else if (f == "finished_at") c.value = text(it.finished_at);
-      else if (f == "links") c.value = m.links ? sql::Value(*m.links) : sql::Value();
-      else if (f == "alpha_deg") c.value = real(m.alpha_deg);
-      else if (f == "omega_deg_s") c.value = real(m.omega_deg_s);
-      else if (f == "delta_deg") c.value = real(m.delta_deg);
-      else if (f == "gamma_deg") c.value = real(m.gamma_deg);
-      else if (f == "tau_x_n") c.value = real(m.tau_x_n);
-      else if (f == "rtol") c.value = real(m.rtol);
-      else if (f == "distance_m") c.value = real(m.distance_m);
-      else if (f == "time_s") c.value = real(m.time_s);
-      else if (f == "energy_j") c.value = real(m.energy_j);
-      else if (f == "cot") c.value = real(m.cot);
-      else if (f == "mean_power_w") c.value = real(m.mean_power_w);
-      else if (f == "mean_speed_m_s") c.value = real(m.mean_speed_m_s);
-      else if (f == "energy_balance_residual") c.value = real(m.energy_balance_residual);
-      else throw StoreError("internal: no cursor value for sort field " + std::string(f));
-    }
+    const detail::Cursor c = detail::cursor_after(page.items[last], plan, resume_in_null_phase || last >= value_rows);
     page.next_cursor = detail::encode_cursor(c);
   }
   for (auto& item : page.items) impl_->attach_progress(item);

@@ -52,7 +52,7 @@ if [ -f "$build/build.ninja" ]; then
 else
   find "$build" -name '*.o.d' -exec cat {} + | tr ' ' '\n' | sed -n 's/:$//; /^\//p'
 fi | sort -u | while IFS= read -r f; do
-  outside "$f" && printf '%s\theader\n' "$f"
+  if outside "$f"; then printf '%s\theader\n' "$f"; fi  # (not `&&`: a last path inside would end the loop with 1)
 done >"$tmp/headers"
 n_headers=$(wc -l <"$tmp/headers")
 [ "$n_headers" -gt 0 ] || { echo "check-deps: no compiler dependency files (*.o.d) in $build: build first" >&2; exit 2; }

@@ -11,10 +11,11 @@
 set -euo pipefail
 
 # Build: the compiler, CMake (find_package in CMakeLists.txt: Eigen3, SUNDIALS, Boost,
-# nlohmann_json, Threads, yaml-cpp, SQLite3, GTest, benchmark), git (CMake runs `git rev-parse`).
+# nlohmann_json, Threads, yaml-cpp, SQLite3, GTest, benchmark; pkg-config: libpqxx, the
+# PostgreSQL store backend), git (CMake runs `git rev-parse`).
 native_pkgs=(
   build-essential cmake git pkg-config
-  libeigen3-dev libboost-dev nlohmann-json3-dev libsqlite3-dev libsundials-dev libyaml-cpp-dev
+  libeigen3-dev libboost-dev nlohmann-json3-dev libsqlite3-dev libsundials-dev libyaml-cpp-dev libpqxx-dev
   googletest libgtest-dev libbenchmark-dev
   sqlite3
 )
@@ -27,13 +28,14 @@ native_pkgs=(
 # python3-websocket (Client.stream); GNU Octave with curl (the Octave client's transport: Octave
 # 7's webwrite cannot send JSON), gnuplot-nox (off-screen plotting in octave-cli) and
 # fonts-freefont-otf (the font Octave's text renderer loads; a recommends we do not install).
-test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev ccache
+# postgresql: the throwaway PostgreSQL 15 of the PostgreSQL backend's tests (scripts/pg-harness.sh).
+test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev ccache postgresql
   python3 python3-venv python3-matplotlib python3-websocket
   octave curl gnuplot-nox fonts-freefont-otf)
 # The shared libraries of build/eelab (its NEEDED entries; CVODES carries the serial N_Vector, the
 # dense matrix and solvers in Debian's libsundials_cvodes.so.6). scripts/check-deps.sh checks this
 # list against `ldd build/eelab`.
-runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libstdc++6)
+runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libpqxx-6.4 libpq5 libstdc++6)
 
 # Node.js: the tests need >= 20 (Playwright 1.66, the lockfile's tooling); Debian 12 ships 18.
 # When `node` is missing or older, Debian's nodejs + npm are installed, and with that npm the

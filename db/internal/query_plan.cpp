@@ -120,7 +120,7 @@ std::string where_clause(const std::vector<std::string>& conditions, const std::
   return out;
 }
 
-ListPlan plan_list(const RunQuery& q) {
+ListPlan plan_list(const RunQuery& q, TextSearch text_search) {
   ListPlan p;
   auto add = [&](std::string cond, sql::Value v) {
     p.conditions.push_back(std::move(cond));
@@ -153,7 +153,12 @@ ListPlan plan_list(const RunQuery& q) {
     // within the note or within one tag. Three characters or more: the trigram index.
     std::size_t chars = 0;
     for (char ch : *q.text) chars += (static_cast<unsigned char>(ch) & 0xc0) != 0x80;
-    if (chars >= 3) {
+    if (text_search == TextSearch::ilike) {
+      p.conditions.push_back(
+          "(r.note ILIKE ? ESCAPE '\\' OR EXISTS (SELECT 1 FROM run_tags t WHERE t.run_id = r.id AND t.tag ILIKE ? ESCAPE '\\'))");
+      p.binds.push_back(like_substring(*q.text));
+      p.binds.push_back(like_substring(*q.text));
+    } else if (chars >= 3) {
       std::string phrase = "\"";
       for (char ch : *q.text) phrase += ch == '"' ? std::string("\"\"") : std::string(1, ch);
       phrase += '"';
@@ -194,6 +199,39 @@ ListPlan plan_list(const RunQuery& q) {
   p.limit = q.limit;
   if (q.cursor) p.cursor = decode_cursor(*q.cursor, *p.sort, p.desc);
   return p;
+}
+
+Cursor cursor_after(const RunRecord& it, const ListPlan& plan, bool null_phase) {
+  Cursor c;
+  c.field = std::string(plan.sort->name);
+  c.desc = plan.desc;
+  c.id = it.id;
+  c.null_phase = null_phase;
+  if (null_phase) return c;
+  const auto& m = it.summary;
+  const std::string_view f = plan.sort->name;
+  auto real = [](const std::optional<double>& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
+  auto text = [](const std::optional<std::string>& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
+  if (f == "id") c.value = it.id;
+  else if (f == "created_at") c.value = it.created_at;
+  else if (f == "started_at") c.value = text(it.started_at);
+  else if (f == "finished_at") c.value = text(it.finished_at);
+  else if (f == "links") c.value = m.links ? sql::Value(*m.links) : sql::Value();
+  else if (f == "alpha_deg") c.value = real(m.alpha_deg);
+  else if (f == "omega_deg_s") c.value = real(m.omega_deg_s);
+  else if (f == "delta_deg") c.value = real(m.delta_deg);
+  else if (f == "gamma_deg") c.value = real(m.gamma_deg);
+  else if (f == "tau_x_n") c.value = real(m.tau_x_n);
+  else if (f == "rtol") c.value = real(m.rtol);
+  else if (f == "distance_m") c.value = real(m.distance_m);
+  else if (f == "time_s") c.value = real(m.time_s);
+  else if (f == "energy_j") c.value = real(m.energy_j);
+  else if (f == "cot") c.value = real(m.cot);
+  else if (f == "mean_power_w") c.value = real(m.mean_power_w);
+  else if (f == "mean_speed_m_s") c.value = real(m.mean_speed_m_s);
+  else if (f == "energy_balance_residual") c.value = real(m.energy_balance_residual);
+  else throw StoreError("internal: no cursor value for sort field " + std::string(f));
+  return c;
 }
 
 }  // namespace eelab::db::detail

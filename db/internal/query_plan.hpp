@@ -45,7 +45,13 @@ struct ListPlan {
   std::optional<Cursor> cursor;
   std::size_t limit = kDefaultListLimit;
 };
-ListPlan plan_list(const RunQuery& q);
+// How the free-text filter `q` is answered: SQLite's trigram FTS5 table run_text, or ILIKE on
+// the note and on each tag (PostgreSQL). Either way a match lies within the note or one tag.
+enum class TextSearch { sqlite_fts5, ilike };
+ListPlan plan_list(const RunQuery& q, TextSearch text = TextSearch::sqlite_fts5);
+
+// The cursor after `last`, the last item of a page (`null_phase`: its sort value was NULL).
+Cursor cursor_after(const RunRecord& last, const ListPlan& plan, bool null_phase);
 
 // "WHERE a AND b" (or "") from the plan's conditions plus `extra`.
 std::string where_clause(const std::vector<std::string>& conditions, const std::vector<std::string>& extra = {});
