@@ -95,6 +95,7 @@ add_library(eelab_server
   server/http_server.cpp
   server/run_manager.cpp
   server/meta_handlers.cpp
+  server/metrics.cpp
   server/run_export.cpp
   server/run_service.cpp
   server/live_session.cpp

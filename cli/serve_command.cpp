@@ -11,6 +11,7 @@
 #include "db/open_store.hpp"
 #include "server/auth.hpp"
 #include "server/blocking_pool.hpp"
+#include "server/metrics.hpp"
 #include "server/cpu_budget.hpp"
 #include "server/http_server.hpp"
 #include "server/meta_handlers.hpp"
@@ -101,6 +102,21 @@ int serve_command(const std::vector<std::string>& args) {
   });
   runs.add_routes(router);
   sweeps.add_routes(router);
+  router.add("GET", "/metrics", [&](server::HttpRequest&) {
+    server::MetricsGauges g;
+    g.queued = manager.queued();
+    g.running = manager.running();
+    g.paced = manager.paced_running();
+    g.stream_clients = streams.clients();
+    g.workers = config.workers;
+    for (const auto& s : store->list_sweeps())
+      if (s.status == db::SweepState::queued || s.status == db::SweepState::running)
+        g.sweeps.push_back({s.id, s.done, s.failed, s.total});
+    server::HttpResponse r;
+    r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+    r.body = server::metrics_text(runs.metrics(), g);
+    return r;
+  });
   server::StaticFiles statics(config.web_root);
   router.fallback([&](server::HttpRequest& req) {
     if (req.path.rfind("/api/", 0) == 0)
@@ -121,7 +137,11 @@ int serve_command(const std::vector<std::string>& args) {
   server::BlockingPool blocking(config.blocking_threads);
   server::HttpServer http(
       config,
-      [&](server::HttpRequest&& req, server::Respond respond) {
+      [&](server::HttpRequest&& req, server::Respond answered) {
+        server::Respond respond = [&runs, answered = std::move(answered)](server::HttpResponse r) {
+          runs.metrics().count_response(r.status);
+          answered(std::move(r));
+        };
         if (auto refused = server::check_host(config, req)) return respond(std::move(*refused));
         if (auto refused = server::check_origin(config, req, false)) return respond(std::move(*refused));
         if (router.runs_on_io_thread(req)) return respond(answer(req));

@@ -7,9 +7,9 @@ scripts/build.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j2
 # The REST contract and integration tests (Spectral, Prism, fuzzing) against the real server.
 scripts/test-integration.sh
-# Live sessions, the WebSocket stream, sweeps, the hardening cases and real store faults
-# against the real server.
-EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/ tests/hardening/ tests/faults/
+# Live sessions, the WebSocket stream, sweeps, the hardening cases, real store faults and
+# /metrics (checked with promtool) against the real server.
+EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/ tests/hardening/ tests/faults/ tests/metrics/
 # The Python and MATLAB/Octave clients against the real server (issue 13).
 EELAB_BIN="${BUILD_DIR:-build}/eelab" scripts/test-clients.sh
 # The dashboard in Debian's Chromium (Playwright).

@@ -44,13 +44,15 @@ std::vector<std::pair<std::string, std::string>> query_pairs(const HttpRequest& 
   return out;
 }
 
-// Records a run's end. A store that cannot take it (full, read-only, locked by another process)
-// never throws into the worker: the store then records the run failed, at once or once it can
-// (db/sqlite_store.hpp), and this logs what was lost.
-void record_finish(db::Store& store, const std::string& id, db::FinishRun f) {
+// Records a run's end; returns the status it reads now. A store that cannot take it (full,
+// read-only, locked by another process) never throws into the worker: the store then records the
+// run failed, at once or once it can (db/store.hpp), and this logs what was lost.
+db::RunState record_finish(db::Store& store, const std::string& id, db::FinishRun f) {
+  const db::RunState wanted = f.status;
   try {
     try {
       store.finish_run(id, std::move(f)).get();
+      return wanted;
     } catch (const db::InputError& e) {  // a result the store refuses: the run fails, with the reason
       db::FinishRun failed;
       failed.status = db::RunState::failed;
@@ -63,6 +65,7 @@ void record_finish(db::Store& store, const std::string& id, db::FinishRun f) {
   } catch (const std::exception& e) {  // already finished, purged, the store closing
     std::fprintf(stderr, "eelab serve: run %s: its end was not recorded: %s\n", id.c_str(), e.what());
   }
+  return db::RunState::failed;
 }
 
 // 503 when the run queue is full; 429 when too many paced sessions run at once.
@@ -113,13 +116,18 @@ RunCallbacks RunService::callbacks() {
     f.result_json = api::result_json(spec, result).dump();
     f.message = result.message;
     if (!result.samples.empty()) f.samples = db::SampleTable{api::sample_columns(), api::sample_values(result.samples)};
-    record_finish(store_, id, std::move(f));  // durable before the run reads as finished
+    const auto t0 = std::chrono::steady_clock::now();
+    const db::RunState stored = record_finish(store_, id, std::move(f));  // durable before the run reads as finished
+    metrics_.store_write_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    metrics_.run_wall_seconds.observe(result.wall_time_s);
+    metrics_.run_simulated_seconds.observe(result.time_s);
+    metrics_.count_finished(db::to_string(stored));
   };
   cb.on_cancel_queued = [this](const std::string& id) {
     db::FinishRun f;
     f.status = db::RunState::cancelled;
     f.message = "cancelled before it started";
-    record_finish(store_, id, std::move(f));
+    metrics_.count_finished(db::to_string(record_finish(store_, id, std::move(f))));
   };
   return cb;
 }

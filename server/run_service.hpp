@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "db/store.hpp"
+#include "server/metrics.hpp"
 #include "server/router.hpp"
 #include "server/run_manager.hpp"
 #include "server/server_config.hpp"
@@ -34,6 +35,9 @@ class RunService {
   HttpResponse control(HttpRequest& req);  // POST {id}/control {"action": "pause"|"resume"|"stop"}
   HttpResponse inputs(HttpRequest& req);   // PATCH {id}/inputs {"gait": {...}} | {"thrust": {"tau": [...]}}
 
+  // Counters and histograms of /metrics that runs update (server/metrics.hpp).
+  ServerMetrics& metrics() { return metrics_; }
+
   // The run document of a record (with live progress while running).
   nlohmann::json run_document(const db::RunRecord& record) const;
   static nlohmann::json summary_document(const db::RunRecord& record);
@@ -44,6 +48,7 @@ class RunService {
   db::Store& store_;
   const ServerConfig& config_;
   RunManager* manager_ = nullptr;
+  ServerMetrics metrics_;
   static constexpr std::size_t kDocCacheEntries = 10'000;
   std::mutex cache_mutex_;
   std::unordered_map<std::string, std::string> doc_cache_;  // finished runs' documents

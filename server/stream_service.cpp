@@ -66,6 +66,15 @@ std::optional<api::Problem> parse_stream_options(const HttpRequest& req, StreamO
 StreamService::StreamService(db::Store& store, RunManager& manager, const ServerConfig& config, WsLimits limits)
     : store_(store), manager_(manager), config_(config), limits_(limits) {}
 
+std::shared_ptr<void> StreamService::counted(std::shared_ptr<ConnectionSlot> slot) {
+  clients_->fetch_add(1);
+  // The connection's slot, and one client less when the WebSocket session lets it go.
+  return std::shared_ptr<void>(slot.get(), [slot, clients = clients_](void*) mutable {
+    clients->fetch_sub(1);
+    slot.reset();
+  });
+}
+
 UpgradeDecision StreamService::decide(HttpRequest& parsed) {
   auto refuse = [](HttpResponse r) { return UpgradeDecision{std::move(r), {}}; };
   // Only /api/v1/runs/{id}/stream upgrades.
@@ -99,7 +108,7 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
     std::weak_ptr<LiveSession> weak = live;
     d.accept = [this, id, live, weak, opts, limits, write_authorised](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
                                                                       std::shared_ptr<ConnectionSlot> slot) {
-      auto ws = std::make_shared<WsSession>(std::move(stream), limits, std::move(slot));
+      auto ws = std::make_shared<WsSession>(std::move(stream), limits, counted(std::move(slot)));
       ws->options = opts;
       ws->client.write_authorised = write_authorised;
       ws->run(
@@ -115,9 +124,9 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
   if (opts.since) {
     if (auto table = store_.get_samples(rec->id)) samples = std::make_shared<const db::SampleTable>(std::move(*table));
   }
-  d.accept = [record = *rec, samples, opts, limits](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
-                                                    std::shared_ptr<ConnectionSlot> slot) {
-    auto ws = std::make_shared<WsSession>(std::move(stream), limits, std::move(slot));
+  d.accept = [this, record = *rec, samples, opts, limits](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
+                                                          std::shared_ptr<ConnectionSlot> slot) {
+    auto ws = std::make_shared<WsSession>(std::move(stream), limits, counted(std::move(slot)));
     ws->options = opts;
     ws->set_source(replay_source(record, samples, opts));
     ws->run(

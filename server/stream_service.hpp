@@ -8,6 +8,7 @@
 // With a write token configured, control messages ({"action"}, {"inputs"}) need it: the upgrade
 // request's "Authorization: Bearer <token>", or a message {"auth": "<token>"} first.
 
+#include <atomic>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <optional>
@@ -30,6 +31,8 @@ class StreamService {
   // Decides an upgrade request (reads the store: call it off the io thread); the accept part
   // of the decision runs on the connection's strand (HttpSession).
   UpgradeDecision decide(HttpRequest& parsed);
+  // Open WebSocket stream connections now.
+  std::size_t clients() const { return static_cast<std::size_t>(clients_->load()); }
 
  private:
   void on_message(const std::string& run_id, const std::shared_ptr<WsSession>& ws, const std::string& text);
@@ -37,6 +40,10 @@ class StreamService {
   static WsSession::Source replay_source(db::RunRecord rec, std::shared_ptr<const db::SampleTable> samples,
                                          const StreamOptions& options);
 
+  // `slot`, held by a session, counting it in clients() while it lives.
+  std::shared_ptr<void> counted(std::shared_ptr<ConnectionSlot> slot);
+
+  std::shared_ptr<std::atomic<long>> clients_ = std::make_shared<std::atomic<long>>(0);
   db::Store& store_;
   RunManager& manager_;
   const ServerConfig& config_;
