@@ -12,12 +12,12 @@ set -euo pipefail
 
 # Build: the compiler, CMake (find_package in CMakeLists.txt: Eigen3, SUNDIALS, Boost,
 # nlohmann_json, Threads, yaml-cpp, SQLite3, GTest, benchmark; pkg-config: libpqxx, the
-# PostgreSQL store backend), git (CMake runs `git rev-parse`).
+# PostgreSQL store backend), git (CMake runs `git rev-parse`), python3 (the layering test).
 native_pkgs=(
   build-essential cmake git pkg-config
   libeigen3-dev libboost-dev nlohmann-json3-dev libsqlite3-dev libsundials-dev libyaml-cpp-dev libpqxx-dev
   googletest libgtest-dev libbenchmark-dev
-  sqlite3
+  sqlite3 python3
 )
 # Tests and tools beyond the C++ unit tests: Chromium for Playwright, wrk for the load scripts,
 # ca-certificates for npm's HTTPS, e2fsprogs and mount for tests/faults/ (mkfs.ext4, losetup and

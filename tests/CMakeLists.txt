@@ -14,3 +14,12 @@ foreach(dir ${EELAB_TEST_DIRS})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The layering of the sources (tests/layering/check_layers.py): every #include against the
+# layers, and the checker itself on a made-up tree with one violation of each rule.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layering.IncludesFollowTheLayers
+         COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tests/layering/check_layers.py ${CMAKE_SOURCE_DIR})
+add_test(NAME Layering.CheckerFindsEachKindOfViolation
+         COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tests/layering/check_layers.py --self-test)
+set_tests_properties(Layering.IncludesFollowTheLayers Layering.CheckerFindsEachKindOfViolation PROPERTIES LABELS unit)
