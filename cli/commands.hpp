@@ -7,6 +7,8 @@
 namespace eelab::cli {
 int simulate_command(const std::vector<std::string>& args);
 int serve_command(const std::vector<std::string>& args);
+// eelab worker: runs the shared PostgreSQL queue's runs (cli/worker_command.cpp).
+int worker_command(const std::vector<std::string>& args);
 int sweep_command(const std::vector<std::string>& args);  // eelab sweep (cli/sweep_command.cpp)
 int paper_command(const std::vector<std::string>& args);  // eelab paper (cli/paper_command.cpp)
 }

@@ -11,7 +11,8 @@ const char* kHelp = R"(eelab — energy efficiency of underwater robots (snake r
 
 Usage:
   eelab simulate [FILE|-] [options]   run one simulation, print its result as JSON
-  eelab serve [options]               the REST server on an SQLite run store (eelab serve --help)
+  eelab serve [options]               the REST server on a SQLite or PostgreSQL run store (eelab serve --help)
+  eelab worker --db postgresql://…    run the queued runs of a shared PostgreSQL store (eelab worker --help)
   eelab sweep [FILE] [AXES] [options] run a grid of simulations in parallel, rows to CSV/JSONL (eelab sweep --help)
   eelab paper --out DIR [--quick]     re-run the paper's studies, write DIR/report.{md,json} and CSVs (eelab paper --help)
   eelab --version                     print the version (release+commit)
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   if (cmd == "simulate") return eelab::cli::simulate_command(args);
   if (cmd == "serve") return eelab::cli::serve_command(args);
+  if (cmd == "worker") return eelab::cli::worker_command(args);
   if (cmd == "sweep") return eelab::cli::sweep_command(args);
   if (cmd == "paper") return eelab::cli::paper_command(args);
   std::cerr << "eelab: unknown command \"" << cmd << "\"\n" << kHelp;

@@ -31,3 +31,18 @@ std::unique_ptr<Store> open_store(const std::string& target) {
 }
 
 }  // namespace eelab::db
+
+namespace eelab::db {
+
+std::unique_ptr<JobQueue> open_job_queue(const std::string& url) {
+  if (!is_postgres_url(url))
+    throw OpenError(OpenError::Reason::unsupported, url,
+                    "workers share a PostgreSQL store (--db postgresql://…); a SQLite file has no shared queue");
+#ifdef EELAB_WITH_POSTGRES
+  return PostgresStore::open(url);
+#else
+  throw OpenError(OpenError::Reason::unsupported, redacted_url(url), "this eelab was built without PostgreSQL support");
+#endif
+}
+
+}  // namespace eelab::db

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "db/job_queue.hpp"
 #include "db/store.hpp"
 
 namespace eelab::db {
@@ -15,5 +16,8 @@ std::string redacted_url(const std::string& url);
 // Throws OpenError when the store cannot be used (the message names the target without its
 // password).
 std::unique_ptr<Store> open_store(const std::string& target);
+// The shared queue of a PostgreSQL store (db/job_queue.hpp); OpenError(unsupported) for
+// anything else (a SQLite file has no workers).
+std::unique_ptr<JobQueue> open_job_queue(const std::string& url);
 
 }  // namespace eelab::db

@@ -506,6 +506,7 @@ std::future<RunRecord> PostgresStore::submit_run(NewRun in) {
   rec.normalized_request_json = std::move(in.normalized_request_json);
   const std::string tags_json = json(rec.tags).dump();
   const std::int64_t owner = impl_->owner_key;
+  const bool for_workers = in.for_workers;
 
   return as_future<RunRecord>([&]() -> RunRecord {
     for (int attempt = 0;; ++attempt) {
@@ -519,12 +520,13 @@ std::future<RunRecord> PostgresStore::submit_run(NewRun in) {
                   .add(rec.id).add(rec.robot).add(rec.created_at).add(rec.version).add(rec.request_hash)
                   .add(rec.idempotency_key).add(rec.sweep_id).add(tags_json).add(rec.note)
                   .add(m.links).add(m.pattern).add(m.alpha_deg).add(m.omega_deg_s).add(m.delta_deg).add(m.gamma_deg)
-                  .add(m.tau_x_n).add(m.solver_method).add(m.rtol).add(owner)
+                  .add(m.tau_x_n).add(m.solver_method).add(m.rtol).add(for_workers ? std::optional<std::int64_t>() : owner)
+                  .add(for_workers ? "pool" : "server")
                   .exec(tx,
                         "INSERT INTO runs (id, robot, status, created_at, version, request_hash, idempotency_key, "
                         "sweep_id, tags, note, links, pattern, alpha_deg, omega_deg_s, delta_deg, gamma_deg, "
-                        "tau_x_n, solver_method, rtol, owner_key) VALUES ($1, $2, 'queued', $3, $4, $5, $6, $7, $8, "
-                        "$9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19) "
+                        "tau_x_n, solver_method, rtol, owner_key, runner) VALUES ($1, $2, 'queued', $3, $4, $5, $6, "
+                        "$7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19, $20) "
                         "ON CONFLICT (idempotency_key) DO NOTHING RETURNING id");
           if (inserted.empty()) {  // the key is taken (by a committed run)
             const auto existing = Params().add(*rec.idempotency_key).exec(tx, "SELECT id FROM runs WHERE idempotency_key = $1");
@@ -596,13 +598,13 @@ std::future<void> PostgresStore::finish_run(const std::string& id, FinishRun f) 
       const auto r = Params()
                          .add(status).add(finished_at).add(message)
                          .add(m.distance_m).add(m.time_s).add(m.energy_j).add(m.cot).add(m.mean_power_w)
-                         .add(m.mean_speed_m_s).add(m.energy_balance_residual).add(id)
+                         .add(m.mean_speed_m_s).add(m.energy_balance_residual).add(id).add(impl_->owner_key)
                          .exec(tx,
                                "UPDATE runs SET status = $1, finished_at = $2, message = $3, distance_m = $4, "
                                "time_s = $5, energy_j = $6, cot = $7, mean_power_w = $8, mean_speed_m_s = $9, "
                                "energy_balance_residual = $10 WHERE id = $11 AND status IN ('queued', 'running') "
-                               "RETURNING id");
-      if (r.empty()) Impl::refuse(tx, id, "queued or running");
+                               "AND (runner = 'server' OR $1 = 'cancelled' OR owner_key = $12) RETURNING id");
+      if (r.empty()) Impl::refuse(tx, id, "queued or running (and, on the shared queue, claimed by this process)");
       Params().add(result).add(id).exec(tx, "UPDATE run_documents SET result = $1 WHERE run_id = $2");
       if (columns)
         Params().add(id).add(columns).add(rows).add(data_hex).exec(
@@ -772,7 +774,7 @@ CancelledCounts PostgresStore::mark_unfinished_as_cancelled(Timestamp now) {
     CancelledCounts n;
     std::vector<std::int64_t> dead;
     for (const auto& row : tx.exec(
-             "SELECT DISTINCT owner_key FROM (SELECT owner_key FROM runs WHERE status IN ('queued', 'running') "
+             "SELECT DISTINCT owner_key FROM (SELECT owner_key FROM runs WHERE status IN ('queued', 'running') AND runner = 'server' "
              "UNION SELECT owner_key FROM sweeps WHERE status IN ('queued', 'running')) o"))
       if (!row[0].is_null()) {
         const auto key = row[0].as<std::int64_t>();
@@ -784,7 +786,7 @@ CancelledCounts PostgresStore::mark_unfinished_as_cancelled(Timestamp now) {
           Params().add(at).add("cancelled: the server stopped before the run finished").add(key).exec(
               tx, "UPDATE runs SET status = 'cancelled', finished_at = $1, "
                   "message = CASE WHEN message = '' THEN $2 ELSE message END "
-                  "WHERE status IN ('queued', 'running') AND owner_key = $3 RETURNING id").size());
+                  "WHERE status IN ('queued', 'running') AND runner = 'server' AND owner_key = $3 RETURNING id").size());
       n.sweeps += static_cast<std::int64_t>(
           Params().add(at).add("cancelled: the server stopped before the sweep finished; POST .../resume runs the rest")
               .add(key)
@@ -896,6 +898,54 @@ std::optional<std::string> PostgresStore::get_sweep_report(const std::string& id
     const auto rows = Params().add(id).exec(tx, "SELECT report FROM sweep_reports WHERE sweep_id = $1");
     if (rows.empty()) return std::nullopt;
     return std::string(rows[0][0].c_str());
+  });
+}
+
+// --- the shared queue ----------------------------------------------------------------------------
+std::optional<ClaimedRun> PostgresStore::claim_run() {
+  const std::string now = format_utc(std::chrono::system_clock::now());
+  return impl_->transact([&](pqxx::work& tx) -> std::optional<ClaimedRun> {
+    const auto rows = Params().add(now).add(impl_->owner_key).exec(
+        tx,
+        "UPDATE runs r SET status = 'running', started_at = $1, owner_key = $2, attempts = r.attempts + 1 "
+        "WHERE r.id = (SELECT q.id FROM runs q WHERE q.status = 'queued' AND q.runner = 'pool' "
+        "ORDER BY q.created_at, q.id FOR UPDATE SKIP LOCKED LIMIT 1) "
+        "RETURNING r.id, r.attempts, (SELECT d.normalized_request FROM run_documents d WHERE d.run_id = r.id)");
+    if (rows.empty()) return std::nullopt;
+    ClaimedRun c;
+    c.id = rows[0][0].c_str();
+    c.attempt = rows[0][1].as<int>();
+    c.normalized_request_json = rows[0][2].c_str();
+    return c;
+  });
+}
+
+bool PostgresStore::is_cancelled(const std::string& id) {
+  return impl_->read([&](pqxx::work& tx) {
+    const auto rows = Params().add(id).exec(tx, "SELECT status FROM runs WHERE id = $1");
+    return rows.empty() || std::string(rows[0][0].c_str()) == "cancelled";
+  });
+}
+
+std::int64_t PostgresStore::requeue_orphans() {
+  const std::string now = format_utc(std::chrono::system_clock::now());
+  return impl_->transact([&](pqxx::work& tx) {
+    std::int64_t n = 0;
+    for (const auto& row : tx.exec("SELECT DISTINCT owner_key FROM runs WHERE status = 'running' AND runner = 'pool'")) {
+      if (row[0].is_null()) continue;
+      const auto key = row[0].as<std::int64_t>();
+      if (key == impl_->owner_key) continue;
+      if (!tx.exec_params1("SELECT pg_try_advisory_xact_lock($1)", key)[0].as<bool>()) continue;  // alive
+      n += static_cast<std::int64_t>(
+          Params().add(key).exec(tx, "UPDATE runs SET status = 'queued', started_at = NULL, owner_key = NULL "
+                                     "WHERE status = 'running' AND runner = 'pool' AND owner_key = $1 AND attempts < 2 "
+                                     "RETURNING id").size());
+      n += static_cast<std::int64_t>(
+          Params().add(now).add("failed: its worker ended while running it, on both attempts").add(key).exec(
+              tx, "UPDATE runs SET status = 'failed', finished_at = $1, message = $2 "
+                  "WHERE status = 'running' AND runner = 'pool' AND owner_key = $3 RETURNING id").size());
+    }
+    return n;
   });
 }
 

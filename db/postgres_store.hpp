@@ -25,6 +25,7 @@
 #include <memory>
 #include <string>
 
+#include "db/job_queue.hpp"
 #include "db/store.hpp"
 
 namespace eelab::db {
@@ -35,7 +36,7 @@ struct PostgresOptions {
   std::chrono::milliseconds retry_interval{1000};   // retries of unrecorded failures
 };
 
-class PostgresStore final : public Store {
+class PostgresStore final : public Store, public JobQueue {
  public:
   // Connects to `url` (postgresql://user[:password]@host[:port]/dbname[?…]), migrates the schema
   // forward and takes this process's owner lock. Throws OpenError (connect, schema_too_new,
@@ -68,6 +69,12 @@ class PostgresStore final : public Store {
   bool integrity_check(std::vector<std::string>* problems = nullptr) const override;
   void flush() override {}  // every write is committed before its future resolves
   std::string describe() const override;
+
+  // The shared queue (db/job_queue.hpp).
+  Store& store() override { return *this; }
+  std::optional<ClaimedRun> claim_run() override;
+  bool is_cancelled(const std::string& id) override;
+  std::int64_t requeue_orphans() override;
 
   int schema_version() const;
   static int latest_schema_version();

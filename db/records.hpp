@@ -72,6 +72,9 @@ struct NewRun {
   std::vector<std::string> tags;        // <= 32 tags, each 1..64 characters, no control chars
   std::string note;                     // <= 10 000 bytes
   std::optional<Timestamp> created_at;  // default: now
+  // For the shared queue (db/job_queue.hpp): the run waits there until an `eelab worker`
+  // claims it, instead of running in the process that created it. PostgreSQL only.
+  bool for_workers = false;
 };
 
 struct FinishRun {

@@ -758,6 +758,8 @@ SqliteStore SqliteStore::open(const std::string& path, StoreOptions options) {
 
 // --- runs --------------------------------------------------------------------------------------
 std::future<RunRecord> SqliteStore::submit_run(NewRun in) {
+  if (in.for_workers)
+    throw ValidationError("for_workers", "true", "a shared PostgreSQL store (a SQLite file has no workers)");
   check_text("request_hash", in.request_hash, 128, true);
   check_text("version", in.version, 128, true);
   check_text("note", in.note, 10'000, true);

@@ -210,7 +210,13 @@ HttpResponse RunService::create(HttpRequest& req) {
   json body;
   if (auto refused = read_json_body(req, body)) return *refused;
   const RunSpec spec = api::parse_run_request(body);  // ProblemError → 422
-  if (spec.realtime_factor ? manager_->paced_running() >= static_cast<std::size_t>(config_.max_sessions)
+  const bool front_end = config_.workers == 0;          // `eelab worker` processes run the runs
+  if (front_end && spec.realtime_factor)
+    return problem_response(409, "No live sessions here",
+                            "this server is a front end (--workers 0): its runs go to `eelab worker` processes, and a "
+                            "paced live session (realtime_factor) runs on a server with workers",
+                            "/problems/no-workers");
+  if (!front_end && spec.realtime_factor ? manager_->paced_running() >= static_cast<std::size_t>(config_.max_sessions)
                            : manager_->queued() >= static_cast<std::size_t>(config_.max_queued))
     return busy(spec.realtime_factor.has_value());
   db::NewRun nr;
@@ -218,6 +224,7 @@ HttpResponse RunService::create(HttpRequest& req) {
   nr.normalized_request_json = api::normalized_request(spec).dump();
   nr.request_hash = api::request_hash(spec);
   nr.version = api::version_string();
+  nr.for_workers = front_end;
   const std::string key = req.header("idempotency-key");
   if (!key.empty()) {
     if (key.size() > 200) return invalid("Idempotency-Key", key.substr(0, 40) + "...", "at most 200 characters");
@@ -233,6 +240,11 @@ HttpResponse RunService::create(HttpRequest& req) {
                               "/problems/idempotency-conflict");
     auto existing = store_.get_run(e.existing().id);
     return json_response(200, run_document(existing ? *existing : e.existing()));
+  }
+  if (front_end) {  // queued in the shared store until a worker claims it
+    auto resp = json_response(201, run_document(rec));
+    resp.set_header("Location", "/api/v1/runs/" + rec.id);
+    return resp;
   }
   if (const SubmitResult sr = manager_->submit(rec.id, spec); sr != SubmitResult::accepted) {
     db::FinishRun f;
@@ -355,7 +367,12 @@ HttpResponse RunService::remove(HttpRequest& req) {
     if (purge)
       return problem_response(409, "Run not finished",
                               "run " + id + " is " + db::to_string(rec->status) + "; cancel it (DELETE without purge) first");
-    manager_->cancel(id);
+    if (!manager_->cancel(id)) {  // not in this process: a worker's run (or another server's) in a shared store
+      db::FinishRun f;
+      f.status = db::RunState::cancelled;
+      f.message = "cancelled";
+      record_finish(store_, id, std::move(f));
+    }
     const auto now = store_.get_run(id);
     return json_response(200, run_document(now ? *now : *rec));
   }

@@ -18,7 +18,8 @@ environment variable (EELAB_HOST, EELAB_PORT, ...); the command line wins.
   --port N                TCP port, 0 for an ephemeral one (8080); the port is printed on stdout
   --db FILE               SQLite run store (./eelab.db)
   --web-root DIR          static dashboard files (./web if present)
-  --workers N             simulation threads (hardware concurrency)
+  --workers N             simulation threads (hardware concurrency); 0 with a PostgreSQL --db:
+                          a front end, its runs go to the shared queue for `eelab worker`
   --io-threads N          HTTP threads (2)
   --blocking-threads N    threads for handlers that wait on the store or a session (4)
   --max-queued N          queued runs before 503 + Retry-After (256)
@@ -102,7 +103,7 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
     else if (flag == "--port") c.port = static_cast<unsigned short>(to_long(flag, v, 0, 65535));
     else if (flag == "--db") c.db_path = v;
     else if (flag == "--web-root") c.web_root = v;
-    else if (flag == "--workers") c.workers = static_cast<int>(to_long(flag, v, 1, 256));
+    else if (flag == "--workers") c.workers = static_cast<int>(to_long(flag, v, 0, 256));
     else if (flag == "--io-threads") c.io_threads = static_cast<int>(to_long(flag, v, 1, 64));
     else if (flag == "--max-queued") c.max_queued = static_cast<int>(to_long(flag, v, 1, 1000000));
     else if (flag == "--max-connections") c.max_connections = static_cast<int>(to_long(flag, v, 1, 100000));
@@ -136,7 +137,10 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
       apply(a, "1", a);
     }
   }
-  if (c.workers == 0) c.workers = std::max(1u, std::thread::hardware_concurrency());
+  if (c.workers < 0) c.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (c.workers == 0 && c.db_path.rfind("postgresql://", 0) != 0 && c.db_path.rfind("postgres://", 0) != 0)
+    throw std::invalid_argument("--workers 0 (a front end: `eelab worker` processes run its runs) needs a shared "
+                                "PostgreSQL store, --db postgresql://…; with --db \"" + c.db_path + "\" no one would run them");
   return c;
 }
 

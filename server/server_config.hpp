@@ -15,7 +15,8 @@ struct ServerConfig {
   unsigned short port = 8080;
   std::string db_path = "./eelab.db";
   std::string web_root;  // empty: the web/ folder next to the executable's source tree, if any
-  int workers = 0;       // simulation threads; 0: hardware concurrency
+  int workers = -1;      // simulation threads (-1: hardware concurrency); 0: a front end whose runs
+                         // `eelab worker` processes claim from the shared PostgreSQL store
   int io_threads = 2;
   int blocking_threads = 4;  // handlers that may wait (store, sessions, exports): blocking_pool.hpp
   int max_queued = 256;  // queued runs before 503

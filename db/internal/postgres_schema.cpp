@@ -112,8 +112,16 @@ CREATE INDEX sweeps_by_created_at ON sweeps(created_at, id);
 CREATE INDEX sweeps_by_owner ON sweeps(owner_key) WHERE status IN ('queued', 'running');
 )sql";
 
+// Version 2: the shared queue of `eelab worker` (db/job_queue.hpp). runner: 'server' (the
+// process that created the run runs it) or 'pool' (a worker claims it); attempts: claims so far.
+constexpr const char* kV2 = R"sql(
+ALTER TABLE runs ADD COLUMN runner text NOT NULL DEFAULT 'server' CHECK (runner IN ('server','pool'));
+ALTER TABLE runs ADD COLUMN attempts integer NOT NULL DEFAULT 0 CHECK (attempts >= 0);
+CREATE INDEX runs_pool_queue ON runs(created_at, id) WHERE status = 'queued' AND runner = 'pool';
+)sql";
+
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> m = {kV1};
+  static const std::vector<const char*> m = {kV1, kV2};
   return m;
 }
 
