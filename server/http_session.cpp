@@ -173,8 +173,15 @@ void HttpSession::make_chunk(bool keep_alive) {
     bool more = false;
     try {
       more = self->chunked_->next(piece);
-    } catch (const std::exception& e) {  // the header is sent: all that is left is to cut the body short
-      std::cerr << "eelab serve: a response body failed midway (" << e.what() << "); closing the connection\n";
+    } catch (...) {  // the header is sent: all that is left is to cut the body short
+      std::string what = "an unknown error";
+      try {
+        throw;
+      } catch (const std::exception& e) {
+        what = e.what();
+      } catch (...) {
+      }
+      std::cerr << "eelab serve: a response body failed midway (" << what << "); closing the connection\n";
       return boost::asio::post(self->stream_.get_executor(), [self] { self->stream_.close(); });
     }
     boost::asio::post(self->stream_.get_executor(), [self, piece = std::move(piece), more, keep_alive]() mutable {
