@@ -21,8 +21,9 @@ native_pkgs=(
 # Tests and tools beyond the C++ unit tests: Chromium for Playwright, wrk for the load scripts,
 # ca-certificates for npm's HTTPS, e2fsprogs and mount for tests/faults/ (mkfs.ext4, losetup and
 # mount of small file systems), clang-14 with its runtime for scripts/fuzz.sh (libFuzzer) and
-# scripts/tsan.sh, ccache for .ci/run's builds.
-test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev ccache)
+# scripts/tsan.sh, ccache for .ci/run's builds, postgresql (the server: scripts/pg-harness.sh's
+# throwaway cluster for the PostgreSQL backend's tests).
+test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev ccache postgresql)
 # The shared libraries of build/eelab (its NEEDED entries; CVODES carries the serial N_Vector, the
 # dense matrix and solvers in Debian's libsundials_cvodes.so.6). scripts/check-deps.sh checks this
 # list against `ldd build/eelab`.
