@@ -2,6 +2,12 @@
 eelab_test(db_test schema_test.cpp sqlite_store_test.cpp list_runs_test.cpp codec_test.cpp fault_test.cpp)
 target_link_libraries(db_test PRIVATE eelab_db SQLite::SQLite3)
 
+# The store contract through db::open_store and db::Store only, once per backend: SQLite always,
+# PostgreSQL when EELAB_TEST_PG_URL names a server (else those cases are skipped, saying so;
+# scripts/test-postgres.sh sets it).
+eelab_test(db_store_contract_test store_contract_test.cpp)
+target_link_libraries(db_store_contract_test PRIVATE eelab_db)
+
 # Summary extraction against the real request/result documents of api/.
 eelab_test(db_contract_test contract_test.cpp)
 target_link_libraries(db_contract_test PRIVATE eelab_db eelab_api)
