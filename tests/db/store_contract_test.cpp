@@ -38,9 +38,9 @@ using nlohmann::json;
 
 enum class Backend { sqlite, postgresql };
 
-std::string backend_name(const ::testing::TestParamInfo<Backend>& info) {
-  return info.param == Backend::sqlite ? "sqlite" : "postgresql";
-}
+const char* to_string(Backend b) { return b == Backend::sqlite ? "sqlite" : "postgresql"; }
+std::string backend_name(const ::testing::TestParamInfo<Backend>& info) { return to_string(info.param); }
+void PrintTo(Backend b, std::ostream* os) { *os << to_string(b); }  // "GetParam() = sqlite" in failures
 
 // --- a fresh PostgreSQL database through psql (no libpq in the test) ---------------------------
 

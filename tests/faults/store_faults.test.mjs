@@ -9,7 +9,7 @@ import path from 'node:path';
 import { spawn } from 'node:child_process';
 import { after, describe, test } from 'node:test';
 
-import { EELAB_BIN, LOOPBACK, makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
+import { EELAB_BIN, LOOPBACK, makeTemp, rmTemp, skipOnPostgres, sleep, startServer } from '../integration/lib/procs.mjs';
 import { api, finished, holdWriteLock, isRoot, mountExt4, mountTmpfs, sqlite, until, waitStatus } from './lib.mjs';
 
 const QUICK = { stop: { max_time_s: 1 } };                        // ends in well under a second
@@ -35,7 +35,8 @@ function integrity(db) {
   return sqlite(db, 'PRAGMA integrity_check').map((r) => r[0]);
 }
 
-describe('store faults', () => {
+describe('store faults',
+  skipOnPostgres('faults of the SQLite file: its file system full or read-only, its write lock held, the file damaged'), () => {
   test('the sqlite3 CLI holds BEGIN IMMEDIATE while a run ends: it reads failed, the server stays up, the failure is written when the lock goes', async (t) => {
     const dir = makeTemp('eelab-fault-busy-');
     temps.push(dir);

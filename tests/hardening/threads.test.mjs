@@ -7,7 +7,7 @@ import fs from 'node:fs';
 import { after, before, describe, test } from 'node:test';
 import path from 'node:path';
 
-import { EELAB_BIN, makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
+import { EELAB_BIN, makeTemp, rmTemp, skipOnPostgres, sleep, startServer } from '../integration/lib/procs.mjs';
 
 const SLOW_SLICE = { snake: { links: 200 }, solver: { rtol: 1e-12, atol: 1e-12 }, stop: { max_time_s: 100 }, output: { rate_hz: 0 } };
 let dir;
@@ -47,7 +47,8 @@ function cpuSeconds(pid) {
   return (Number(fields[11]) + Number(fields[12])) / 100;
 }
 
-describe('no handler blocks an io thread (item 10)', () => {
+describe('no handler blocks an io thread (item 10)',
+  skipOnPostgres('the 30 000 runs to export are seeded into a SQLite file by eelab_db_seed'), () => {
   let server;
   before(async () => {
     const db = path.join(dir, 'seeded.db');

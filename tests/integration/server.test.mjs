@@ -23,8 +23,8 @@ import { assertProblem, directClient, loadSpec, prismClient, SpecValidator } fro
 import { parseCsv, csvObjects } from './lib/csv.mjs';
 import { closeAgents, request } from './lib/http.mjs';
 import {
-  EELAB_BIN, REPO, eelabVersion, integrityCheck, makeTemp, rmTemp, simulateCli, sleep, sqliteJson, startPrism,
-  startServer,
+  EELAB_BIN, REPO, eelabVersion, integrityCheck, makeTemp, rmTemp, simulateCli, skipOnPostgres, sleep, sqliteJson,
+  startPrism, startServer,
 } from './lib/procs.mjs';
 import { randomTag, referenceSort, TERMINAL, waitFor, waitRun } from './lib/util.mjs';
 
@@ -762,7 +762,8 @@ describe('SIGTERM in the middle of a run', () => {
 });
 
 // ------------------------------------------------------------------------------------------------
-describe('pagination over 10 000 runs (seeded with eelab_db_seed)', () => {
+describe('pagination over 10 000 runs (seeded with eelab_db_seed)',
+  skipOnPostgres('eelab_db_seed writes a SQLite file, and the reference reads it with the sqlite3 CLI'), () => {
   let tmp, server, prism, api, direct, db;
   const SEED = path.join(path.dirname(EELAB_BIN), 'eelab_db_seed');
   const N = 10000;

@@ -25,7 +25,84 @@ process.on('exit', () => {
       // already gone
     }
   }
+  if (ON_POSTGRES) dropPgDatabases();
 });
+
+// --- PostgreSQL instead of SQLite files (scripts/test-postgres.sh) ---------------------------------
+// With EELAB_TEST_PG_URL set (postgresql://user@host:port/postgres, e.g. scripts/pg-harness.sh url),
+// every `db` path a test gives startServer() becomes a fresh, empty database eelab_it_<pid>_<n> on
+// that server, created with psql when the path is first used: the same path is the same database
+// again (restarts "on the same database" keep working), another path is another database. The
+// databases are dropped when the test process exits. integrityCheck() then runs pg_amcheck on the
+// database; sqliteJson() and a path that is already a file (seeded with eelab_db_seed) refuse, so
+// the tests that need a SQLite file must skip on PostgreSQL (skipOnPostgres() gives the option).
+export const PG_URL = process.env.EELAB_TEST_PG_URL || '';
+export const ON_POSTGRES = PG_URL !== '';
+const PG_BIN = process.env.EELAB_PG_BIN || '/usr/lib/postgresql/15/bin';
+const pgDatabases = new Map(); // db path -> { name, url }
+let pgCounter = 0;
+
+// `describe(name, skipOnPostgres('why'), fn)`: skipped, with the reason, when on PostgreSQL.
+export function skipOnPostgres(reason) {
+  return { skip: ON_POSTGRES ? `SQLite only: ${reason}` : false };
+}
+
+function pgTool(tool, args, what) {
+  const exe = fs.existsSync(path.join(PG_BIN, tool)) ? path.join(PG_BIN, tool) : tool;
+  const r = spawnSync(exe, args, {
+    encoding: 'utf8',
+    timeout: 60000,
+    env: { ...process.env, PGCONNECT_TIMEOUT: '5', PGOPTIONS: '-c client_min_messages=warning' },
+  });
+  if (r.error) throw new Error(`${what}: ${exe}: ${r.error.message}`);
+  return r;
+}
+
+function psql(url, sql) {
+  const r = pgTool('psql', ['-X', '-q', '-v', 'ON_ERROR_STOP=1', '-d', url, '-c', sql], 'psql');
+  if (r.status !== 0)
+    throw new Error(`EELAB_TEST_PG_URL=${redactUrl(url)}: psql -c '${sql}' failed (${r.status ?? r.signal}): ${r.stderr}`);
+  return r.stdout;
+}
+
+export function redactUrl(url) {
+  return String(url).replace(/^([a-z]+:\/\/[^:@/]*):[^@/]*@/, '$1@');
+}
+
+// postgresql://user@host:port/db?x -> the same URL naming database `name`.
+export function withDatabase(url, name) {
+  const u = new URL(url);
+  u.pathname = `/${name}`;
+  return u.toString();
+}
+
+// What `--db` gets for the path `db`: the path itself, or on PostgreSQL its database's URL.
+export function dbTarget(db) {
+  if (!ON_POSTGRES) return db;
+  let entry = pgDatabases.get(db);
+  if (!entry) {
+    if (fs.existsSync(db))
+      throw new Error(`${db} is a file made before the server started (a seeded SQLite database?): ` +
+        'this test needs SQLite; skip it on PostgreSQL (skipOnPostgres)');
+    const name = `eelab_it_${process.pid}_${pgCounter++}`;
+    psql(PG_URL, `DROP DATABASE IF EXISTS ${name} WITH (FORCE)`);
+    psql(PG_URL, `CREATE DATABASE ${name}`);
+    entry = { name, url: withDatabase(PG_URL, name) };
+    pgDatabases.set(db, entry);
+  }
+  return entry.url;
+}
+
+function dropPgDatabases() {
+  for (const { name } of pgDatabases.values()) {
+    try {
+      psql(PG_URL, `DROP DATABASE IF EXISTS ${name} WITH (FORCE)`);
+    } catch {
+      // the server may be gone already; scripts/pg-harness.sh stop removes everything
+    }
+  }
+  pgDatabases.clear();
+}
 
 function register(child) {
   live.add(child);
@@ -75,11 +152,13 @@ function waitExit(child, ms) {
 }
 
 // Starts `eelab serve --port 0` on loopback and resolves once it printed its port.
-// Returns { base, port, db, child, stop(), stderr() }. stop() sends SIGTERM and resolves with
+// `db` is a file path; on PostgreSQL (EELAB_TEST_PG_URL) its database's URL is passed instead.
+// Returns { base, port, db, target, child, stop(), stderr() }. stop() sends SIGTERM and resolves with
 // { code, signal, ms } (SIGKILL and a throw after timeoutMs).
 export async function startServer({ db, workers = 2, args = [], env = {}, startTimeoutMs = 20000 } = {}) {
   assertBinary();
-  const argv = ['serve', '--host', LOOPBACK, '--port', '0', '--db', db, '--workers', String(workers), ...args];
+  const target = dbTarget(db);
+  const argv = ['serve', '--host', LOOPBACK, '--port', '0', '--db', target, '--workers', String(workers), ...args];
   const child = register(
     spawn(EELAB_BIN, argv, {
       cwd: os.tmpdir(), // no ./web here: the static root is what the test passes
@@ -102,7 +181,7 @@ export async function startServer({ db, workers = 2, args = [], env = {}, startT
     });
     child.once('exit', (code, signal) => {
       clearTimeout(timer);
-      reject(new Error(`eelab serve exited (${code ?? signal}) before listening: ${argv.join(' ')}\n${err.text}`));
+      reject(new Error(`eelab serve exited (${code ?? signal}) before listening: ${argv.map(redactUrl).join(' ')}\n${err.text}`));
     });
   });
   child.stdout.resume();
@@ -110,6 +189,7 @@ export async function startServer({ db, workers = 2, args = [], env = {}, startT
     base: `http://${LOOPBACK}:${port}`,
     port,
     db,
+    target,
     child,
     stderr: () => err.text,
     async stop({ signal = 'SIGTERM', timeoutMs = 10000 } = {}) {
@@ -229,8 +309,17 @@ export function eelabVersion() {
   return r.stdout.trim(); // "eelab 0.1.0+abcdef012345"
 }
 
-// sqlite3 DB "PRAGMA integrity_check" (the sqlite3 CLI, independent of the server).
+// sqlite3 DB "PRAGMA integrity_check" (the sqlite3 CLI, independent of the server); "ok" when it
+// passes. On PostgreSQL: pg_amcheck (heap and B-tree checks, amcheck installed on demand into
+// pg_catalog) on the path's database, "ok" when it finds nothing.
 export function integrityCheck(db) {
+  if (ON_POSTGRES) {
+    const entry = pgDatabases.get(db);
+    if (!entry) throw new Error(`integrityCheck(${db}): no server ran on this path, so it has no PostgreSQL database`);
+    const r = pgTool('pg_amcheck', ['--install-missing', entry.url], 'pg_amcheck');
+    const out = (r.stdout + r.stderr).trim();
+    return r.status === 0 && out === '' ? 'ok' : `pg_amcheck exit ${r.status ?? r.signal}: ${out}`;
+  }
   const r = spawnSync('sqlite3', [db, 'PRAGMA integrity_check'], { encoding: 'utf8' });
   if (r.error) throw r.error;
   return (r.stdout + r.stderr).trim();
@@ -238,6 +327,7 @@ export function integrityCheck(db) {
 
 // A read-only query through the sqlite3 CLI, rows as objects (sqlite3 -json).
 export function sqliteJson(db, sql) {
+  if (ON_POSTGRES) throw new Error('sqliteJson reads a SQLite file: skip this test on PostgreSQL (skipOnPostgres)');
   const r = spawnSync('sqlite3', ['-readonly', '-json', db, sql], { encoding: 'utf8', maxBuffer: 256 << 20 });
   if (r.error) throw r.error;
   if (r.status !== 0) throw new Error(`sqlite3 failed: ${r.stderr}`);
