@@ -58,8 +58,9 @@ for part in $parts; do
   case "$part" in
     store) run_part "store contract (SQLite and PostgreSQL)" store_part ;;
     rest) run_part "REST contract and integration suites on PostgreSQL" scripts/test-integration.sh ;;
-    node) run_part "stream, sweep and hardening suites on PostgreSQL" \
-            timeout "${EELAB_PG_NODE_TIMEOUT:-1800}" node --test --test-concurrency=1 tests/stream/ tests/sweeps/ tests/hardening/ ;;
+    node) run_part "stream, sweep, hardening, metrics and worker suites on PostgreSQL" \
+            timeout "${EELAB_PG_NODE_TIMEOUT:-1800}" node --test --test-concurrency=1 tests/stream/ tests/sweeps/ tests/hardening/ \
+            tests/metrics/ tests/worker/ ;;
     *) echo "test-postgres: unknown part '$part' (store, rest, node)" >&2; failed+=("$part") ;;
   esac
 done

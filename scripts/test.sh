@@ -10,6 +10,9 @@ scripts/test-integration.sh
 # Live sessions, the WebSocket stream, sweeps, the hardening cases, real store faults and
 # /metrics (checked with promtool) against the real server.
 EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/ tests/hardening/ tests/faults/ tests/metrics/
+# The store contract on both backends, then the REST, stream, sweep, hardening, metrics and
+# worker suites against `eelab serve --db postgresql://…` on a throwaway PostgreSQL 15.
+scripts/test-postgres.sh
 # The Python and MATLAB/Octave clients against the real server (issue 13).
 EELAB_BIN="${BUILD_DIR:-build}/eelab" scripts/test-clients.sh
 # The dashboard in Debian's Chromium (Playwright).
