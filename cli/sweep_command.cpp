@@ -16,6 +16,7 @@
 #include "api/json_text.hpp"
 #include "api/presets.hpp"
 #include "api/problem.hpp"
+#include "cli/cluster_sweep.hpp"
 #include "cli/commands.hpp"
 #include "cli/usage.hpp"
 #include "sweep/grid.hpp"
@@ -62,6 +63,14 @@ message, time_s, distance_m, energy_j, cot, mean_power_w, mean_speed_m_s, max_sp
 max_forward_speed_m_s, cycle_power_w, energy_balance_residual, steps, rhs_evals, jacobian_evals, failed_steps,
 wall_time_s, request_hash. A failed run is a row, never the end of the sweep.
 
+On workers, through a shared PostgreSQL store (docs/database.md, "The shared queue"):
+  --db URL               postgresql://…: the sweep and its points go into the store, as runs for
+                         `eelab worker` processes; the sweep id is the first line of stdout
+  --slurm N              also submit an N-task Slurm job array of `eelab worker --exit-when-idle`
+  --sbatch-arg ARG       passed to sbatch (repeatable), e.g. --sbatch-arg=--partition=long
+  --worker-idle-s S      each task's --exit-when-idle (10)
+  --wait                 return when every point has ended (exit 0 only if all completed)
+
 Exit codes: 0 every point has its row, 1 the output could not be written, 2 invalid input (a
 problem document on stderr), 130 interrupted by Ctrl-C (finished rows are kept; rerun the same
 command to resume).
@@ -91,12 +100,28 @@ int sweep_command(const std::vector<std::string>& args) {
   bool overwrite = false, dry_run = false, print_sweep = false, quiet = false;
   unsigned jobs = 0;
   double progress_interval = 5.0;
+  ClusterSweepOptions cluster;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const std::string* { return i + 1 < args.size() ? &args[++i] : nullptr; };
     if (a == "--help" || a == "-h") {
       std::cout << kSweepHelp;
       return 0;
+    } else if (a.rfind("--sbatch-arg=", 0) == 0) {
+      cluster.sbatch_args.push_back(a.substr(std::string("--sbatch-arg=").size()));
+    } else if (a == "--wait") {
+      cluster.wait = true;
+    } else if (a == "--db" || a == "--slurm" || a == "--sbatch-arg" || a == "--worker-idle-s") {
+      const std::string* v = value();
+      if (!v) return fail(usage(a + " needs a value"));
+      if (a == "--db") cluster.db = *v;
+      else if (a == "--sbatch-arg") cluster.sbatch_args.push_back(*v);
+      else {
+        char* end = nullptr;
+        const long n = std::strtol(v->c_str(), &end, 10);
+        if (v->empty() || *end || n < 1 || n > 100000) return fail(usage(a + " needs an integer 1..100000, got \"" + *v + "\""));
+        (a == "--slurm" ? cluster.slurm_tasks : cluster.worker_idle_s) = static_cast<int>(n);
+      }
     } else if (a == "--overwrite") {
       overwrite = true;
     } else if (a == "--dry-run") {
@@ -207,6 +232,10 @@ int sweep_command(const std::vector<std::string>& args) {
       if (points.size() > 10) std::cout << "  ...\n";
       return 0;
     }
+
+    if ((cluster.slurm_tasks > 0 || cluster.wait) && cluster.db.empty())
+      return fail(usage("--slurm and --wait need --db postgresql://… (a sweep on workers)"));
+    if (!cluster.db.empty()) return run_cluster_sweep(spec, points, cluster);
 
     // Output, resuming when it exists.
     const sweep::OutputFormat format = !format_name.empty() ? sweep::parse_output_format(format_name)

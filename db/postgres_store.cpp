@@ -367,16 +367,28 @@ struct PostgresStore::Impl {
 
   // --- writes -------------------------------------------------------------------------------
   // A run recorded `failed` without result, summary or samples; no change once it has finished.
+  // A point of a sweep on the shared queue that has ended: counted in its sweep in the
+  // transaction that ends it (so exactly once); the sweep completes with its last point.
+  static void count_in_sweep(pqxx::work& tx, const std::string& id, const std::string& status, const std::string& at) {
+    Params().add(status).add(at).add(id).exec(
+        tx, "UPDATE sweeps s SET done = s.done + 1, failed = s.failed + CASE WHEN $1 IN ('diverged', 'failed') "
+            "THEN 1 ELSE 0 END, updated_at = $2, status = CASE WHEN s.done + 1 >= s.total THEN 'completed' "
+            "ELSE 'running' END FROM runs r WHERE r.id = $3 AND r.runner = 'pool' AND s.id = r.sweep_id "
+            "AND s.status IN ('queued', 'running')");
+  }
+
   static void write_failure(pqxx::work& tx, const std::string& id, const std::string& finished_at,
                             const std::string& message) {
-    Params()
-        .add(finished_at)
-        .add(message)
-        .add(id)
-        .exec(tx,
-              "UPDATE runs SET status = 'failed', finished_at = $1, message = $2, distance_m = NULL, time_s = NULL, "
-              "energy_j = NULL, cot = NULL, mean_power_w = NULL, mean_speed_m_s = NULL, "
-              "energy_balance_residual = NULL WHERE id = $3 AND status IN ('queued', 'running')");
+    const auto r = Params()
+                       .add(finished_at)
+                       .add(message)
+                       .add(id)
+                       .exec(tx,
+                             "UPDATE runs SET status = 'failed', finished_at = $1, message = $2, distance_m = NULL, "
+                             "time_s = NULL, energy_j = NULL, cot = NULL, mean_power_w = NULL, mean_speed_m_s = NULL, "
+                             "energy_balance_residual = NULL WHERE id = $3 AND status IN ('queued', 'running') "
+                             "RETURNING id");
+    if (!r.empty()) count_in_sweep(tx, id, "failed", finished_at);
   }
 
   void keep_unrecorded(const std::string& id, Unrecorded u) {
@@ -606,6 +618,7 @@ std::future<void> PostgresStore::finish_run(const std::string& id, FinishRun f) 
                                "AND (runner = 'server' OR $1 = 'cancelled' OR owner_key = $12) RETURNING id");
       if (r.empty()) Impl::refuse(tx, id, "queued or running (and, on the shared queue, claimed by this process)");
       Params().add(result).add(id).exec(tx, "UPDATE run_documents SET result = $1 WHERE run_id = $2");
+      Impl::count_in_sweep(tx, id, status, finished_at);
       if (columns)
         Params().add(id).add(columns).add(rows).add(data_hex).exec(
             tx, "INSERT INTO samples (run_id, columns, row_count, data) VALUES ($1, $2, $3, $4::bytea) "
@@ -940,10 +953,11 @@ std::int64_t PostgresStore::requeue_orphans() {
           Params().add(key).exec(tx, "UPDATE runs SET status = 'queued', started_at = NULL, owner_key = NULL "
                                      "WHERE status = 'running' AND runner = 'pool' AND owner_key = $1 AND attempts < 2 "
                                      "RETURNING id").size());
-      n += static_cast<std::int64_t>(
-          Params().add(now).add("failed: its worker ended while running it, on both attempts").add(key).exec(
-              tx, "UPDATE runs SET status = 'failed', finished_at = $1, message = $2 "
-                  "WHERE status = 'running' AND runner = 'pool' AND owner_key = $3 RETURNING id").size());
+      const auto failed = Params().add(now).add("failed: its worker ended while running it, on both attempts").add(key).exec(
+          tx, "UPDATE runs SET status = 'failed', finished_at = $1, message = $2 "
+              "WHERE status = 'running' AND runner = 'pool' AND owner_key = $3 RETURNING id");
+      for (const auto& f : failed) Impl::count_in_sweep(tx, f[0].c_str(), "failed", now);
+      n += static_cast<std::int64_t>(failed.size());
     }
     return n;
   });
