@@ -30,9 +30,10 @@ native_pkgs=(
 # fonts-freefont-otf (the font Octave's text renderer loads; a recommends we do not install).
 # postgresql: the throwaway PostgreSQL 15 of the PostgreSQL backend's tests (scripts/pg-harness.sh);
 # prometheus: promtool, which checks GET /metrics (tests/metrics) and deploy/prometheus/;
-# slurmctld slurmd slurm-client munge: the throwaway Slurm cluster of scripts/test-slurm.sh.
+# slurmctld slurmd slurm-client munge: the throwaway Slurm cluster of scripts/test-slurm.sh;
+# nginx and openssl: deploy/nginx/ run for real in front of eelab with TLS (tests/deploy/).
 test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev ccache postgresql prometheus
-  slurmctld slurmd slurm-client munge
+  slurmctld slurmd slurm-client munge nginx openssl
   python3 python3-venv python3-matplotlib python3-websocket
   octave curl gnuplot-nox fonts-freefont-otf)
 # The shared libraries of build/eelab (its NEEDED entries; CVODES carries the serial N_Vector, the
