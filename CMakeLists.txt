@@ -58,6 +58,7 @@ add_library(eelab_sim
   sim/rov_system.cpp
   sim/run_spec.cpp
   sim/run_result.cpp
+  sim/mission.cpp
   sim/run_driver.cpp
   sim/simulate.cpp)
 target_link_libraries(eelab_sim PUBLIC eelab_models Boost::headers SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared

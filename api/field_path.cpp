@@ -9,7 +9,7 @@
 namespace eelab::api {
 
 namespace {
-const std::set<std::string> kSections = {"robot", "snake", "gait", "rov", "thrust", "initial", "stop", "solver", "output"};
+const std::set<std::string> kSections = {"robot", "snake", "gait", "rov", "thrust", "initial", "stop", "solver", "output", "mission"};
 }
 
 nlohmann::json::json_pointer field_pointer(const std::string& path) {

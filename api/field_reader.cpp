@@ -75,6 +75,16 @@ int FieldReader::integer(const char* key, int fallback, int lo, int hi) {
   return static_cast<int>(d);
 }
 
+bool FieldReader::boolean(const char* key, bool fallback) {
+  const auto* v = get(key);
+  if (!v) return fallback;
+  if (!v->is_boolean()) {
+    fail(key, *v, "must be true or false");
+    return fallback;
+  }
+  return v->get<bool>();
+}
+
 std::string FieldReader::choice(const char* key, const std::string& fallback, const std::vector<std::string>& options) {
   const auto* v = get(key);
   if (!v) return fallback;

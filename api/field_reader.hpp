@@ -29,6 +29,7 @@ class FieldReader {
   bool has(const char* key) const;
   double number(const char* key, double fallback, const Range& range);
   int integer(const char* key, int fallback, int lo, int hi);
+  bool boolean(const char* key, bool fallback);
   std::string choice(const char* key, const std::string& fallback, const std::vector<std::string>& options);
   // A fixed-length array of numbers, every element within `range`.
   std::vector<double> numbers(const char* key, const std::vector<double>& fallback, std::size_t size,

@@ -984,6 +984,17 @@ components:
           additionalProperties: false
           properties:
             rate_hz: {type: number, minimum: 0, maximum: 1000, default: 50}
+        mission:
+          type: object
+          additionalProperties: false
+          description: |
+            Battery and hotel load of a mission; the result then has `endurance` (range and endurance
+            on this battery, docs/mission.md). Omitted fields take the defaults shown.
+          properties:
+            battery_wh: {type: number, exclusiveMinimum: 0, maximum: 1.0e+9, default: 100, description: "Usable battery energy [Wh]"}
+            hotel_w: {type: number, minimum: 0, maximum: 1.0e+9, default: 5, description: "Constant electrical load besides propulsion [W]"}
+            propulsion_efficiency: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5, description: Electrical to actuator energy}
+            regeneration: {type: boolean, default: false, description: "Negative actuator power charges the battery (E = energy_j instead of energy_positive_j)"}
         realtime_factor:
           type: number
           exclusiveMinimum: 0
@@ -1098,6 +1109,22 @@ components:
           type: array
           description: The input changes of the run (scheduled and live), in request form; POSTing the normalized request with `events` = these replays the run
           items: {type: object}
+        endurance:
+          type: object
+          description: |
+            Only with a `mission` in the request. e_p = E / propulsion_efficiency / distance_m (E =
+            energy_positive_j, or energy_j with regeneration), e_h = hotel_w / mean_speed_m_s,
+            range_m = battery_wh * 3600 / (e_p + e_h), endurance_s = range_m / mean_speed_m_s,
+            hotel_share = e_h / (e_p + e_h). Null when the run did not move or e_p + e_h <= 0.
+          required: [propulsion_energy_j, propulsion_j_per_m, hotel_j_per_m, total_j_per_m, range_m, endurance_s, hotel_share]
+          properties:
+            propulsion_energy_j: {type: number}
+            propulsion_j_per_m: {type: [number, "null"]}
+            hotel_j_per_m: {type: [number, "null"]}
+            total_j_per_m: {type: [number, "null"]}
+            range_m: {type: [number, "null"]}
+            endurance_s: {type: [number, "null"]}
+            hotel_share: {type: [number, "null"]}
         version: {$ref: "#/components/schemas/Version"}
         request_hash: {type: string}
     Progress:

@@ -247,6 +247,16 @@ RunSpec parse_run_request(const json& request) {
                       "output.rate_hz * stop.max_time_s <= " + std::to_string(kMaxSampleRows) + " samples (here " +
                           json(spec.output.rate_hz).dump() + " Hz * " + json(spec.stop.max_time_s).dump() +
                           " s): lower output.rate_hz or stop.max_time_s"});
+  if (const json* m = top.object("mission")) {
+    FieldReader r(m, "mission", errors);
+    MissionSpec mission;
+    mission.battery_wh = r.number("battery_wh", mission.battery_wh, {0, 1e9, true});
+    mission.hotel_w = r.number("hotel_w", mission.hotel_w, {0, 1e9});
+    mission.propulsion_efficiency = r.number("propulsion_efficiency", mission.propulsion_efficiency, {0, 1, true});
+    mission.regeneration = r.boolean("regeneration", mission.regeneration);
+    r.finish();
+    spec.mission = mission;
+  }
   if (top.has("realtime_factor")) spec.realtime_factor = top.number("realtime_factor", 1.0, {0, 1000, true});
   read_events(top, spec, errors);
   top.finish();
@@ -311,6 +321,11 @@ json normalized_request(const RunSpec& spec) {
                  {"max_step_s", spec.solver.max_step_s}, {"max_steps", spec.solver.max_steps}};
   j["output"] = {{"rate_hz", spec.output.rate_hz}};
   if (spec.realtime_factor) j["realtime_factor"] = *spec.realtime_factor;
+  if (spec.mission)
+    j["mission"] = {{"battery_wh", spec.mission->battery_wh},
+                    {"hotel_w", spec.mission->hotel_w},
+                    {"propulsion_efficiency", spec.mission->propulsion_efficiency},
+                    {"regeneration", spec.mission->regeneration}};
   if (!spec.events.empty()) {
     json evs = json::array();
     for (const auto& e : spec.events) {

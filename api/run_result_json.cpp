@@ -4,6 +4,7 @@
 
 #include "api/run_request_json.hpp"
 #include "api/version.hpp"
+#include "sim/mission.hpp"
 
 namespace eelab::api {
 
@@ -55,6 +56,16 @@ json result_json(const RunSpec& spec, const RunResult& r) {
                   {"yaw_deg", f.yaw_rad * kRadToDeg}};
     j["max_surge_m_s"] = r.max_forward_speed_m_s;
     j["per_dof_energy_j"] = r.breakdown_energy_j;
+  }
+  if (spec.mission) {
+    const Endurance e = mission_endurance(*spec.mission, r);
+    j["endurance"] = {{"propulsion_energy_j", e.propulsion_energy_j},
+                      {"propulsion_j_per_m", e.hotel_j_per_m ? json(e.propulsion_j_per_m) : json(nullptr)},
+                      {"hotel_j_per_m", optional_number(e.hotel_j_per_m)},
+                      {"total_j_per_m", optional_number(e.total_j_per_m)},
+                      {"range_m", optional_number(e.range_m)},
+                      {"endurance_s", optional_number(e.endurance_s)},
+                      {"hotel_share", optional_number(e.hotel_share)}};
   }
   j["version"] = version_json();
   j["request_hash"] = request_hash(spec);

@@ -60,11 +60,17 @@ Request fields (units in the names; angles in degrees):
   solver.rtol, solver.atol   tolerances (1e-8, 1e-8); 1e-14 <= rtol < 1
   solver.max_step_s      0 = no limit            solver.max_steps  (20000000)
   output.rate_hz         sample rate of the time series, 0..1000 (50; 0 = none)
+  mission.battery_wh     battery energy [Wh], > 0 (100)   mission.hotel_w  hotel load [W], >= 0 (5)
+  mission.propulsion_efficiency  electrical -> actuator, 0 < eta <= 1 (0.5)
+  mission.regeneration   true: negative power charges the battery (false)
+                         (a "mission" section adds "endurance" to the result; docs/mission.md)
 
 Result: status (completed | time_limit | diverged), time_s, distance_m, energy_j (signed, J),
 energy_abs_j, energy_positive_j, cot = energy_j / (m g d), mean_power_w, mean_speed_m_s,
 max_speed_m_s, energy_balance_residual, energy_balance {...}, solver {...}, final {...},
 snake: cycle_energy_j, cycle_power_w, per_joint_energy_j; ROV: max_surge_m_s, per_dof_energy_j.
+With a mission: endurance {range_m, endurance_s, propulsion_j_per_m, hotel_j_per_m, total_j_per_m,
+hotel_share, propulsion_energy_j}.
 )";
 
 int fail(const api::Problem& p) { return print_problem(p); }

@@ -9,6 +9,7 @@
 #include "models/rov_model.hpp"
 #include "models/snake_params.hpp"
 #include "sim/integrator.hpp"
+#include "sim/mission.hpp"
 
 namespace eelab {
 
@@ -68,6 +69,7 @@ struct RunSpec {
   OutputSpec output;
   std::vector<InputEvent> events;          // in increasing t_s
   std::optional<double> realtime_factor;   // server sessions: sim seconds per wall second
+  std::optional<MissionSpec> mission;      // battery and hotel load: the result gets "endurance"
 };
 
 const char* to_string(RobotKind robot);

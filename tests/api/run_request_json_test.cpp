@@ -181,3 +181,30 @@ TEST(RunRequest, MalformedJsonIs400) {
     EXPECT_EQ(e.problem().type, "/problems/malformed-json");
   }
 }
+
+TEST(RunRequest, MissionSectionIsValidatedAndNormalized) {
+  // Every bad mission field is named with its value and limit.
+  const Problem p = problem_for({{"mission", {{"battery_wh", 0}, {"hotel_w", -1}, {"propulsion_efficiency", 1.5},
+                                              {"regeneration", "yes"}, {"voltage", 12}}}});
+  EXPECT_EQ(p.status, 422);
+  ASSERT_EQ(p.errors.size(), 5u) << p.to_json().dump();
+  EXPECT_EQ(error_for(p, "mission.battery_wh")->value, 0);
+  EXPECT_EQ(error_for(p, "mission.battery_wh")->limit, "0 < battery_wh <= 1e+09");
+  EXPECT_EQ(error_for(p, "mission.hotel_w")->limit, "0 <= hotel_w <= 1e+09");
+  EXPECT_EQ(error_for(p, "mission.propulsion_efficiency")->value, 1.5);
+  EXPECT_EQ(error_for(p, "mission.propulsion_efficiency")->limit, "0 < propulsion_efficiency <= 1");
+  EXPECT_EQ(error_for(p, "mission.regeneration")->limit, "must be true or false");
+  EXPECT_EQ(error_for(p, "mission.voltage")->limit, "unknown field");
+  EXPECT_NE(error_for(problem_for({{"mission", 3}}), "mission"), nullptr);
+  EXPECT_NE(error_for(problem_for({{"mission", {{"propulsion_efficiency", 0}}}}), "mission.propulsion_efficiency"), nullptr);
+
+  // Absent: no mission in the normalized request (hashes of existing runs are unchanged).
+  EXPECT_FALSE(normalized_request(parse_run_request(json::object())).contains("mission"));
+  // Present: every field written back, defaults filled in, and the hash differs.
+  const RunSpec spec = parse_run_request({{"mission", {{"hotel_w", 12}}}});
+  const json n = normalized_request(spec);
+  EXPECT_EQ(n["mission"], (json{{"battery_wh", 100.0}, {"hotel_w", 12.0}, {"propulsion_efficiency", 0.5},
+                                {"regeneration", false}}));
+  EXPECT_EQ(normalized_request(parse_run_request(n)), n);
+  EXPECT_NE(request_hash(spec), request_hash(parse_run_request(json::object())));
+}

@@ -4,7 +4,8 @@ eelab_test(sim_test
   snake_system_test.cpp
   rov_system_test.cpp
   simulate_test.cpp
-  run_spec_test.cpp)
+  run_spec_test.cpp
+  mission_test.cpp)
 target_link_libraries(sim_test PRIVATE eelab_sim)
 
 # The allocation test replaces the global allocation functions (operator new/delete and malloc),
