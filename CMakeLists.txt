@@ -124,12 +124,14 @@ target_link_libraries(eelab_db_seed PRIVATE eelab_db SQLite::SQLite3)
 
 # sweep/: the sweep engine and the paper's studies (eelab sweep, eelab paper).
 add_subdirectory(sweep)
+# optimize/: `eelab optimize` (NLopt, pagmo2) on the sweep engine.
+add_subdirectory(optimize)
 
 add_executable(eelab cli/main.cpp cli/usage.cpp cli/simulate_command.cpp cli/serve_command.cpp)
 target_link_libraries(eelab PRIVATE eelab_api eelab_server)
 target_compile_definitions(eelab PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_sources(eelab PRIVATE cli/sweep_command.cpp cli/paper_command.cpp)
-target_link_libraries(eelab PRIVATE eelab_sweep)
+target_sources(eelab PRIVATE cli/sweep_command.cpp cli/paper_command.cpp cli/optimize_command.cpp)
+target_link_libraries(eelab PRIVATE eelab_sweep eelab_optimize)
 
 if(EELAB_BUILD_TESTS)
   enable_testing()

@@ -9,4 +9,5 @@ int simulate_command(const std::vector<std::string>& args);
 int serve_command(const std::vector<std::string>& args);
 int sweep_command(const std::vector<std::string>& args);  // eelab sweep (cli/sweep_command.cpp)
 int paper_command(const std::vector<std::string>& args);  // eelab paper (cli/paper_command.cpp)
+int optimize_command(const std::vector<std::string>& args);  // eelab optimize (cli/optimize_command.cpp)
 }

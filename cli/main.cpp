@@ -14,6 +14,7 @@ Usage:
   eelab serve [options]               the REST server on an SQLite run store (eelab serve --help)
   eelab sweep [FILE] [AXES] [options] run a grid of simulations in parallel, rows to CSV/JSONL (eelab sweep --help)
   eelab paper --out DIR [--quick]     re-run the paper's studies, write DIR/report.{md,json} and CSVs (eelab paper --help)
+  eelab optimize FILE                 the best gait in a box under constraints, or a Pareto front (eelab optimize --help)
   eelab --version                     print the version (release+commit)
   eelab --help                        this text
 
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   if (cmd == "serve") return eelab::cli::serve_command(args);
   if (cmd == "sweep") return eelab::cli::sweep_command(args);
   if (cmd == "paper") return eelab::cli::paper_command(args);
+  if (cmd == "optimize") return eelab::cli::optimize_command(args);
   std::cerr << "eelab: unknown command \"" << cmd << "\"\n" << kHelp;
   return 2;
 }

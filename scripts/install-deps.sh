@@ -11,10 +11,12 @@
 set -euo pipefail
 
 # Build: the compiler, CMake (find_package in CMakeLists.txt: Eigen3, SUNDIALS, Boost,
-# nlohmann_json, Threads, yaml-cpp, SQLite3, GTest, benchmark), git (CMake runs `git rev-parse`).
+# nlohmann_json, Threads, yaml-cpp, SQLite3, GTest, benchmark, pagmo; pkg-config: nlopt_cxx),
+# git (CMake runs `git rev-parse`). NLopt and pagmo2 are the optimizers of `eelab optimize`.
 native_pkgs=(
   build-essential cmake git pkg-config
   libeigen3-dev libboost-dev nlohmann-json3-dev libsqlite3-dev libsundials-dev libyaml-cpp-dev
+  libnlopt-cxx-dev libpagmo-dev
   googletest libgtest-dev libbenchmark-dev
   sqlite3
 )
@@ -26,7 +28,7 @@ test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-
 # The shared libraries of build/eelab (its NEEDED entries; CVODES carries the serial N_Vector, the
 # dense matrix and solvers in Debian's libsundials_cvodes.so.6). scripts/check-deps.sh checks this
 # list against `ldd build/eelab`.
-runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libstdc++6)
+runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libstdc++6 libnlopt-cxx0 libpagmo8)
 
 # Node.js: the tests need >= 20 (Playwright 1.66, the lockfile's tooling); Debian 12 ships 18.
 # When `node` is missing or older, Debian's nodejs + npm are installed, and with that npm the

@@ -93,44 +93,48 @@ Point make_point(std::size_t index, Columns columns, const json& request) {
   return p;
 }
 
+Point point_with(std::size_t index, const json& base, Columns settings, DefaultRequests& defaults) {
+  json request = base;
+  std::optional<api::FieldError> set_error;
+  for (const auto& [path, value] : settings) {
+    const std::string robot = request.is_object() && request.contains("robot") && request["robot"].is_string()
+                                  ? request["robot"].get<std::string>()
+                                  : "snake";
+    auto it = defaults.find(robot);
+    if (it == defaults.end()) it = defaults.emplace(robot, api::default_request_for(request)).first;
+    try {
+      api::set_field(request, path, value, it->second);
+    } catch (const std::exception& e) {
+      if (!set_error) set_error = api::FieldError{path, value, std::string("cannot set this field: ") + e.what()};
+    }
+  }
+  if (!set_error) return make_point(index, std::move(settings), request);
+  Point p;
+  p.index = index;
+  p.columns = std::move(settings);
+  p.problem = api::invalid_fields({*set_error});
+  p.invalid_request = request;
+  p.hash = fnv1a_hex(api::dump_json_text(request));
+  return p;
+}
+
+Point point_with(std::size_t index, const json& base, Columns settings) {
+  DefaultRequests defaults;
+  return point_with(index, base, std::move(settings), defaults);
+}
+
 std::vector<Point> expand(const SweepSpec& spec) {
   check_axes(spec.axes);
   const std::size_t total = grid_size(spec.axes);
   std::vector<Point> points;
   points.reserve(total);
-  std::map<std::string, json> defaults;  // normalized default request per robot
+  DefaultRequests defaults;
   std::vector<std::size_t> digit(spec.axes.size(), 0);
   for (std::size_t index = 0; index < total; ++index) {
-    json request = spec.base;
     Columns columns;
     columns.reserve(spec.axes.size());
-    std::optional<api::FieldError> set_error;
-    for (std::size_t k = 0; k < spec.axes.size(); ++k) {
-      const Axis& a = spec.axes[k];
-      const json& value = a.values[digit[k]];
-      columns.emplace_back(a.path, value);
-      const std::string robot = request.is_object() && request.contains("robot") && request["robot"].is_string()
-                                    ? request["robot"].get<std::string>()
-                                    : "snake";
-      auto it = defaults.find(robot);
-      if (it == defaults.end()) it = defaults.emplace(robot, api::default_request_for(request)).first;
-      try {
-        api::set_field(request, a.path, value, it->second);
-      } catch (const std::exception& e) {
-        if (!set_error) set_error = api::FieldError{a.path, value, std::string("cannot set this field: ") + e.what()};
-      }
-    }
-    if (set_error) {
-      Point p;
-      p.index = index;
-      p.columns = std::move(columns);
-      p.problem = api::invalid_fields({*set_error});
-      p.invalid_request = request;
-      p.hash = fnv1a_hex(api::dump_json_text(request));
-      points.push_back(std::move(p));
-    } else {
-      points.push_back(make_point(index, std::move(columns), request));
-    }
+    for (std::size_t k = 0; k < spec.axes.size(); ++k) columns.emplace_back(spec.axes[k].path, spec.axes[k].values[digit[k]]);
+    points.push_back(point_with(index, spec.base, std::move(columns), defaults));
     // Odometer: the last axis varies fastest.
     for (std::size_t k = spec.axes.size(); k-- > 0;) {
       if (++digit[k] < spec.axes[k].values.size()) break;

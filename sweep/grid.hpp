@@ -8,6 +8,7 @@
 //             {"path": "gait.alpha_deg", "range": {"from": 10, "to": 90, "step": 10}}]}
 // The first axis varies slowest (nested loops in the order given).
 
+#include <map>
 #include <optional>
 #include <string>
 #include <utility>
@@ -51,6 +52,13 @@ struct Point {
 
 // Parse `request` into a point (never throws for an invalid request: it records the problem).
 Point make_point(std::size_t index, Columns columns, const nlohmann::json& request);
+// The normalized default request per robot name, filled as needed (api::default_request_for).
+using DefaultRequests = std::map<std::string, nlohmann::json>;
+// The point of `base` with each (path, value) of `settings` set (api::set_field over the robot's
+// defaults; the settings become the point's columns) and parsed: what expand() does for each
+// grid point, and what the optimizer (optimize/) does for each point it tries.
+Point point_with(std::size_t index, const nlohmann::json& base, Columns settings, DefaultRequests& defaults);
+Point point_with(std::size_t index, const nlohmann::json& base, Columns settings);
 // The Cartesian product of the axes over the base, every point parsed.
 std::vector<Point> expand(const SweepSpec& spec);
 // Throws a ProblemError (422, /problems/invalid-sweep) listing every distinct field error of

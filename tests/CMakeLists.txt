@@ -8,7 +8,7 @@ function(eelab_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 endfunction()
 
-set(EELAB_TEST_DIRS "models;sim;api;cli;sweep;db;server" CACHE STRING "Test folders to build")
+set(EELAB_TEST_DIRS "models;sim;api;cli;sweep;optimize;db;server" CACHE STRING "Test folders to build")
 foreach(dir ${EELAB_TEST_DIRS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
