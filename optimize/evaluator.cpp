@@ -124,6 +124,7 @@ std::vector<const Evaluation*> Evaluator::evaluate(const std::vector<std::vector
   so.cancel = options_.cancel;
   so.progress_interval_s = 3600;  // this batch's own progress is not reported
   so.on_row = [&](const sweep::Row& row) { rows[row.index] = row; };
+  so.runner = options_.runner;
   sweep::run_sweep(todo, so);
   // Recorded in batch order, whatever order the runs finished in: the same problem and seed give
   // the same evaluation sequence.

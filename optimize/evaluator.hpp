@@ -40,6 +40,7 @@ struct EvaluatorOptions {
   std::function<void(const Progress&)> on_progress;  // after every batch, on the calling thread
   // Every new evaluation, in order (the server stores it as a run), on the calling thread.
   std::function<void(const Evaluation&)> on_evaluation;
+  sweep::Runner runner;  // how a point runs (default eelab::simulate; the server holds a CPU slot)
 };
 
 class Evaluator {
@@ -72,6 +73,7 @@ class Evaluator {
   const std::vector<std::string>& paths() const { return paths_; }
   const std::vector<std::string>& objective_names() const { return objective_names_; }
   unsigned jobs() const { return jobs_; }
+  const sweep::Runner& runner() const { return options_.runner; }
 
  private:
   Evaluation record(const sweep::Row& row, const std::vector<double>& x, const sweep::Point& point) const;

@@ -27,6 +27,7 @@ nlopt::algorithm global_algorithm(GlobalMethod m) {
     case GlobalMethod::direct_l: return nlopt::GN_DIRECT_L;
     case GlobalMethod::crs2_lm: return nlopt::GN_CRS2_LM;
     case GlobalMethod::isres: return nlopt::GN_ISRES;
+    case GlobalMethod::mlsl_lds: return nlopt::G_MLSL_LDS;
   }
   return nlopt::GN_CRS2_LM;
 }
@@ -99,11 +100,17 @@ json nlopt_search(Evaluator& ev) {
           };
           opt.set_min_objective(trampoline, &f);
           opt.set_maxeval(static_cast<int>(per_instance));
+          if (galgo == nlopt::G_MLSL_LDS) {  // MLSL's local searches: BOBYQA to a loose tolerance
+            nlopt::opt local(nlopt::LN_BOBYQA, static_cast<unsigned>(n));
+            local.set_xtol_rel(1e-3);
+            local.set_maxeval(static_cast<int>(std::max<std::size_t>(20, per_instance / 5)));
+            opt.set_local_optimizer(local);
+          }
           std::vector<double> x(n, 0.5);
           x[0] = 0.5 * (lo[0] + hi[0]);
           double fx = 0;
           const nlopt::result r = opt.optimize(x, fx);
-          instance_results[k] = "result " + std::to_string(static_cast<int>(r));
+          instance_results[k] = nlopt_result_to_string(static_cast<nlopt_result>(r));
         } catch (const nlopt::forced_stop&) {
           instance_results[k] = "stopped (budget)";
         } catch (const std::exception& e) {
@@ -122,9 +129,10 @@ json nlopt_search(Evaluator& ev) {
   }
   const std::size_t global_done = ev.simulations() - global_start;
   report["global"] = {{"algorithm", nlopt_algorithm_name(static_cast<nlopt_algorithm>(galgo))},
-                      {"nlopt_id", std::string("GN_") + (p.method.global == GlobalMethod::direct_l ? "DIRECT_L"
-                                                         : p.method.global == GlobalMethod::crs2_lm ? "CRS2_LM"
-                                                                                                    : "ISRES")},
+                      {"nlopt_id", p.method.global == GlobalMethod::direct_l  ? "GN_DIRECT_L"
+                                   : p.method.global == GlobalMethod::crs2_lm ? "GN_CRS2_LM"
+                                   : p.method.global == GlobalMethod::isres   ? "GN_ISRES"
+                                                                              : "G_MLSL_LDS"},
                       {"instances", instances},
                       {"partition", instances > 1 ? "equal slabs of " + p.vary[0].path : "none"},
                       {"evaluations_per_instance", per_instance},
@@ -196,7 +204,7 @@ json nlopt_search(Evaluator& ev) {
     double fx = 0;
     std::string outcome;
     try {
-      outcome = "result " + std::to_string(static_cast<int>(opt.optimize(uc, fx)));
+      outcome = nlopt_result_to_string(static_cast<nlopt_result>(opt.optimize(uc, fx)));
     } catch (const nlopt::forced_stop&) {
       outcome = "stopped (budget)";
     } catch (const std::exception& e) {

@@ -29,7 +29,7 @@ json resimulate(const Evaluator& ev, const Evaluation& best) {
     out["status"] = "invalid";
     return out;
   }
-  const sweep::Row row = sweep::run_point(point, {}, nullptr);
+  const sweep::Row row = sweep::run_point(point, ev.runner(), nullptr);
   out["request"] = api::normalized_request(*point.spec);
   out["request_hash"] = point.hash;
   out["result"] = row.result ? api::result_json(*point.spec, *row.result) : json(nullptr);
@@ -59,6 +59,7 @@ json run_optimization(const Problem& problem, const OptimizationOptions& options
   eo.cancel = options.cancel;
   eo.on_progress = options.on_progress;
   eo.on_evaluation = options.on_evaluation;
+  eo.runner = options.runner;
   Evaluator ev(problem, eo);
   const bool multi = problem.objectives.size() > 1;
   json out;

@@ -19,6 +19,7 @@ const char* to_string(GlobalMethod m) {
     case GlobalMethod::direct_l: return "direct_l";
     case GlobalMethod::crs2_lm: return "crs2_lm";
     case GlobalMethod::isres: return "isres";
+    case GlobalMethod::mlsl_lds: return "mlsl_lds";
   }
   return "crs2_lm";
 }
@@ -158,13 +159,14 @@ void read_vary(const json& vary, const json& base, const json& normalized, Probl
         errors.add(where + "." + key, v.value(key, json()), "a finite number");
         ok = false;
       }
-    if (!ok) continue;
-    f.min = v["min"].get<double>();
-    f.max = v["max"].get<double>();
-    if (!(f.min < f.max)) {
+    const bool bounds = finite_number(v.value("min", json())) && finite_number(v.value("max", json()));
+    if (bounds && !(v["min"].get<double>() < v["max"].get<double>())) {
       errors.add(where + ".min", v["min"], "min < max (max is " + v["max"].dump() + ")");
       continue;
     }
+    if (!ok) continue;
+    f.min = v["min"].get<double>();
+    f.max = v["max"].get<double>();
     if (f.integer) {
       bool ints = true;
       for (const char* key : {"min", "max"})
@@ -294,7 +296,8 @@ Problem parse_problem(const json& j) {
           if (s == "direct_l") p.method.global = GlobalMethod::direct_l;
           else if (s == "crs2_lm") p.method.global = GlobalMethod::crs2_lm;
           else if (s == "isres") p.method.global = GlobalMethod::isres;
-          else errors.add("method.global", value, "one of \"direct_l\", \"crs2_lm\", \"isres\" (NLopt's GN_DIRECT_L, GN_CRS2_LM, GN_ISRES)");
+          else if (s == "mlsl_lds") p.method.global = GlobalMethod::mlsl_lds;
+          else errors.add("method.global", value, "one of \"direct_l\", \"crs2_lm\", \"isres\", \"mlsl_lds\" (NLopt's GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS)");
         } else if (key == "local") {
           const std::string s = value.is_string() ? value.get<std::string>() : "";
           if (s == "auto") p.method.local = LocalMethod::automatic;

@@ -11,6 +11,8 @@
 //    "evaluation_rtol": 1e-6,               solver.rtol = atol of the evaluations (the best is
 //                                           re-simulated at the base request's own tolerance)
 //    "method": {"global": "crs2_lm", "local": "auto", "global_share": 0.7, "population": 24}}
+//   (global: crs2_lm | direct_l | isres | mlsl_lds, NLopt's GN_CRS2_LM, GN_DIRECT_L, GN_ISRES and
+//    G_MLSL_LDS with BOBYQA local searches)
 //
 // Every error is an api::ProblemError (422, /problems/invalid-optimization) listing every bad
 // field with its value and limit.
@@ -47,7 +49,7 @@ struct Constraint {
   std::optional<double> min, max;
 };
 
-enum class GlobalMethod { direct_l, crs2_lm, isres };
+enum class GlobalMethod { direct_l, crs2_lm, isres, mlsl_lds };
 enum class LocalMethod { automatic, cobyla, bobyqa, none };  // automatic: COBYLA with constraints, else BOBYQA
 const char* to_string(GlobalMethod m);
 const char* to_string(LocalMethod m);
