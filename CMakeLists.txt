@@ -102,8 +102,9 @@ add_library(eelab_server
   server/stream_message.cpp
   server/stream_service.cpp
   server/sweep_results.cpp
-  server/sweep_service.cpp)
-target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep Boost::headers Threads::Threads)
+  server/sweep_service.cpp
+  server/optimization_service.cpp)
+target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep eelab_optimize Boost::headers Threads::Threads)
 
 # db/: the SQLite run store (sqlite3.h stays private to db/).
 find_package(SQLite3 REQUIRED)

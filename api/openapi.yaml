@@ -29,6 +29,8 @@ tags:
     description: Simulation runs
   - name: sweeps
     description: Parameter sweeps through the sweep engine
+  - name: optimizations
+    description: Gait optimisation (docs/optimization.md) on the sweep engine; every evaluation is stored as a run
   - name: meta
     description: Health, version, presets and this document
 security:
@@ -573,6 +575,63 @@ paths:
         "415": {$ref: "#/components/responses/UnsupportedMediaType"}
         "422": {$ref: "#/components/responses/Invalid"}
         "503": {$ref: "#/components/responses/Busy"}
+  /api/v1/optimizations:
+    post:
+      tags: [optimizations]
+      operationId: createOptimization
+      description: "Validates the problem (422 naming every bad field: unknown paths, min >= max, bounds outside the field's limits, unknown objective or constraint fields, max_evaluations over 10000), then runs it in the background: NLopt (one objective) or pagmo2's NSGA-II (several) on the server's cores, every evaluation stored as a run tagged optimization:{id}. At most 2 optimizations run at once (503 otherwise). The optimizations are kept in memory (the newest 100): a restarted server forgets them, their runs stay."
+      summary: Start an optimization (the document `eelab optimize` reads)
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: {$ref: "#/components/schemas/OptimizationProblem"}
+      responses:
+        "201":
+          description: Started
+          headers:
+            Location:
+              description: URL of the new optimization
+              schema: {type: string}
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Optimization"}
+        "400": {$ref: "#/components/responses/BadRequest"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "413": {$ref: "#/components/responses/TooLarge"}
+        "415": {$ref: "#/components/responses/UnsupportedMediaType"}
+        "422": {$ref: "#/components/responses/Invalid"}
+        "503": {$ref: "#/components/responses/Busy"}
+  /api/v1/optimizations/{id}:
+    parameters:
+      - {$ref: "#/components/parameters/id"}
+    get:
+      tags: [optimizations]
+      operationId: getOptimization
+      description: Progress while it runs (evaluations, best so far, ETA); once finished the result document, as `eelab optimize` prints it.
+      summary: An optimization's progress and result
+      responses:
+        "200":
+          description: The optimization
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Optimization"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+    delete:
+      tags: [optimizations]
+      operationId: cancelOptimization
+      description: Stops the search and interrupts the runs in flight; the result then holds the evaluations so far. 409 when it is not running.
+      summary: Cancel a running optimization (its evaluations stay stored)
+      responses:
+        "200":
+          description: Cancellation requested; the optimization as it was (its status changes once the search has stopped)
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/Optimization"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "409": {$ref: "#/components/responses/Conflict"}
   /api/v1/presets:
     get:
       tags: [meta]
@@ -1245,6 +1304,124 @@ components:
         runs: {type: string, description: "The sweep's runs: /api/v1/runs?sweep_id=..."}
         results: {type: string, description: "The runs on the grid: /api/v1/sweeps/{id}/results"}
         report: {type: string, description: "Paper studies only: /api/v1/sweeps/{id}/report"}
+    OptimizationProblem:
+      type: object
+      additionalProperties: false
+      required: [vary]
+      description: "An optimization problem (docs/optimization.md). Exactly one of objective and objectives. Beyond this schema: every vary path must be a numeric field of the base request with min < max within the field's own limits; endurance.* objectives need a mission in base; a Pareto front needs max_evaluations >= 2 * method.population."
+      properties:
+        base: {$ref: "#/components/schemas/RunRequest"}
+        vary:
+          type: array
+          minItems: 1
+          maxItems: 16
+          items:
+            type: object
+            additionalProperties: false
+            required: [path, min, max]
+            properties:
+              path: {type: string, minLength: 1, description: "A request field path as for sweeps (links, gait.alpha_deg, thrust.tau[0], mission.hotel_w); integer fields are tried as integers"}
+              min: {type: number}
+              max: {type: number}
+        objective: {type: string, description: "A numeric result field (cot, energy_j, mean_power_w, mean_speed_m_s, endurance.range_m, ...); a leading - maximises it"}
+        objectives: {type: array, minItems: 2, maxItems: 4, items: {type: string}, description: Two or more objectives for a Pareto front}
+        constraints:
+          type: array
+          maxItems: 16
+          items:
+            type: object
+            additionalProperties: false
+            required: [field]
+            properties:
+              field: {type: string}
+              min: {type: number}
+              max: {type: number}
+        max_evaluations: {type: integer, minimum: 10, maximum: 10000, default: 300}
+        seed: {type: integer, minimum: 0, maximum: 4294967295, default: 1}
+        evaluation_rtol: {type: number, minimum: 1.0e-14, exclusiveMaximum: 1, default: 1.0e-6}
+        method:
+          type: object
+          additionalProperties: false
+          properties:
+            global: {type: string, enum: [crs2_lm, direct_l, isres, mlsl_lds], default: crs2_lm}
+            local: {type: string, enum: [auto, cobyla, bobyqa, none], default: auto}
+            global_share: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.7}
+            population: {type: integer, minimum: 8, maximum: 1000, multipleOf: 4, default: 24}
+    OptimizationEvaluation:
+      type: object
+      required: [index, x, status, objectives, feasible, constraint_violation, request_hash]
+      properties:
+        index: {type: integer, minimum: 0}
+        x: {type: object, additionalProperties: {type: number}, description: The vary values by path}
+        status: {type: string}
+        message: {type: string}
+        objectives: {type: object, additionalProperties: {type: [number, "null"]}}
+        feasible: {type: boolean}
+        constraint_violation: {type: number}
+        request_hash: {type: string}
+        request: {type: [object, "null"]}
+        result:
+          oneOf:
+            - {$ref: "#/components/schemas/RunResult"}
+            - {type: "null"}
+    OptimizationResult:
+      type: object
+      required: [best, evaluations, history, optimizer, problem, summary, version]
+      properties:
+        best:
+          description: The best feasible point, re-simulated at the base request's own solver tolerance (null when no point was feasible)
+          oneOf:
+            - type: object
+              required: [x, request, result, status, evaluation]
+              properties:
+                x: {type: object, additionalProperties: {type: number}}
+                request: {type: object}
+                request_hash: {type: string}
+                result:
+                  oneOf:
+                    - {$ref: "#/components/schemas/RunResult"}
+                    - {type: "null"}
+                status: {type: string}
+                objectives: {type: object, additionalProperties: {type: [number, "null"]}}
+                meets_constraints: {type: boolean}
+                evaluation: {$ref: "#/components/schemas/OptimizationEvaluation"}
+            - {type: "null"}
+        pareto: {type: array, items: {$ref: "#/components/schemas/OptimizationEvaluation"}, description: "Several objectives: the non-dominated feasible evaluations, sorted by the first objective"}
+        evaluations: {type: array, items: {$ref: "#/components/schemas/OptimizationEvaluation"}}
+        history: {type: array, items: {type: [number, "null"]}, description: Best feasible value of the first objective after each evaluation}
+        optimizer: {type: object, description: "The library, algorithms and their settings"}
+        problem: {type: object}
+        summary: {type: object}
+        version: {$ref: "#/components/schemas/Version"}
+    Optimization:
+      type: object
+      required: [id, status, created_at, problem, progress, runs_tag, links, result]
+      properties:
+        id: {type: string}
+        status: {type: string, enum: [running, completed, cancelled, failed]}
+        created_at: {type: string}
+        message: {type: string}
+        problem: {type: object, description: The problem with its defaults filled in}
+        progress:
+          type: object
+          required: [evaluations, max_evaluations, cache_hits, best, elapsed_s, eta_s]
+          properties:
+            evaluations: {type: integer, minimum: 0}
+            max_evaluations: {type: integer, minimum: 1}
+            cache_hits: {type: integer, minimum: 0}
+            best: {type: [number, "null"], description: Best feasible value of the first objective so far}
+            elapsed_s: {type: number}
+            eta_s: {type: [number, "null"]}
+        runs_tag: {type: string, description: "The tag of the evaluations' runs: optimization:{id}"}
+        links:
+          type: object
+          properties:
+            self: {type: string}
+            runs: {type: string}
+        result:
+          oneOf:
+            - {$ref: "#/components/schemas/OptimizationResult"}
+            - {type: "null"}
     SweepResults:
       type: object
       required: [sweep_id, status, total, done, axes, rows]

@@ -12,6 +12,7 @@
 #include "server/auth.hpp"
 #include "server/blocking_pool.hpp"
 #include "server/cpu_budget.hpp"
+#include "server/optimization_service.hpp"
 #include "server/http_server.hpp"
 #include "server/meta_handlers.hpp"
 #include "server/origin_check.hpp"
@@ -94,6 +95,7 @@ int serve_command(const std::vector<std::string>& args) {
   ws_limits.ping_interval = std::chrono::seconds(std::max(1, config.stall_timeout_s / 3));
   server::StreamService streams(*store, manager, config, ws_limits);
   server::SweepService sweeps(*store, config, &cpu);
+  server::OptimizationService optimizations(*store, config, &cpu);
 
   server::Router router;
   server::add_meta_routes(router, [&] {
@@ -101,6 +103,7 @@ int serve_command(const std::vector<std::string>& args) {
   });
   runs.add_routes(router);
   sweeps.add_routes(router);
+  optimizations.add_routes(router);
   server::StaticFiles statics(config.web_root);
   router.fallback([&](server::HttpRequest& req) {
     if (req.path.rfind("/api/", 0) == 0)
@@ -168,6 +171,7 @@ int serve_command(const std::vector<std::string>& args) {
   http.join();
   manager.shutdown(config.finish_on_stop);
   sweeps.shutdown();
+  optimizations.shutdown();
   store->flush();
   store.reset();
   std::cerr << "eelab serve: stopped\n";

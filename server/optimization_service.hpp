@@ -1,0 +1,72 @@
+#pragma once
+// /api/v1/optimizations (issue 16): an optimization problem (optimize/problem.hpp, the document
+// `eelab optimize` reads) runs in the background; its simulations hold slots of the server's CPU
+// budget (--workers, server/cpu_budget.hpp), never an io thread, and every evaluation is stored
+// as a run tagged "optimization:<id>" (GET /api/v1/runs?tag=optimization:<id> lists them).
+//   POST   /api/v1/optimizations        201 {id, status, progress, links}; 422 for a bad problem
+//   GET    /api/v1/optimizations/{id}   status (running, completed, cancelled, failed), progress
+//                                       {evaluations, max_evaluations, best, elapsed_s, eta_s}, and
+//                                       once finished `result`, the document `eelab optimize` prints
+//   DELETE /api/v1/optimizations/{id}   cancel (the evaluations so far stay stored)
+// At most kMaxRunningOptimizations run at once (503 otherwise). The optimizations themselves
+// are kept in memory, the newest kMaxKeptOptimizations: a restarted server forgets them (their
+// runs stay in the store).
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "db/run_store.hpp"
+#include "optimize/evaluation.hpp"
+#include "optimize/evaluator.hpp"
+#include "optimize/problem.hpp"
+#include "server/cpu_budget.hpp"
+#include "server/router.hpp"
+#include "server/server_config.hpp"
+
+namespace eelab::server {
+
+inline constexpr std::size_t kMaxRunningOptimizations = 2;
+inline constexpr std::size_t kMaxKeptOptimizations = 100;
+
+class OptimizationService {
+ public:
+  OptimizationService(db::RunStore& store, const ServerConfig& config, CpuBudget* cpu);
+  ~OptimizationService();  // cancels the running optimizations and waits for them
+  void add_routes(Router& router);
+  void shutdown();
+
+  HttpResponse create(HttpRequest& req);
+  HttpResponse get(HttpRequest& req);
+  HttpResponse cancel(HttpRequest& req);
+
+ private:
+  struct Job {
+    std::string id, created_at;
+    optimize::Problem problem;
+    std::atomic<bool> cancel{false};
+    std::atomic<bool> finished{false};
+    mutable std::mutex mutex;  // guards the fields below
+    std::string status = "running", message;
+    optimize::Progress progress;
+    nlohmann::json result;  // null until finished
+    std::thread thread;
+  };
+  nlohmann::json document(const Job& job) const;
+  void run(Job& job);
+  // The one place this service writes to the run store: an evaluation as a finished run.
+  void store_evaluation(const std::string& id, const optimize::Evaluation& e);
+
+  CpuBudget* cpu_;
+  db::RunStore& store_;
+  const ServerConfig& config_;
+  mutable std::mutex mutex_;
+  bool stopping_ = false;
+  std::map<std::string, std::shared_ptr<Job>> jobs_;  // by id (ids sort by creation)
+};
+
+}  // namespace eelab::server
