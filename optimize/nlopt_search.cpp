@@ -150,8 +150,12 @@ json nlopt_search(Evaluator& ev) {
   const Evaluation* start = polish_start(ev);
   const std::size_t local_start = ev.simulations();
   json local_report = {{"method", to_string(local)}};
-  if (local != LocalMethod::none && start && !cont.empty() && ev.remaining() > 0 && !ev.cancelled()) {
-    const std::vector<double> u0 = ev.unit(start->x);
+  const bool constrained = local == LocalMethod::cobyla && !p.constraints.empty();
+  const nlopt::algorithm lalgo = local == LocalMethod::cobyla ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA;
+  const double step = 0.05, xtol = 1e-4;
+  // One polish from `from` over the continuous fields; returns what it did.
+  auto polish = [&](const Evaluation* from) -> json {
+    const std::vector<double> u0 = ev.unit(from->x);
     auto full = [&](const std::vector<double>& uc) {
       std::vector<double> u = u0;
       for (std::size_t i = 0; i < cont.size(); ++i) u[cont[i]] = uc[i];
@@ -163,8 +167,6 @@ json nlopt_search(Evaluator& ev) {
       if (!e) throw nlopt::forced_stop();  // past the budget, or cancelled
       return e;
     };
-    const bool constrained = local == LocalMethod::cobyla && !p.constraints.empty();
-    const nlopt::algorithm lalgo = local == LocalMethod::cobyla ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA;
     nlopt::opt opt(lalgo, static_cast<unsigned>(cont.size()));
     opt.set_lower_bounds(std::vector<double>(cont.size(), 0.0));
     opt.set_upper_bounds(std::vector<double>(cont.size(), 1.0));
@@ -188,20 +190,20 @@ json nlopt_search(Evaluator& ev) {
           gs.push_back([&, c, is_min, b = *bound](const std::vector<double>& uc) {
             const Evaluation* e = eval(uc);
             if (e->status != "completed" || !e->constraints[c]) return 1.0;
-            const double v = *e->constraints[c], s = std::max(std::abs(b), 1e-9);
-            return is_min ? (b - v) / s : (v - b) / s;
+            const double v = *e->constraints[c], sc = std::max(std::abs(b), 1e-9);
+            return is_min ? (b - v) / sc : (v - b) / sc;
           });
         }
       }
       for (auto& g : gs) opt.add_inequality_constraint(trampoline, &g, 0.0);
     }
-    const double step = 0.05;
     opt.set_initial_step(std::vector<double>(cont.size(), step));
-    opt.set_xtol_rel(1e-4);
+    opt.set_xtol_rel(xtol);
     opt.set_maxeval(static_cast<int>(ev.remaining() + 1));  // + 1: the start point is cached
     std::vector<double> uc;
     for (std::size_t i : cont) uc.push_back(u0[i]);
     double fx = 0;
+    const std::size_t before = ev.simulations();
     std::string outcome;
     try {
       outcome = nlopt_result_to_string(static_cast<nlopt_result>(opt.optimize(uc, fx)));
@@ -210,15 +212,53 @@ json nlopt_search(Evaluator& ev) {
     } catch (const std::exception& e) {
       outcome = std::string("stopped: ") + e.what();
     }
+    return {{"start_index", from->index}, {"evaluations", ev.simulations() - before}, {"outcome", outcome}};
+  };
+
+  if (local != LocalMethod::none && start && !cont.empty() && ev.remaining() > 0 && !ev.cancelled()) {
+    // Multi-start: once a polish has converged with budget left, polish again from the best
+    // point (penalised score) farther than kSeparation (unit-cube distance / sqrt(n)) from every
+    // earlier start and polish result, so the budget goes to other basins, not one twice.
+    constexpr double kSeparation = 0.15;
+    constexpr int kMaxPolishes = 8;
+    const std::size_t min_left = 5 * (cont.size() + 1);
+    std::vector<std::vector<double>> visited;
+    auto distance = [&](const std::vector<double>& a, const std::vector<double>& b) {
+      double d = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) d += (a[i] - b[i]) * (a[i] - b[i]);
+      return std::sqrt(d / static_cast<double>(a.size()));
+    };
+    json polishes = json::array();
+    for (int round = 0; round < kMaxPolishes && start && !ev.cancelled(); ++round) {
+      const std::size_t first = ev.simulations();
+      visited.push_back(ev.unit(start->x));
+      polishes.push_back(polish(start));
+      // The polish's own best point is visited too.
+      const Evaluation* end = nullptr;
+      for (std::size_t i = first; i < ev.simulations(); ++i) {
+        const Evaluation* e = ev.evaluations()[i];
+        if (!end || penalty.score(ev, e) < penalty.score(ev, end)) end = e;
+      }
+      if (end) visited.push_back(ev.unit(end->x));
+      if (ev.remaining() < min_left) break;
+      start = nullptr;
+      for (const Evaluation* e : ev.evaluations()) {
+        if (e->status != "completed") continue;
+        const std::vector<double> u = ev.unit(e->x);
+        bool apart = true;
+        for (const auto& v : visited) apart = apart && distance(u, v) > kSeparation;
+        if (apart && (!start || penalty.score(ev, e) < penalty.score(ev, start))) start = e;
+      }
+    }
     local_report = {{"method", to_string(local)},
                     {"algorithm", nlopt_algorithm_name(static_cast<nlopt_algorithm>(lalgo))},
                     {"nlopt_id", local == LocalMethod::cobyla ? "LN_COBYLA" : "LN_BOBYQA"},
-                    {"start_index", start->index},
                     {"fields", json::array()},
                     {"constraints", constrained ? "NLopt inequality constraints" : "penalised objective"},
                     {"initial_step", step},
-                    {"xtol_rel", 1e-4},
-                    {"outcome", outcome}};
+                    {"xtol_rel", xtol},
+                    {"multi_start", {{"separation", kSeparation}, {"max_polishes", kMaxPolishes}, {"min_evaluations_left", min_left}}},
+                    {"polishes", polishes}};
     for (std::size_t i : cont) local_report["fields"].push_back(p.vary[i].path);
   } else {
     local_report["skipped"] = local == LocalMethod::none ? "method none"
