@@ -1343,9 +1343,9 @@ components:
           type: object
           additionalProperties: false
           properties:
-            global: {type: string, enum: [crs2_lm, direct_l, isres, mlsl_lds], default: crs2_lm}
+            global: {type: string, enum: [crs2_lm, direct_l, isres, mlsl_lds], default: direct_l}
             local: {type: string, enum: [auto, cobyla, bobyqa, none], default: auto}
-            global_share: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.7}
+            global_share: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.2}
             population: {type: integer, minimum: 8, maximum: 1000, multipleOf: 4, default: 24}
     OptimizationEvaluation:
       type: object

@@ -43,8 +43,8 @@ result document (JSON) on stdout; progress on stderr. See docs/optimization.md.
   max_evaluations  10..10000 simulations (300)      seed  the random seed (1)
   evaluation_rtol  solver.rtol = atol of the evaluations (1e-6); the best point is run again
                    at the base request's own tolerance and that run is best.result
-  method        {"global": "crs2_lm" | "direct_l" | "isres" | "mlsl_lds", "local": "auto" | "cobyla" |
-                "bobyqa" | "none", "global_share": 0.7, "population": 24}
+  method        {"global": "direct_l" | "crs2_lm" | "isres" | "mlsl_lds", "local": "auto" | "cobyla" |
+                "bobyqa" | "none", "global_share": 0.2, "population": 24}
 
 Output: best {x, request, result, objectives, meets_constraints, evaluation}, pareto (several
 objectives: the non-dominated feasible points, sorted by the first objective), evaluations (every

@@ -55,6 +55,14 @@ double Evaluator::signed_objective(const Evaluation& e, std::size_t k) const {
   return problem_.objectives[k].maximize ? -*e.objectives[k] : *e.objectives[k];
 }
 
+double Evaluator::constraint_margin() const { return std::clamp(1000.0 * problem_.evaluation_rtol, 1e-6, 1e-2); }
+
+double Evaluator::search_bound(const Constraint& c, bool is_min) const {
+  const double b = is_min ? *c.min : *c.max;
+  const double shift = constraint_margin() * std::max(std::abs(b), 1e-9);
+  return is_min ? b + shift : b - shift;
+}
+
 std::size_t Evaluator::remaining() const {
   return problem_.max_evaluations > order_.size() ? problem_.max_evaluations - order_.size() : 0;
 }
@@ -76,8 +84,8 @@ Evaluation Evaluator::record(const sweep::Row& row, const std::vector<double>& x
       e.violation += 1;
       continue;
     }
-    if (c.min && *v < *c.min) e.violation += (*c.min - *v) / std::max(std::abs(*c.min), 1e-9);
-    if (c.max && *v > *c.max) e.violation += (*v - *c.max) / std::max(std::abs(*c.max), 1e-9);
+    if (c.min && *v < search_bound(c, true)) e.violation += (search_bound(c, true) - *v) / std::max(std::abs(*c.min), 1e-9);
+    if (c.max && *v > search_bound(c, false)) e.violation += (*v - search_bound(c, false)) / std::max(std::abs(*c.max), 1e-9);
   }
   e.feasible = e.status == "completed" && e.violation == 0 &&
                std::all_of(e.objectives.begin(), e.objectives.end(), [](const auto& v) { return v.has_value(); });

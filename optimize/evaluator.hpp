@@ -58,6 +58,13 @@ class Evaluator {
   // (path, value) settings of the vary fields, integers as JSON integers.
   sweep::Columns settings(const std::vector<double>& values) const;
 
+  // The bound the search holds constraint c to: the stated bound tightened by a relative margin
+  // of 1000 * evaluation_rtol (clipped to 1e-6..1e-2; 1e-3 at the default 1e-6, five times the
+  // measured tolerance error of docs/optimization.md), so that the best point still meets the
+  // stated bound when it is re-simulated at the base request's tolerance.
+  double search_bound(const Constraint& c, bool is_min) const;
+  double constraint_margin() const;
+
   // Minimised value of objective k: the field's value, negated for a maximised objective.
   double signed_objective(const Evaluation& e, std::size_t k) const;
 

@@ -187,10 +187,11 @@ json nlopt_search(Evaluator& ev) {
         for (const bool is_min : {true, false}) {
           const std::optional<double> bound = is_min ? k.min : k.max;
           if (!bound) continue;
-          gs.push_back([&, c, is_min, b = *bound](const std::vector<double>& uc) {
+          gs.push_back([&, c, is_min, b = ev.search_bound(k, is_min), sc = std::max(std::abs(*bound), 1e-9)](
+                           const std::vector<double>& uc) {
             const Evaluation* e = eval(uc);
             if (e->status != "completed" || !e->constraints[c]) return 1.0;
-            const double v = *e->constraints[c], sc = std::max(std::abs(b), 1e-9);
+            const double v = *e->constraints[c];
             return is_min ? (b - v) / sc : (v - b) / sc;
           });
         }

@@ -1,5 +1,6 @@
 #include "optimize/optimization.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "api/run_request_json.hpp"
@@ -69,9 +70,26 @@ json run_optimization(const Problem& problem, const OptimizationOptions& options
 
   const std::vector<std::string>& paths = ev.paths();
   const std::vector<std::string>& names = ev.objective_names();
-  if (const Evaluation* best = ev.best()) {
-    json b = resimulate(ev, *best);
-    b["evaluation"] = evaluation_json(*best, paths, names, false);
+  if (ev.best()) {
+    // The best feasible evaluation, re-simulated at the base tolerance; should that run miss a
+    // constraint after all, the next best ones (at most kMaxResimulations in all).
+    constexpr std::size_t kMaxResimulations = 5;
+    std::vector<const Evaluation*> candidates;
+    for (const Evaluation* e : ev.evaluations())
+      if (e->feasible) candidates.push_back(e);
+    std::stable_sort(candidates.begin(), candidates.end(), [&](const Evaluation* a, const Evaluation* b) {
+      return ev.signed_objective(*a, 0) < ev.signed_objective(*b, 0);
+    });
+    json b;
+    std::size_t tries = 0;
+    for (const Evaluation* c : candidates) {
+      if (tries == kMaxResimulations) break;
+      ++tries;
+      b = resimulate(ev, *c);
+      b["evaluation"] = evaluation_json(*c, paths, names, false);
+      if (b["meets_constraints"].get<bool>()) break;
+    }
+    b["resimulations"] = tries;
     out["best"] = b;
   } else {
     out["best"] = nullptr;

@@ -10,7 +10,7 @@
 //    "max_evaluations": 300, "seed": 1,
 //    "evaluation_rtol": 1e-6,               solver.rtol = atol of the evaluations (the best is
 //                                           re-simulated at the base request's own tolerance)
-//    "method": {"global": "crs2_lm", "local": "auto", "global_share": 0.7, "population": 24}}
+//    "method": {"global": "direct_l", "local": "auto", "global_share": 0.2, "population": 24}}
 //   (global: crs2_lm | direct_l | isres | mlsl_lds, NLopt's GN_CRS2_LM, GN_DIRECT_L, GN_ISRES and
 //    G_MLSL_LDS with BOBYQA local searches)
 //
@@ -55,9 +55,11 @@ const char* to_string(GlobalMethod m);
 const char* to_string(LocalMethod m);
 
 struct MethodSettings {
-  GlobalMethod global = GlobalMethod::crs2_lm;
+  // Defaults from the measured comparison in docs/optimization.md: DIRECT-L (deterministic) for
+  // 20 % of the budget, then multi-start polishes.
+  GlobalMethod global = GlobalMethod::direct_l;
   LocalMethod local = LocalMethod::automatic;
-  double global_share = 0.7;    // of max_evaluations for the global phase (single objective)
+  double global_share = 0.2;    // of max_evaluations for the global phase (single objective)
   std::size_t population = 24;  // NSGA-II population (several objectives), a multiple of 4
 };
 

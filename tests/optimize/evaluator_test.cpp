@@ -83,14 +83,16 @@ TEST(Evaluator, NeverRunsPastTheBudget) {
 }
 
 TEST(Evaluator, ConstraintViolationIsRelative) {
-  // A constraint that cannot be met: speed >= 100 m/s. violation = (100 - v) / 100.
+  // A constraint that cannot be met: speed >= 100 m/s. The search holds it to 100 (1 + m) with
+  // the margin m = 1000 * evaluation_rtol = 1000 * 1e-5 = 0.01: violation = (101 - v) / 100.
   Problem p = small_problem(5);
   p.constraints[0].min = 100.0;
   Evaluator ev(p, {1, nullptr, {}, {}});
   const Evaluation* e = ev.evaluate({{0.5, 0.5}})[0];
   ASSERT_TRUE(e && e->constraints[0]);
   EXPECT_FALSE(e->feasible);
-  EXPECT_DOUBLE_EQ(e->violation, (100.0 - *e->constraints[0]) / 100.0);
+  EXPECT_DOUBLE_EQ(ev.constraint_margin(), 0.01);
+  EXPECT_DOUBLE_EQ(e->violation, (101.0 - *e->constraints[0]) / 100.0);
   EXPECT_EQ(ev.best(), nullptr);
   EXPECT_FALSE(ev.history()[0].has_value());
 }

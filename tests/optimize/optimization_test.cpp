@@ -47,6 +47,16 @@ TEST(Optimization, BeatsTheGridMeetsTheConstraintAndReSimulates) {
   EXPECT_GE(omega, 30);
   EXPECT_LE(omega, 210);
   EXPECT_TRUE(best["meets_constraints"].get<bool>());
+  // The search held the constraint with the margin 1000 * 1e-6 = 1e-3 (optimize/evaluator.hpp):
+  // the evaluation the best came from has a speed of at least 0.15 * 1.001 (read from the
+  // stored evaluation's request, run again here at the evaluation tolerance).
+  {
+    json req = best["request"];
+    req["solver"]["rtol"] = 1e-6;
+    req["solver"]["atol"] = 1e-6;
+    const RunSpec es = api::parse_run_request(req);
+    EXPECT_GE(simulate(es).mean_speed_m_s, 0.15 * 1.001);
+  }
   EXPECT_GE(best["result"]["mean_speed_m_s"].get<double>(), 0.15);
   EXPECT_LE(out["summary"]["evaluations"].get<std::size_t>(), 80u);
   EXPECT_EQ(out["evaluations"].size(), out["history"].size());
