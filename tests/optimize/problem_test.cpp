@@ -135,7 +135,7 @@ TEST(OptimizeProblem, EveryErrorIsListed) {
   EXPECT_EQ(p.errors.size(), 4u) << p.to_json().dump();
 }
 
-TEST(OptimizeProblem, EndurancNeedsAMissionAndThenWorks) {
+TEST(OptimizeProblem, EnduranceNeedsAMissionAndThenWorks) {
   json j = good();
   j["objective"] = "-endurance.range_m";
   j["base"]["mission"] = {{"battery_wh", 100}, {"hotel_w", 5}};
