@@ -58,6 +58,7 @@ add_library(eelab_sim
   sim/rov_system.cpp
   sim/run_spec.cpp
   sim/run_result.cpp
+  sim/mission.cpp
   sim/run_driver.cpp
   sim/simulate.cpp)
 target_link_libraries(eelab_sim PUBLIC eelab_models Boost::headers SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
@@ -103,8 +104,9 @@ add_library(eelab_server
   server/stream_message.cpp
   server/stream_service.cpp
   server/sweep_results.cpp
-  server/sweep_service.cpp)
-target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep Boost::headers Threads::Threads)
+  server/sweep_service.cpp
+  server/optimization_service.cpp)
+target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep eelab_optimize Boost::headers Threads::Threads)
 
 # db/: the result store (db/store.hpp) with its SQLite backend (sqlite3.h stays private to db/).
 find_package(SQLite3 REQUIRED)
@@ -136,12 +138,14 @@ target_link_libraries(eelab_db_seed PRIVATE eelab_db SQLite::SQLite3)
 
 # sweep/: the sweep engine and the paper's studies (eelab sweep, eelab paper).
 add_subdirectory(sweep)
+# optimize/: `eelab optimize` (NLopt, pagmo2) on the sweep engine.
+add_subdirectory(optimize)
 
 add_executable(eelab cli/main.cpp cli/usage.cpp cli/simulate_command.cpp cli/serve_command.cpp cli/worker_command.cpp)
 target_link_libraries(eelab PRIVATE eelab_api eelab_server)
 target_compile_definitions(eelab PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_sources(eelab PRIVATE cli/sweep_command.cpp cli/cluster_sweep.cpp cli/paper_command.cpp)
-target_link_libraries(eelab PRIVATE eelab_sweep)
+target_sources(eelab PRIVATE cli/sweep_command.cpp cli/cluster_sweep.cpp cli/paper_command.cpp cli/optimize_command.cpp)
+target_link_libraries(eelab PRIVATE eelab_sweep eelab_optimize)
 
 if(EELAB_BUILD_TESTS)
   enable_testing()

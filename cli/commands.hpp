@@ -11,4 +11,5 @@ int serve_command(const std::vector<std::string>& args);
 int worker_command(const std::vector<std::string>& args);
 int sweep_command(const std::vector<std::string>& args);  // eelab sweep (cli/sweep_command.cpp)
 int paper_command(const std::vector<std::string>& args);  // eelab paper (cli/paper_command.cpp)
+int optimize_command(const std::vector<std::string>& args);  // eelab optimize (cli/optimize_command.cpp)
 }

@@ -13,6 +13,7 @@
 #include "server/blocking_pool.hpp"
 #include "server/metrics.hpp"
 #include "server/cpu_budget.hpp"
+#include "server/optimization_service.hpp"
 #include "server/http_server.hpp"
 #include "server/meta_handlers.hpp"
 #include "server/origin_check.hpp"
@@ -95,6 +96,7 @@ int serve_command(const std::vector<std::string>& args) {
   ws_limits.ping_interval = std::chrono::seconds(std::max(1, config.stall_timeout_s / 3));
   server::StreamService streams(*store, manager, config, ws_limits);
   server::SweepService sweeps(*store, config, &cpu);
+  server::OptimizationService optimizations(*store, config, &cpu);
 
   server::Router router;
   server::add_meta_routes(router, [&] {
@@ -117,6 +119,7 @@ int serve_command(const std::vector<std::string>& args) {
     r.body = server::metrics_text(runs.metrics(), g);
     return r;
   });
+  optimizations.add_routes(router);
   server::StaticFiles statics(config.web_root);
   router.fallback([&](server::HttpRequest& req) {
     if (req.path.rfind("/api/", 0) == 0)
@@ -189,6 +192,7 @@ int serve_command(const std::vector<std::string>& args) {
   http.join();
   manager.shutdown(config.finish_on_stop);
   sweeps.shutdown();
+  optimizations.shutdown();
   store->flush();
   store.reset();
   std::cerr << "eelab serve: stopped\n";
