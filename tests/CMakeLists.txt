@@ -17,6 +17,11 @@ endforeach()
 
 # The layering of the sources (tests/layering/check_layers.py): every #include against the
 # layers, and the checker itself on a made-up tree with one violation of each rule.
+# Debian's python3 (install-deps.sh) before any other on PATH (pyenv shims and the like), so the
+# build uses what a fresh machine has (scripts/check-deps.sh checks that).
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME Layering.IncludesFollowTheLayers
          COMMAND Python3::Interpreter ${CMAKE_SOURCE_DIR}/tests/layering/check_layers.py ${CMAKE_SOURCE_DIR})
