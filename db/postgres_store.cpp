@@ -410,14 +410,18 @@ struct PostgresStore::Impl {
       auto sweeps = unrecorded_sweeps;
       lock.unlock();
       std::vector<std::string> done_runs, done_sweeps;
-      for (const auto& [id, u] : runs) {
+      for (const auto& entry : runs) {  // (no structured bindings: clang 14 cannot capture them)
+        const std::string& id = entry.first;
+        const Unrecorded& u = entry.second;
         try {
           transact([&](pqxx::work& tx) { write_failure(tx, id, u.finished_at, u.message); });
           done_runs.push_back(id);
         } catch (const std::exception&) {  // not yet: the next round
         }
       }
-      for (const auto& [id, u] : sweeps) {
+      for (const auto& entry : sweeps) {
+        const std::string& id = entry.first;
+        const UnrecordedSweep& u = entry.second;
         try {
           transact([&](pqxx::work& tx) {
             Params().add(u.status).add(u.message).add(u.updated_at).add(id).exec(
