@@ -667,9 +667,6 @@ std::optional<RunRecord> PostgresStore::get_run(const std::string& id) const {
 
 RunPage PostgresStore::list_runs(const RunQuery& query) const {
   const detail::ListPlan plan = detail::plan_list(query, detail::TextSearch::ilike);
-  const std::string col = "r." + std::string(plan.sort->name);
-  const char* dir = plan.desc ? " DESC" : " ASC";
-  const char* after = plan.desc ? " < " : " > ";
   const std::string select = std::string("SELECT ") + kRunColumns + (query.include_documents ? kDocColumns : "") +
                              " FROM runs r" + (query.include_documents ? kDocJoin : "");
   const bool resume_in_null_phase = plan.cursor && plan.cursor->null_phase;
@@ -679,10 +676,6 @@ RunPage PostgresStore::list_runs(const RunQuery& query) const {
     conditions.push_back("EXISTS (SELECT 1 FROM run_tags t WHERE t.tag = ? AND t.run_id = r.id)");
     binds.push_back(*plan.tag);
   }
-  // A cursor value meets its column with the column's type.
-  const char* cast = plan.sort->type == detail::FieldType::text      ? "::text"
-                     : plan.sort->type == detail::FieldType::integer ? "::bigint"
-                                                                     : "::double precision";
   RunPage page;
   std::size_t value_rows = 0;
   impl_->read([&](pqxx::work& tx) {
@@ -692,40 +685,14 @@ RunPage PostgresStore::list_runs(const RunQuery& query) const {
       page.total = p.exec(tx, numbered("SELECT count(*) FROM runs r" + detail::where_clause(conditions)))[0][0].as<std::int64_t>();
     }
     const std::size_t want = plan.limit + 1;
-    auto run_phase = [&](const std::string& sql_text, const std::vector<sql::Value>& extra) {
+    for (const auto& phase : detail::page_phases(plan, conditions, true)) {
+      if (!phase.with_values && page.items.size() >= want) break;
       Params p;
       for (const auto& v : binds) p.add(v);
-      for (const auto& v : extra) p.add(v);
+      for (const auto& v : phase.binds) p.add(v);
       p.add(static_cast<std::int64_t>(want - page.items.size()));
-      for (const auto& row : p.exec(tx, numbered(sql_text))) page.items.push_back(read_run(row, query.include_documents));
-    };
-    if (!resume_in_null_phase) {
-      std::vector<std::string> extra_cond;
-      std::vector<sql::Value> extra;
-      if (plan.sort->nullable) extra_cond.push_back(col + " IS NOT NULL");
-      if (plan.cursor) {
-        if (plan.sort->name == "id") {
-          extra_cond.push_back("r.id" + std::string(after) + "?::text");
-          extra.push_back(plan.cursor->id);
-        } else {
-          extra_cond.push_back("(" + col + ", r.id)" + after + "(?" + cast + ", ?::text)");
-          extra.push_back(plan.cursor->value);
-          extra.push_back(plan.cursor->id);
-        }
-      }
-      const std::string order =
-          plan.sort->name == "id" ? std::string(" ORDER BY r.id") + dir : " ORDER BY " + col + dir + ", r.id" + dir;
-      run_phase(select + detail::where_clause(conditions, extra_cond) + order + " LIMIT ?::bigint", extra);
-      value_rows = page.items.size();
-    }
-    if (plan.sort->nullable && page.items.size() < want) {
-      std::vector<std::string> extra_cond{col + " IS NULL"};
-      std::vector<sql::Value> extra;
-      if (resume_in_null_phase) {
-        extra_cond.push_back("r.id" + std::string(after) + "?::text");
-        extra.push_back(plan.cursor->id);
-      }
-      run_phase(select + detail::where_clause(conditions, extra_cond) + " ORDER BY r.id" + dir + " LIMIT ?::bigint", extra);
+      for (const auto& row : p.exec(tx, numbered(select + phase.sql))) page.items.push_back(read_run(row, query.include_documents));
+      if (phase.with_values) value_rows = page.items.size();
     }
   });
   if (page.items.size() > plan.limit) {

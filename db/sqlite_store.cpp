@@ -887,9 +887,6 @@ std::optional<RunRecord> SqliteStore::get_run(const std::string& id) const {
 
 RunPage SqliteStore::list_runs(const RunQuery& query) const {
   const detail::ListPlan plan = detail::plan_list(query);
-  const std::string col = "r." + std::string(plan.sort->name);
-  const char* dir = plan.desc ? " DESC" : " ASC";
-  const char* after = plan.desc ? " < " : " > ";
   const std::string select_columns = std::string("SELECT ") + kRunColumns + (query.include_documents ? kDocColumns : "");
 
   RunPage page;
@@ -936,45 +933,18 @@ RunPage SqliteStore::list_runs(const RunQuery& query) const {
     const std::string select = select_columns + " FROM runs r" + (walk ? " INDEXED BY " + index_of(*plan.sort) : "") +
                                (query.include_documents ? kDocJoin : "");
 
-    // Keyset pages in up to two phases: rows with a sort value (ordered by value, id), then, for a
-    // nullable field, the rows without one (ordered by id). The cursor says where to resume.
+    // Keyset pages in up to two phases (detail::page_phases).
     const std::size_t want = plan.limit + 1;  // one more than a page tells whether there is a next
-    auto run_phase = [&](const std::string& sql_text, const std::vector<sql::Value>& extra) {
-      auto& s = r->cached(sql_text);
+    for (const auto& phase : detail::page_phases(plan, conditions, false)) {
+      if (!phase.with_values && page.items.size() >= want) break;
+      auto& s = r->cached(select + phase.sql);
       sql::Reset reset(s);
       int i = 1;
       for (const auto& v : binds) s.bind(i++, v);
-      for (const auto& v : extra) s.bind(i++, v);
+      for (const auto& v : phase.binds) s.bind(i++, v);
       s.bind(i, static_cast<std::int64_t>(want - page.items.size()));
       while (s.step()) page.items.push_back(read_run(s, query.include_documents));
-    };
-    if (!resume_in_null_phase) {
-      std::vector<std::string> extra_cond;
-      std::vector<sql::Value> extra;
-      if (plan.sort->nullable) extra_cond.push_back(col + " IS NOT NULL");
-      if (plan.cursor) {
-        if (plan.sort->name == "id") {
-          extra_cond.push_back("r.id" + std::string(after) + "?");
-          extra.push_back(plan.cursor->id);
-        } else {
-          extra_cond.push_back("(" + col + ", r.id)" + after + "(?, ?)");
-          extra.push_back(plan.cursor->value);
-          extra.push_back(plan.cursor->id);
-        }
-      }
-      const std::string order =
-          plan.sort->name == "id" ? std::string(" ORDER BY r.id") + dir : " ORDER BY " + col + dir + ", r.id" + dir;
-      run_phase(select + detail::where_clause(conditions, extra_cond) + order + " LIMIT ?", extra);
-      value_rows = page.items.size();
-    }
-    if (plan.sort->nullable && page.items.size() < want) {
-      std::vector<std::string> extra_cond{col + " IS NULL"};
-      std::vector<sql::Value> extra;
-      if (resume_in_null_phase) {
-        extra_cond.push_back("r.id" + std::string(after) + "?");
-        extra.push_back(plan.cursor->id);
-      }
-      run_phase(select + detail::where_clause(conditions, extra_cond) + " ORDER BY r.id" + dir + " LIMIT ?", extra);
+      if (phase.with_values) value_rows = page.items.size();
     }
     read.commit();
   }  // the connection goes back to the pool

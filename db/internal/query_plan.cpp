@@ -201,6 +201,51 @@ ListPlan plan_list(const RunQuery& q, TextSearch text_search) {
   return p;
 }
 
+std::vector<PagePhase> page_phases(const ListPlan& plan, const std::vector<std::string>& conditions, bool typed) {
+  const std::string col = "r." + std::string(plan.sort->name);
+  const char* dir = plan.desc ? " DESC" : " ASC";
+  const std::string after = plan.desc ? " < " : " > ";
+  const char* value_cast = !typed ? ""
+                           : plan.sort->type == FieldType::text    ? "::text"
+                           : plan.sort->type == FieldType::integer ? "::bigint"
+                                                                   : "::double precision";
+  const std::string id_param = typed ? "?::text" : "?";
+  const std::string limit = typed ? " LIMIT ?::bigint" : " LIMIT ?";
+  const bool resume_in_null_phase = plan.cursor && plan.cursor->null_phase;
+  std::vector<PagePhase> phases;
+  if (!resume_in_null_phase) {
+    PagePhase p;
+    p.with_values = true;
+    std::vector<std::string> extra;
+    if (plan.sort->nullable) extra.push_back(col + " IS NOT NULL");
+    if (plan.cursor) {
+      if (plan.sort->name == "id") {
+        extra.push_back("r.id" + after + id_param);
+        p.binds.push_back(plan.cursor->id);
+      } else {
+        extra.push_back("(" + col + ", r.id)" + after + "(?" + value_cast + ", " + id_param + ")");
+        p.binds.push_back(plan.cursor->value);
+        p.binds.push_back(plan.cursor->id);
+      }
+    }
+    const std::string order =
+        plan.sort->name == "id" ? std::string(" ORDER BY r.id") + dir : " ORDER BY " + col + dir + ", r.id" + dir;
+    p.sql = where_clause(conditions, extra) + order + limit;
+    phases.push_back(std::move(p));
+  }
+  if (plan.sort->nullable) {
+    PagePhase p;
+    std::vector<std::string> extra{col + " IS NULL"};
+    if (resume_in_null_phase) {
+      extra.push_back("r.id" + after + id_param);
+      p.binds.push_back(plan.cursor->id);
+    }
+    p.sql = where_clause(conditions, extra) + " ORDER BY r.id" + dir + limit;
+    phases.push_back(std::move(p));
+  }
+  return phases;
+}
+
 Cursor cursor_after(const RunRecord& it, const ListPlan& plan, bool null_phase) {
   Cursor c;
   c.field = std::string(plan.sort->name);

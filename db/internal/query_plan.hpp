@@ -50,6 +50,19 @@ struct ListPlan {
 enum class TextSearch { sqlite_fts5, ilike };
 ListPlan plan_list(const RunQuery& q, TextSearch text = TextSearch::sqlite_fts5);
 
+// The keyset phases of one page, both backends: rows with a sort value (ordered by value, id),
+// then, for a nullable field, the rows without one (ordered by id); the cursor says where to
+// resume. Each phase is the SQL after "SELECT … FROM runs r" (its WHERE over `conditions` plus
+// the keyset's own, ORDER BY, "LIMIT ?") and the binds after the conditions' (the LIMIT's is
+// the caller's: the rows still wanted). `typed`: the cursor and LIMIT placeholders carry their
+// column's type (PostgreSQL: "?::text"); SQLite needs none.
+struct PagePhase {
+  std::string sql;
+  std::vector<sql::Value> binds;
+  bool with_values = false;  // the first phase; the null phase runs only if the page is not full
+};
+std::vector<PagePhase> page_phases(const ListPlan& plan, const std::vector<std::string>& conditions, bool typed);
+
 // The cursor after `last`, the last item of a page (`null_phase`: its sort value was NULL).
 Cursor cursor_after(const RunRecord& last, const ListPlan& plan, bool null_phase);
 
