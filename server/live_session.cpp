@@ -68,7 +68,6 @@ void LiveSession::start() {
       if (self->on_done_) self->on_done_();
       return;
     }
-    self->driver_started_ = true;
     self->wall_start_ = Clock::now();
     self->rate_ = self->spec_.realtime_factor.value_or(0.0);
     self->send_event({{"event", "status"}, {"status", "running"}, {"t_s", 0.0}});
@@ -294,11 +293,13 @@ void LiveSession::unsubscribe(const Subscriber* sub) {
 }
 
 void LiveSession::control(Action action, std::function<void(std::string)> done) {
-  if (action == Action::stop && driver_started_.load()) stop_requested_ = true;  // ends a slice in progress
+  // The flag ends a slice in progress; set before start(), it ends the run at its first slice
+  // (a stop that races the start is kept, not lost).
+  if (action == Action::stop) stop_requested_ = true;
   asio::post(strand_, [self = shared_from_this(), action, done] {
     // A stop that ended the slice in progress has been done (and its event sent) by tick().
     if (self->ended_) return done(action == Action::stop && self->stop_requested_ ? "" : "the run has already ended");
-    if (!self->driver_) return done("the run has not started yet");
+    if (!self->driver_) return done(action == Action::stop ? "" : "the run has not started yet");
     const double t = self->driver_->now();
     switch (action) {
       case Action::pause:

@@ -126,7 +126,6 @@ class LiveSession : public std::enable_shared_from_this<LiveSession> {
   bool paused_ = false, ended_ = false;
   // Set by a stop request at once (any thread): the slice in progress ends at its next step.
   std::atomic<bool> stop_requested_{false};
-  std::atomic<bool> driver_started_{false};  // the run is past its start (a stop before it is queued as before)
   std::chrono::steady_clock::time_point wall_start_, pause_start_;
   std::chrono::steady_clock::duration paused_total_{};
   // Paced time: the simulated time due at paced (pause-free) wall time w is
