@@ -18,6 +18,8 @@ find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
+find_package(SQLite3 REQUIRED)
+include(cmake/static_deps.cmake)  # eelab::sundials, eelab::yaml_cpp, eelab::sqlite3, eelab::pagmo
 
 # Version: release from project(), commit from git at configure time ("unknown" outside a checkout).
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -61,9 +63,7 @@ add_library(eelab_sim
   sim/mission.cpp
   sim/run_driver.cpp
   sim/simulate.cpp)
-target_link_libraries(eelab_sim PUBLIC eelab_models Boost::headers SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
-                                       SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
-                                       SUNDIALS::sunnonlinsolfixedpoint_shared)
+target_link_libraries(eelab_sim PUBLIC eelab_models Boost::headers eelab::sundials)
 
 # api/: JSON <-> plain structs, validation, problem documents, the OpenAPI contract.
 # api/openapi.yaml is embedded in the binary (regenerated when the YAML changes).
@@ -82,7 +82,7 @@ add_library(eelab_api
   api/openapi_document.cpp
   ${CMAKE_BINARY_DIR}/generated/openapi_yaml.cpp)
 target_include_directories(eelab_api PUBLIC ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(eelab_api PUBLIC eelab_sim nlohmann_json::nlohmann_json PRIVATE yaml-cpp)
+target_link_libraries(eelab_api PUBLIC eelab_sim nlohmann_json::nlohmann_json PRIVATE eelab::yaml_cpp)
 
 # server/: Boost.Beast HTTP server, router, worker pool, REST handlers.
 add_library(eelab_server
@@ -109,7 +109,6 @@ add_library(eelab_server
 target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep eelab_optimize Boost::headers Threads::Threads)
 
 # db/: the result store (db/store.hpp) with its SQLite backend (sqlite3.h stays private to db/).
-find_package(SQLite3 REQUIRED)
 add_library(eelab_db
   db/errors.cpp
   db/records.cpp
@@ -123,7 +122,7 @@ add_library(eelab_db
   db/internal/schema.cpp
   db/internal/validation.cpp)
 target_include_directories(eelab_db PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(eelab_db PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE SQLite::SQLite3)
+target_link_libraries(eelab_db PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE eelab::sqlite3)
 # The PostgreSQL backend (libpqxx 6.4 from Debian's libpqxx-dev has no CMake config: pkg-config).
 option(EELAB_POSTGRES "Build the PostgreSQL store backend (libpqxx)" ON)
 if(EELAB_POSTGRES)
@@ -134,7 +133,7 @@ if(EELAB_POSTGRES)
   target_compile_definitions(eelab_db PRIVATE EELAB_WITH_POSTGRES=1)
 endif()
 add_executable(eelab_db_seed db/tools/seed_runs.cpp)
-target_link_libraries(eelab_db_seed PRIVATE eelab_db SQLite::SQLite3)
+target_link_libraries(eelab_db_seed PRIVATE eelab_db eelab::sqlite3)
 
 # sweep/: the sweep engine and the paper's studies (eelab sweep, eelab paper).
 add_subdirectory(sweep)

@@ -3,7 +3,6 @@
 # pagmo2's NSGA-II for Pareto fronts. A layer above sweep/, below cli/ and server/.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT_CXX REQUIRED IMPORTED_TARGET nlopt_cxx)
-find_package(pagmo 2.18 REQUIRED)
 
 add_library(eelab_optimize
   problem.cpp
@@ -16,4 +15,4 @@ add_library(eelab_optimize
   pareto.cpp
   nsga2_search.cpp
   optimization.cpp)
-target_link_libraries(eelab_optimize PUBLIC eelab_sweep PRIVATE PkgConfig::NLOPT_CXX Pagmo::pagmo Threads::Threads)
+target_link_libraries(eelab_optimize PUBLIC eelab_sweep PRIVATE PkgConfig::NLOPT_CXX eelab::pagmo Threads::Threads)

@@ -1,6 +1,6 @@
 # Run store tests (temporary files under /tmp, removed afterwards).
 eelab_test(db_test schema_test.cpp sqlite_store_test.cpp list_runs_test.cpp codec_test.cpp fault_test.cpp)
-target_link_libraries(db_test PRIVATE eelab_db SQLite::SQLite3)
+target_link_libraries(db_test PRIVATE eelab_db eelab::sqlite3)
 
 # The store contract through db::open_store and db::Store only, once per backend: SQLite always,
 # PostgreSQL when EELAB_TEST_PG_URL names a server (else those cases are skipped, saying so;

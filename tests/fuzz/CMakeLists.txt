@@ -13,7 +13,7 @@ eelab_fuzzer(sweep_fuzz sweep_fuzz.cpp)
 target_link_libraries(sweep_fuzz PRIVATE eelab_sweep)
 
 eelab_fuzzer(codec_fuzz codec_fuzz.cpp)
-target_link_libraries(codec_fuzz PRIVATE eelab_db SQLite::SQLite3)
+target_link_libraries(codec_fuzz PRIVATE eelab_db eelab::sqlite3)
 
 eelab_fuzzer(http_fuzz http_fuzz.cpp)
 target_link_libraries(http_fuzz PRIVATE eelab_server)
