@@ -73,6 +73,7 @@ configure_file(cmake/openapi_yaml.cpp.in ${CMAKE_BINARY_DIR}/generated/openapi_y
 add_library(eelab_api
   api/problem.cpp
   api/json_text.cpp
+  api/json_writer.cpp
   api/field_reader.cpp
   api/run_request_json.cpp
   api/run_result_json.cpp
@@ -99,6 +100,7 @@ add_library(eelab_server
   server/metrics.cpp
   server/run_export.cpp
   server/run_service.cpp
+  server/run_summary.cpp
   server/live_session.cpp
   server/ws_session.cpp
   server/stream_message.cpp

@@ -935,6 +935,7 @@ RunPage SqliteStore::list_runs(const RunQuery& query) const {
 
     // Keyset pages in up to two phases (detail::page_phases).
     const std::size_t want = plan.limit + 1;  // one more than a page tells whether there is a next
+    page.items.reserve(want);
     for (const auto& phase : detail::page_phases(plan, conditions, false)) {
       if (!phase.with_values && page.items.size() >= want) break;
       auto& s = r->cached(select + phase.sql);

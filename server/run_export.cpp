@@ -7,6 +7,7 @@
 #include "api/json_text.hpp"
 #include "api/run_result_json.hpp"
 #include "server/run_service.hpp"
+#include "server/run_summary.hpp"
 
 namespace eelab::server {
 
@@ -37,7 +38,7 @@ std::string csv_cell(const json& v) {
 }
 
 json jsonl_line(const db::RunRecord& r) {
-  json line = RunService::summary_document(r);
+  json line = summary_document(r);
   line["request"] = json::parse(r.normalized_request_json);
   line["result"] = r.result_json && !r.result_json->empty() ? json::parse(*r.result_json) : json(nullptr);
   return line;
@@ -56,7 +57,7 @@ BodyChunks runs_csv_body(const db::Store& store, db::RunQuery query) {
     bool header_sent = false, started = false;
   };
   auto st = std::make_shared<State>();
-  const json first_summary = RunService::summary_document(db::RunRecord{});
+  const json first_summary = summary_document(db::RunRecord{});
   for (auto it = first_summary.begin(); it != first_summary.end(); ++it) st->columns.push_back(it.key());
   std::set<std::string> seen;
   for (db::RunQuery q = query;;) {
@@ -90,7 +91,7 @@ BodyChunks runs_csv_body(const db::Store& store, db::RunQuery query) {
       }
       for (; st->next < st->page.items.size() && out.tellp() < static_cast<std::streamoff>(kPieceBytes); ++st->next) {
         const db::RunRecord& run = st->page.items[st->next];
-        const json s = RunService::summary_document(run);
+        const json s = summary_document(run);
         for (std::size_t c = 0; c < st->columns.size(); ++c) {
           const json& v = s[st->columns[c]];
           out << (c ? "," : "") << csv_cell(v.is_array() ? json(api::dump_json_text(v)) : v);

@@ -4,10 +4,12 @@
 #include <future>
 #include <set>
 
+#include "api/json_writer.hpp"
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
 #include "api/version.hpp"
 #include "server/run_export.hpp"
+#include "server/run_summary.hpp"
 
 namespace eelab::server {
 
@@ -175,37 +177,6 @@ json RunService::run_document(const db::RunRecord& rec) const {
   return doc;
 }
 
-json RunService::summary_document(const db::RunRecord& r) {
-  const auto& s = r.summary;
-  return {{"id", r.id},
-          {"status", db::to_string(r.status)},
-          {"robot", r.robot},
-          {"created_at", r.created_at},
-          {"started_at", json_or_null(r.started_at)},
-          {"finished_at", json_or_null(r.finished_at)},
-          {"sweep_id", json_or_null(r.sweep_id)},
-          {"tags", r.tags},
-          {"note", r.note},
-          {"links", json_or_null(s.links)},
-          {"pattern", json_or_null(s.pattern)},
-          {"alpha_deg", json_or_null(s.alpha_deg)},
-          {"omega_deg_s", json_or_null(s.omega_deg_s)},
-          {"delta_deg", json_or_null(s.delta_deg)},
-          {"gamma_deg", json_or_null(s.gamma_deg)},
-          {"tau_x_n", json_or_null(s.tau_x_n)},
-          {"solver_method", json_or_null(s.solver_method)},
-          {"rtol", json_or_null(s.rtol)},
-          {"distance_m", json_or_null(s.distance_m)},
-          {"time_s", json_or_null(s.time_s)},
-          {"energy_j", json_or_null(s.energy_j)},
-          {"cot", json_or_null(s.cot)},
-          {"mean_power_w", json_or_null(s.mean_power_w)},
-          {"mean_speed_m_s", json_or_null(s.mean_speed_m_s)},
-          {"energy_balance_residual", json_or_null(s.energy_balance_residual)},
-          {"request_hash", r.request_hash},
-          {"version", r.version}};
-}
-
 HttpResponse RunService::create(HttpRequest& req) {
   json body;
   if (auto refused = read_json_body(req, body)) return *refused;
@@ -289,10 +260,24 @@ void RunService::forget(const std::string& id) {
 HttpResponse RunService::list(HttpRequest& req) {
   const db::RunQuery q = db::parse_run_query(query_pairs(req));
   const db::RunPage page = store_.list_runs(q);
-  json items = json::array();
-  for (const auto& r : page.items) items.push_back(summary_document(r));
-  return json_response(200, {{"items", std::move(items)}, {"total", page.total}, {"limit", q.limit},
-                             {"next_cursor", json_or_null(page.next_cursor)}});
+  // Written as text (server/run_summary.hpp): the same bytes as dumping the tree, a fraction of
+  // the time. Keys in dump()'s order.
+  HttpResponse resp;
+  resp.body.reserve(700 * page.items.size() + 100);
+  api::JsonWriter w(resp.body);
+  w.begin_object();
+  w.key("items");
+  w.begin_array();
+  for (const auto& r : page.items) write_summary(w, r);
+  w.end_array();
+  w.key("limit");
+  w.value(static_cast<std::int64_t>(q.limit));
+  w.key("next_cursor");
+  w.value(page.next_cursor);
+  w.key("total");
+  w.value(static_cast<std::int64_t>(page.total));
+  w.end_object();
+  return resp;
 }
 
 HttpResponse RunService::export_runs(HttpRequest& req) {

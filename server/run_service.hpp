@@ -40,7 +40,6 @@ class RunService {
 
   // The run document of a record (with live progress while running).
   nlohmann::json run_document(const db::RunRecord& record) const;
-  static nlohmann::json summary_document(const db::RunRecord& record);
 
  private:
   void forget(const std::string& id);  // drops a cached document

@@ -10,6 +10,7 @@ using nlohmann::json;
 
 std::vector<std::string> parse_tags(const std::string& text) {
   std::vector<std::string> tags;
+  if (text == "[]") return tags;  // most runs: no parse (a page of runs lists 50 of these)
   const json j = json::parse(text, nullptr, false);
   if (j.is_array())
     for (const auto& t : j)
