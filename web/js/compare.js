@@ -1,7 +1,7 @@
 // View 3b: several finished runs side by side — overlaid P(t) and E(t) from their stored samples,
 // COT against mean speed on log axes, and a table of their parameters and results.
 import { getRun, samples } from './api.js';
-import { linePlot, uPlot, PALETTE, logSplits, logValues, logRange } from './plot.js';
+import { linePlot, uPlot, PALETTE, logAxis, logRange } from './plot.js';
 import { $, h, fmt, shortId, getPath, showErrors } from './util.js';
 
 let plots = [];
@@ -43,10 +43,7 @@ function scatter(el, runs) {
     series: runs.map((r, i) => ({ label: label(r), paths: () => null, points: { show: true, size: 11, fill: PALETTE[i % PALETTE.length] } })),
     opts: {
       legend: { show: true },
-      axes: [
-        { stroke: '#44505c', grid: { stroke: '#e3e8ee' }, label: 'mean speed (m/s)', size: 40, splits: logSplits, values: logValues, filter: (u, splits) => splits },
-        { stroke: '#44505c', grid: { stroke: '#e3e8ee' }, label: 'COT (–)', size: 60, splits: logSplits, values: logValues, filter: (u, splits) => splits },
-      ],
+      axes: [logAxis('mean speed (m/s)', 40), logAxis('COT (–)', 60)],
       // Log axes padded around the points (uPlot's default would widen a narrow range to whole decades).
       scales: { x: { time: false, distr: 3, log: 10, range: logRange(pts.map((p) => p.x)) }, y: { distr: 3, log: 10, range: logRange(pts.map((p) => p.y)) } },
     },

@@ -4,6 +4,7 @@
 // drawn distinctly: hatched grey for points not finished yet, a red cross (and the status) for
 // points that did not complete or have no COT.
 import { h, fmt } from './util.js';
+import { logTicks, tickLabel } from './ticks.js';
 
 // Viridis, sampled.
 const STOPS = ['#440154', '#414487', '#2a788e', '#22a884', '#7ad151', '#fde725'];
@@ -70,7 +71,10 @@ export class Heatmap {
   renderLegend() {
     const s = this.scale;
     const grad = `linear-gradient(to right, ${STOPS.join(', ')})`;
-    const ticks = s ? [0, 0.25, 0.5, 0.75, 1].map((t) => h('span', { style: `left:${t * 100}%` }, fmt(s.at(t), 3))) : [];
+    // A log scale gets its ticks at 1, 2, 5 × 10^k (ticks.js), a linear one five even steps.
+    const at = (v, text) => h('span', { style: `left:${s.t(v) * 100}%` }, text);
+    const ticks = !s ? [] : s.log ? logTicks(s.min, s.max, 7).map((v) => at(v, tickLabel(v)))
+      : [0, 0.25, 0.5, 0.75, 1].map((t) => at(s.at(t), fmt(s.at(t), 3)));
     this.legend.replaceChildren(
       h('div', { class: 'heat-scale' },
         h('span', { class: 'heat-scale-label' }, `${this.data.valueLabel}${s?.log ? ' (log scale)' : ''}`),

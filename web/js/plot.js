@@ -1,6 +1,6 @@
 // uPlot helpers: plots that follow their container's width and batch updates per frame.
 import uPlot from '../vendor/uplot-1.6.32/uPlot.esm.js';
-import { fmt } from './util.js';
+import { logTicks, tickLabel, logRangeOf } from './ticks.js';
 
 export { uPlot };
 export const PALETTE = ['#0b6e99', '#d1495b', '#2a9d4b', '#e69f00', '#7b4fb3', '#3d5a80', '#b5651d', '#009e9e'];
@@ -36,15 +36,24 @@ export function linePlot(el, { xLabel = 't (s)', yLabel = '', series, height = 1
   return u;
 }
 
-// Log axes: a handful of geometrically spaced ticks across the range, so a narrow log range still
-// gets labels, and a range padded around the data (uPlot's default would widen it to whole decades).
-export const logSplits = (u, axisIdx, min, max) => Array.from({ length: 5 }, (_, i) => min * (max / min) ** (i / 4));
-export const logValues = (u, splits) => splits.map((v) => fmt(v, 2));
+// Log axes: ticks at 1, 2, 5 × 10^k (ticks.js, the one helper of every log plot), as many as the
+// axis has room for, and a range padded around the data out to the next such values (uPlot's
+// default would widen it to whole decades). The labels drawn are also left on the plot's figure
+// as data-ticks-x / data-ticks-y (space-separated), for the tests and for a screen reader's
+// neighbour text.
+export const logSplits = (u, axisIdx, min, max) => {
+  const horizontal = axisIdx === 0;
+  const px = (horizontal ? u.bbox?.width : u.bbox?.height) / (window.devicePixelRatio || 1) || (horizontal ? u.width : u.height);
+  return logTicks(min, max, Math.max(2, Math.floor(px / (horizontal ? 48 : 28))));
+};
+export const logValues = (u, splits, axisIdx) => {
+  const labels = splits.map(tickLabel);
+  const fig = u.root?.parentElement;
+  if (fig?.dataset) fig.dataset[axisIdx === 0 ? 'ticksX' : 'ticksY'] = labels.join(' ');
+  return labels;
+};
 export function logRange(vals) {
-  return (u, min, max) => {
-    const lo = Math.min(...vals, min), hi = Math.max(...vals, max);
-    return Number.isFinite(lo) && lo > 0 ? [lo / 1.6, hi * 1.6] : [0.01, 1];
-  };
+  return (u, min, max) => logRangeOf([...vals, min, max]);
 }
 /** uPlot axes options for a log axis with the ticks above. */
 export const logAxis = (label, size) => ({ ...AXIS, label, size, splits: logSplits, values: logValues, filter: (u, splits) => splits });
