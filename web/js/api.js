@@ -9,8 +9,8 @@ export class ApiError extends Error {
   }
 }
 
-export async function api(path, { method = 'GET', body, signal } = {}) {
-  const init = { method, signal, headers: { accept: 'application/json' } };
+export async function api(path, { method = 'GET', body, signal, headers = {} } = {}) {
+  const init = { method, signal, headers: { accept: 'application/json', ...headers } };
   if (body !== undefined) {
     init.headers['content-type'] = 'application/json';
     init.body = JSON.stringify(body);
@@ -61,3 +61,9 @@ export const startPaper = (quick) => api('/api/v1/paper', { method: 'POST', body
 export const paperReport = (id) => api(`${sweepPath(id)}/report`);
 /** A sweep that may still change: its progress is worth polling. */
 export const SWEEP_ACTIVE = new Set(['queued', 'running']);
+
+// Optimisations (docs/optimization.md).
+const optPath = (id) => `/api/v1/optimizations/${encodeURIComponent(id)}`;
+export const createOptimization = (problem) => api('/api/v1/optimizations', { method: 'POST', body: problem });
+export const getOptimization = (id) => api(optPath(id));
+export const cancelOptimization = (id) => api(optPath(id), { method: 'DELETE' });
