@@ -5,6 +5,18 @@ import { test, expect, screenshot, inkedPixels } from './fixtures.mjs';
 
 const view = (page) => page.locator('#view-paper');
 
+// The plot's log axes tick at 1, 2, 5 × 10^k (web/js/ticks.js; issue 16 saw 0.0037, 0.02, 0.55,
+// 2.9): the labels drawn, as the plot leaves them on its figure (data-ticks-x, data-ticks-y).
+async function expectOneTwoFiveTicks(fig) {
+  for (const axis of ['data-ticks-x', 'data-ticks-y']) {
+    const labels = (await fig.getAttribute(axis)).split(' ');
+    expect(labels.length, axis).toBeGreaterThanOrEqual(3);
+    for (const l of labels) expect(l, `${axis}: ${labels.join(' ')}`).toMatch(/^(0\.0*[125]|[125]0*|[125]e-?\d+)$/);
+    const v = labels.map(Number);
+    for (let i = 1; i < v.length; i++) expect(v[i]).toBeGreaterThan(v[i - 1]);
+  }
+}
+
 test("quick mode: progress to 100 %, then Tables 2-3, the ROV, COT vs speed, the claims and report.md", async ({ page }) => {
   test.setTimeout(240_000);
   await page.goto('/#/paper');
@@ -61,6 +73,7 @@ test("quick mode: progress to 100 %, then Tables 2-3, the ROV, COT vs speed, the
   await expect(cs).toHaveAttribute('data-points', String(doc.snake_runs.length + doc.rov.fine_grid.length));
   await expect(cs.locator('.u-legend .u-series')).toHaveCount(8);
   await expect.poll(() => inkedPixels(page, '[data-testid="paper-cot-speed"] canvas')).toBeGreaterThan(2000);
+  await expectOneTwoFiveTicks(cs);
 
   // The claims: 8 verdicts, each PASS or FAIL, as in the report.
   const claims = page.getByTestId('paper-claims').getByTestId('paper-claim');
@@ -82,6 +95,7 @@ test("quick mode: progress to 100 %, then Tables 2-3, the ROV, COT vs speed, the
   await screenshot(page, '17-paper-quick');
   await page.setViewportSize({ width: 2200, height: 1100 });
   await expect.poll(() => inkedPixels(page, '[data-testid="paper-cot-speed"] canvas')).toBeGreaterThan(2000);
+  await expectOneTwoFiveTicks(cs); // again with more room
   await screenshot(page, '17b-paper-wide');
   await page.setViewportSize({ width: 1440, height: 900 });
 
