@@ -72,7 +72,7 @@ function buildForm() {
     h('fieldset', { class: 'opt-base' }, h('legend', {}, 'Snake'),
       field('base.snake.links', 'opt-links', 'Links', 'count', num(10, { step: 1, 'data-testid': 'opt-links' })),
       field('base.gait.pattern', 'opt-pattern', 'Gait pattern', '', pattern),
-      field('base.stop.distance_m', 'opt-distance', 'Distance to travel', 'm', num(4, { 'data-testid': 'opt-distance' }))),
+      field('base.stop.distance_m', 'opt-distance', 'Distance per evaluation', 'm', num(4, { 'data-testid': 'opt-distance' }))),
     h('fieldset', { class: 'opt-box' }, h('legend', {}, 'Box: the gait parameters searched'), ...boxRows),
     h('fieldset', { class: 'opt-objective' }, h('legend', {}, 'Objective and budget'),
       field('objective', 'opt-objective', 'Objective', '', objective),
