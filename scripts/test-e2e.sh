@@ -2,6 +2,7 @@
 # The dashboard's end-to-end tests (tests/e2e, Playwright) in Debian's Chromium against the real
 # `eelab serve` (EELAB_BIN, default build/eelab; it is not built here). Installs the npm
 # devDependencies (package-lock.json) when they are missing; Chromium comes from install-deps.sh.
+# Without arguments it first runs tests/web/ (node --test: the pure helpers of web/js).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export EELAB_BIN="${EELAB_BIN:-${BUILD_DIR:-build}/eelab}"
@@ -18,4 +19,6 @@ if [ ! -x "${CHROMIUM_BIN:-/usr/bin/chromium}" ]; then
   echo "test-e2e: ${CHROMIUM_BIN:-/usr/bin/chromium} not found; scripts/install-deps.sh installs Debian's chromium" >&2
   exit 1
 fi
+# The dashboard's pure helpers first (web/js/ticks.js, web/js/mission.js; no browser, a second).
+if [ $# -eq 0 ]; then node --disable-warning=MODULE_TYPELESS_PACKAGE_JSON --test tests/web/; fi
 exec npx playwright test "$@"
