@@ -10,7 +10,14 @@ if [ ! -x "$EELAB_BIN" ]; then
   echo "test-e2e: $EELAB_BIN not found; build it first (scripts/build.sh) or set EELAB_BIN" >&2
   exit 1
 fi
-if [ ! -d node_modules/@playwright/test ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
+if [ -L node_modules ]; then
+  # A node_modules shared from another checkout (a git worktree's symlink): npm ci would empty the
+  # other checkout's copy through the link, so it is used as it is, never reinstalled from here.
+  if [ ! -d node_modules/@playwright/test ]; then
+    echo "test-e2e: node_modules is a symlink to $(readlink node_modules) without @playwright/test; install there" >&2
+    exit 1
+  fi
+elif [ ! -d node_modules/@playwright/test ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   PLAYWRIGHT_SKIP_BROWSER_DOWNLOAD=1 npm ci --no-audit --no-fund --loglevel=error
 fi
 if [ ! -x "${CHROMIUM_BIN:-/usr/bin/chromium}" ]; then
