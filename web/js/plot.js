@@ -44,7 +44,11 @@ export function linePlot(el, { xLabel = 't (s)', yLabel = '', series, height = 1
 export const logSplits = (u, axisIdx, min, max) => {
   const horizontal = axisIdx === 0;
   const px = (horizontal ? u.bbox?.width : u.bbox?.height) / (window.devicePixelRatio || 1) || (horizontal ? u.width : u.height);
-  return logTicks(min, max, Math.max(2, Math.floor(px / (horizontal ? 48 : 28))));
+  // All of 1, 2, 5 when 1 -> 2 (the closest pair, 0.3 of a decade) has room for a label, else the
+  // decades when a decade has, else as many decades as there is room for.
+  const gap = horizontal ? 44 : 20, decades = Math.log10(max / min), perDecade = px / decades;
+  const most = perDecade * Math.log10(2) >= gap ? Infinity : perDecade >= gap ? Math.floor(decades) + 1 : Math.max(2, Math.floor(px / gap));
+  return logTicks(min, max, most);
 };
 export const logValues = (u, splits, axisIdx) => {
   const labels = splits.map(tickLabel);
