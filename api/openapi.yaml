@@ -632,6 +632,30 @@ paths:
         "401": {$ref: "#/components/responses/Unauthorized"}
         "404": {$ref: "#/components/responses/NotFound"}
         "409": {$ref: "#/components/responses/Conflict"}
+  /api/v1/optimizations/{id}/stream:
+    parameters:
+      - {$ref: "#/components/parameters/id"}
+    get:
+      tags: [optimizations]
+      operationId: streamOptimization
+      summary: An optimization's progress over a WebSocket
+      description: >-
+        A WebSocket endpoint (Upgrade websocket); a plain GET gets 426. Frames (JSON text) -
+        {"type":"progress","id","status","progress"} on connecting and after every batch of evaluations
+        (progress as in the Optimization document; a slow reader may miss some, then gets a "lag"
+        frame), then one {"type":"summary","id","status","progress","links"} when the optimization
+        ends, and the server closes with 1000. Client messages get {"type":"error"}: cancel with DELETE.
+      responses:
+        "101":
+          description: Switching to the WebSocket protocol
+        "401": {$ref: "#/components/responses/Unauthorized"}
+        "404": {$ref: "#/components/responses/NotFound"}
+        "422": {$ref: "#/components/responses/Invalid"}
+        "426":
+          description: Not a WebSocket upgrade request
+          content:
+            application/problem+json:
+              schema: {$ref: "#/components/schemas/Problem"}
   /api/v1/presets:
     get:
       tags: [meta]

@@ -153,10 +153,11 @@ int serve_command(const std::vector<std::string>& args) {
       [&](server::HttpRequest&& req, server::Decide decide) {
         if (auto refused = server::check_host(config, req)) return decide({std::move(*refused), {}});
         if (auto refused = server::check_origin(config, req, true)) return decide({std::move(*refused), {}});
-        blocking.post([&streams, req = std::move(req), decide = std::move(decide)]() mutable {
+        blocking.post([&streams, &optimizations, &ws_limits, req = std::move(req), decide = std::move(decide)]() mutable {
           server::UpgradeDecision d;
           try {
-            d = streams.decide(req);
+            d = server::OptimizationService::is_stream_path(req.path) ? optimizations.decide_upgrade(req, ws_limits)
+                                                                      : streams.decide(req);
           } catch (...) {
             d = {server::problem_for_current_exception(), {}};
           }

@@ -132,4 +132,11 @@ std::optional<HttpResponse> read_json_body(const HttpRequest& req, nlohmann::jso
   return std::nullopt;
 }
 
+HttpResponse upgrade_required(const HttpRequest& req) {
+  auto resp = problem_response(426, "Upgrade required", "GET " + req.path + " is a WebSocket endpoint");
+  resp.set_header("Upgrade", "websocket");
+  resp.set_header("Connection", "Upgrade");
+  return resp;
+}
+
 }  // namespace eelab::server

@@ -50,6 +50,8 @@ nlohmann::json json_or_null(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 HttpResponse problem_response(const api::Problem& problem);
+// 426 for a plain GET of a WebSocket endpoint (with the Upgrade and Connection headers).
+HttpResponse upgrade_required(const HttpRequest& req);
 // A problem with just a status, a title and a detail.
 HttpResponse problem_response(int status, const std::string& title, const std::string& detail,
                               const std::string& type = "about:blank");

@@ -5,7 +5,9 @@
 #include <ctime>
 #include <random>
 
+#include "api/json_text.hpp"
 #include "api/version.hpp"
+#include "server/auth.hpp"
 #include "optimize/optimization.hpp"
 #include "sim/simulate.hpp"
 
@@ -69,22 +71,26 @@ void OptimizationService::add_routes(Router& r) {
   r.add("POST", "/api/v1/optimizations", [this](HttpRequest& q) { return create(q); });
   r.add("GET", "/api/v1/optimizations/{id}", [this](HttpRequest& q) { return get(q); });
   r.add("DELETE", "/api/v1/optimizations/{id}", [this](HttpRequest& q) { return cancel(q); });
+  r.add("GET", "/api/v1/optimizations/{id}/stream", [](HttpRequest& q) { return upgrade_required(q); });
+}
+
+json OptimizationService::progress_json(const Job& job) const {
+  const optimize::Progress& p = job.progress;
+  return {{"evaluations", p.evaluations},
+          {"max_evaluations", job.problem.max_evaluations},
+          {"cache_hits", p.cache_hits},
+          {"best", json_or_null(p.best)},
+          {"elapsed_s", p.elapsed_s},
+          {"eta_s", job.finished ? json(nullptr) : json_or_null(p.eta_s)}};
 }
 
 json OptimizationService::document(const Job& job) const {
   std::lock_guard lock(job.mutex);
-  const optimize::Progress& p = job.progress;
   json doc = {{"id", job.id},
               {"status", job.status},
               {"created_at", job.created_at},
               {"problem", optimize::problem_json(job.problem)},
-              {"progress",
-               {{"evaluations", p.evaluations},
-                {"max_evaluations", job.problem.max_evaluations},
-                {"cache_hits", p.cache_hits},
-                {"best", json_or_null(p.best)},
-                {"elapsed_s", p.elapsed_s},
-                {"eta_s", job.finished ? json(nullptr) : json_or_null(p.eta_s)}}},
+              {"progress", progress_json(job)},
               {"runs_tag", "optimization:" + job.id},
               {"links",
                {{"self", "/api/v1/optimizations/" + job.id}, {"runs", "/api/v1/runs?tag=optimization:" + job.id}}},
@@ -117,9 +123,10 @@ void OptimizationService::run(Job& job) {
     CpuBudget::Slot slot(cpu);
     return simulate(spec, hooks);
   };
-  o.on_progress = [&job](const optimize::Progress& p) {
+  o.on_progress = [this, &job](const optimize::Progress& p) {
     std::lock_guard lock(job.mutex);
     job.progress = p;
+    publish(job);
   };
   o.on_evaluation = [this, &job](const optimize::Evaluation& e) { store_evaluation(job.id, e); };
   json result;
@@ -137,8 +144,71 @@ void OptimizationService::run(Job& job) {
     job.result = std::move(result);
     job.status = status;
     job.message = message;
+    job.finished = true;  // under the lock: a stream client sees the summary exactly once
+    publish(job);
   }
-  job.finished = true;
+}
+
+void OptimizationService::publish(Job& job) {
+  json frame = job.finished
+                   ? json{{"type", "summary"},
+                          {"id", job.id},
+                          {"status", job.status},
+                          {"progress", progress_json(job)},
+                          {"links", {{"self", "/api/v1/optimizations/" + job.id}}}}
+                   : json{{"type", "progress"}, {"id", job.id}, {"status", job.status}, {"progress", progress_json(job)}};
+  const auto bytes = std::make_shared<const std::string>(api::dump_json_text(frame));
+  const FrameKind kind = job.finished ? FrameKind::summary : FrameKind::state;
+  std::erase_if(job.subscribers, [&](const std::weak_ptr<Subscriber>& w) {
+    auto s = w.lock();
+    if (!s) return true;
+    s->deliver(bytes, false, kind);  // never blocks (a bounded queue; progress frames may drop)
+    return false;
+  });
+}
+
+bool OptimizationService::is_stream_path(const std::string& path) {
+  const std::string prefix = "/api/v1/optimizations/", suffix = "/stream";
+  return path.size() > prefix.size() + suffix.size() && path.rfind(prefix, 0) == 0 &&
+         path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0 &&
+         path.find('/', prefix.size()) == path.size() - suffix.size();
+}
+
+UpgradeDecision OptimizationService::decide_upgrade(HttpRequest& parsed, WsLimits limits) {
+  auto refuse = [](HttpResponse r) { return UpgradeDecision{std::move(r), {}}; };
+  if (!is_stream_path(parsed.path))
+    return refuse(problem_response(404, "Not found", "no WebSocket endpoint at " + parsed.path));
+  const std::string prefix = "/api/v1/optimizations/", suffix = "/stream";
+  const std::string id = parsed.path.substr(prefix.size(), parsed.path.size() - prefix.size() - suffix.size());
+  parsed.method = "GET";
+  if (auto denied = check_auth(config_, parsed)) return refuse(*denied);
+  if (!parsed.query.empty())
+    return refuse(problem_response(api::invalid_fields({{parsed.query.begin()->first, parsed.query.begin()->second,
+                                                         "unknown parameter (this stream takes none)"}})));
+  std::shared_ptr<Job> job;
+  {
+    std::lock_guard lock(mutex_);
+    if (auto it = jobs_.find(id); it != jobs_.end()) job = it->second;
+  }
+  if (!job) return refuse(no_optimization(id));
+  UpgradeDecision d;
+  d.accept = [this, job, limits](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
+                                 std::shared_ptr<ConnectionSlot> slot) {
+    auto ws = std::make_shared<WsSession>(std::move(stream), limits, std::move(slot));
+    ws->run(
+        std::move(req),
+        [this, job](std::shared_ptr<WsSession> self) {
+          std::lock_guard lock(job->mutex);
+          job->subscribers.push_back(self);
+          publish(*job);  // this client's first frame (the others get one more progress frame)
+        },
+        [](std::shared_ptr<WsSession> self, const std::string&) {
+          self->send_text(api::dump_json_text(
+              json{{"type", "error"}, {"detail", "this stream is read-only: cancel with DELETE on the optimization"}}));
+        },
+        [](WsSession*) {});
+  };
+  return d;
 }
 
 HttpResponse OptimizationService::create(HttpRequest& req) {

@@ -144,12 +144,7 @@ void RunService::add_routes(Router& r) {
   r.add("GET", "/api/v1/runs/{id}/samples", [this](HttpRequest& q) { return samples(q); });
   r.add("POST", "/api/v1/runs/{id}/control", [this](HttpRequest& q) { return control(q); });
   r.add("PATCH", "/api/v1/runs/{id}/inputs", [this](HttpRequest& q) { return inputs(q); });
-  r.add("GET", "/api/v1/runs/{id}/stream", [](HttpRequest& q) {
-    auto resp = problem_response(426, "Upgrade required", "GET " + q.path + " is a WebSocket endpoint");
-    resp.set_header("Upgrade", "websocket");
-    resp.set_header("Connection", "Upgrade");
-    return resp;
-  });
+  r.add("GET", "/api/v1/runs/{id}/stream", [](HttpRequest& q) { return upgrade_required(q); });
 }
 
 json RunService::run_document(const db::RunRecord& rec) const {
