@@ -45,6 +45,7 @@ add_library(eelab_models
   models/gait.cpp
   models/snake_model.cpp
   models/snake_newton_euler.cpp
+  models/snake_articulated.cpp
   models/rov_model.cpp)
 target_include_directories(eelab_models PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(eelab_models PUBLIC Eigen3::Eigen)

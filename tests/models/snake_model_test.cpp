@@ -12,6 +12,7 @@
 #include <random>
 
 #include "models/snake_model.hpp"
+#include "snake_random_state.hpp"
 
 namespace eelab {
 namespace {
@@ -24,18 +25,7 @@ SnakeParams params_for(int n, double vx = 0.0, double vy = 0.0) {
 }
 
 // A random state: θ ∈ [−π, π], p ∈ [−2, 2], θ̇ ∈ [−1.5, 1.5] rad/s, ṗ ∈ [−0.5, 0.5] m/s.
-Eigen::VectorXd random_state(int n, std::mt19937& rng) {
-  std::uniform_real_distribution<double> ang(-std::numbers::pi, std::numbers::pi), pos(-2, 2), rate(-1.5, 1.5),
-      vel(-0.5, 0.5);
-  Eigen::VectorXd x(2 * n + 4);
-  for (int i = 0; i < n; ++i) x[i] = ang(rng);
-  x[n] = pos(rng);
-  x[n + 1] = pos(rng);
-  for (int i = 0; i < n; ++i) x[n + 2 + i] = rate(rng);
-  x[2 * n + 2] = vel(rng);
-  x[2 * n + 3] = vel(rng);
-  return x;
-}
+Eigen::VectorXd random_state(int n, std::mt19937& rng) { return test::random_snake_state(n, rng); }
 
 double max_abs(const Eigen::MatrixXd& m) { return m.cwiseAbs().maxCoeff(); }
 
