@@ -8,6 +8,10 @@
 //   BM_SnakeFluidPower/n     SnakeModel::fluid_power alone (accelerations given)
 //   BM_NewtonEuler/n         newton_euler_accelerations (the reference formulation, u given)
 //   BM_SnakeControl/n        SnakeSystem::control (gait reference + PD law) alone
+//   BM_RhsClosedForm/n       what SnakeSystem::rhs does (control + copy of the velocities +
+//                            accelerations) with the closed form (SnakeModel), for every n of the
+//                            crossover scan (issue 14 goal 3, scripts/bench-articulated.sh)
+//   BM_RhsArticulated/n      the same with the articulated-body recursion (SnakeArticulated)
 //   BM_SnakeQuadrature/n/hit SnakeSystem::quadrature_rhs, hit = 1: same (t, x) as the last
 //                            rhs (accelerations cached), hit = 0: every call at a new (t, x),
 //                            accelerations recomputed (what CVODES does: it evaluates the
@@ -21,6 +25,7 @@
 #include <vector>
 
 #include "bench/bench_common.hpp"
+#include "models/snake_articulated.hpp"
 #include "models/snake_newton_euler.hpp"
 #include "sim/snake_system.hpp"
 
@@ -136,6 +141,35 @@ void BM_SnakeQuadrature(benchmark::State& state) {
   state.counters["n"] = n;
 }
 
+// The right-hand side of SnakeSystem::rhs with a given formulation: u = control(t, x), then
+// ẋ = [θ̇; ṗ; accelerations(x, u)]. Same state and time as the others.
+template <class Model, class Workspace>
+void rhs_with(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  SnakeSystem sys(snake_spec(n));
+  const Model model(sys.model().params());
+  Workspace ws(n);
+  const std::vector<double> xv = snake_state(sys);
+  const Eigen::Map<const Eigen::VectorXd> x(xv.data(), xv.size());
+  Eigen::VectorXd xdot(xv.size());
+  for (auto _ : state) {
+    const Eigen::VectorXd& u = sys.control(kRhsTime, xv.data());
+    xdot.head(n + 2) = x.segment(n + 2, n + 2);
+    model.accelerations(x, u, ws, xdot.segment(n + 2, n + 2));
+    benchmark::DoNotOptimize(xdot.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["n"] = n;
+}
+
+void BM_RhsClosedForm(benchmark::State& state) { rhs_with<SnakeModel, SnakeWorkspace>(state); }
+void BM_RhsArticulated(benchmark::State& state) { rhs_with<SnakeArticulated, SnakeArticulatedWorkspace>(state); }
+
+// n of the crossover scan: 2..200, denser where the two formulations cross.
+void crossover_ns(benchmark::internal::Benchmark* b) {
+  for (int n : {2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 25, 32, 40, 50, 64, 80, 100, 128, 160, 200}) b->Arg(n);
+}
+
 BENCHMARK(BM_SnakeRhs)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(200);
 BENCHMARK(BM_SnakeAccelerations)->Arg(5)->Arg(10)->Arg(20)->Arg(50)->Arg(200);
 BENCHMARK(BM_SnakeAccelerationsAndFluidPower)->Arg(10);
@@ -143,6 +177,8 @@ BENCHMARK(BM_SnakeFluidPower)->Arg(10);
 BENCHMARK(BM_NewtonEuler)->Arg(5)->Arg(10)->Arg(20);
 BENCHMARK(BM_SnakeControl)->Arg(10);
 BENCHMARK(BM_SnakeQuadrature)->ArgsProduct({{10}, {0, 1}})->ArgNames({"n", "hit"});
+BENCHMARK(BM_RhsClosedForm)->Apply(crossover_ns);
+BENCHMARK(BM_RhsArticulated)->Apply(crossover_ns);
 
 }  // namespace
 }  // namespace eelab::bench
