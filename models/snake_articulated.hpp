@@ -62,9 +62,10 @@ struct SnakeArticulatedWorkspace {
 
 class SnakeArticulated {
  public:
-  // From this many links on, the recursion is faster than the closed form (measured crossover,
-  // docs/benchmarks.md "Issue 14 goal 3"); SnakeSystem uses it from there on.
-  static constexpr int kFasterFromLinks = 12;
+  // From this many links on the recursion is faster than the closed form, and SnakeSystem uses
+  // it. Measured (docs/benchmarks.md, "Issue 14 goal 3"): faster at every n from 2 to 200
+  // (2.2-2.5× up to n = 12, 33× at n = 200), so from the smallest snake on.
+  static constexpr int kFasterFromLinks = 2;
 
   explicit SnakeArticulated(const SnakeParams& params);
 

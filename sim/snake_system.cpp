@@ -6,7 +6,9 @@
 namespace eelab {
 
 SnakeSystem::SnakeSystem(const SnakeSpec& spec)
-    : model_(spec.params), gait_(spec.gait.to_params(), spec.params.links), kp_(spec.kp), kd_(spec.kd), ws_(spec.params.links) {
+    : model_(spec.params), gait_(spec.gait.to_params(), spec.params.links), kp_(spec.kp), kd_(spec.kd), ws_(spec.params.links),
+      articulated_(spec.params), aws_(spec.params.links),
+      use_articulated_(spec.params.links >= SnakeArticulated::kFasterFromLinks) {
   const int j = spec.params.links - 1;
   phi_ref_.resize(j);
   phid_ref_.resize(j);
@@ -26,6 +28,12 @@ const Eigen::VectorXd& SnakeSystem::control(double t, const double* x) {
   return u_;
 }
 
+double SnakeSystem::accelerations_and_fluid_power(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                                  Eigen::Ref<Eigen::VectorXd> acc) {
+  return use_articulated_ ? articulated_.accelerations_and_fluid_power(x, u_, aws_, acc)
+                          : model_.accelerations_and_fluid_power(x, u_, ws_, acc);
+}
+
 bool SnakeSystem::rhs(double t, const double* x, double* xdot) {
   const int ns = model_.state_size(), n = model_.links();
   const Eigen::Map<const Eigen::VectorXd> xs(x, ns);
@@ -33,7 +41,7 @@ bool SnakeSystem::rhs(double t, const double* x, double* xdot) {
   control(t, x);
   dx.head(n + 2) = xs.segment(n + 2, n + 2);
   // Keep the fluid power (one O(n) loop more) for a quadrature at the same (t, x).
-  fluid_cache_ = model_.accelerations_and_fluid_power(xs, u_, ws_, dx.segment(n + 2, n + 2));
+  fluid_cache_ = accelerations_and_fluid_power(xs, dx.segment(n + 2, n + 2));
   xcache_ = xs;
   tcache_ = t;
   cache_valid_ = true;
@@ -45,7 +53,7 @@ bool SnakeSystem::quadrature_rhs(double t, const double* x, double* qdot) {
   const Eigen::Map<const Eigen::VectorXd> xs(x, ns);
   control(t, x);
   if (!(cache_valid_ && t == tcache_ && xs == xcache_)) {
-    fluid_cache_ = model_.accelerations_and_fluid_power(xs, u_, ws_, acc_);
+    fluid_cache_ = accelerations_and_fluid_power(xs, acc_);
     // fluid_cache_ now belongs to (t, x): update the key too (without this, a later call at the
     // previous rhs() point reused the value of another state).
     xcache_ = xs;

@@ -5,10 +5,14 @@
 //   P = Σ u_i φ̇_i (eq. 24 integrand), kFluid = ∫ −(Σ f·v + Σ τ θ̇) dt (power to the fluid).
 // The fluid power comes out of the accelerations (SnakeModel::accelerations_and_fluid_power), so a
 // quadrature evaluation costs at most one accelerations call.
+// The accelerations come from the closed form (SnakeModel) below SnakeArticulated::kFasterFromLinks
+// links and from the O(n) articulated-body recursion (SnakeArticulated) from there on: the same
+// equations, whichever is faster (docs/benchmarks.md, issue 14 goal 3).
 
 #include <Eigen/Dense>
 
 #include "models/gait.hpp"
+#include "models/snake_articulated.hpp"
 #include "models/snake_model.hpp"
 #include "sim/robot_system.hpp"
 #include "sim/run_spec.hpp"
@@ -42,11 +46,19 @@ class SnakeSystem final : public RobotSystem {
   // Joint torques u(t, x) (size n−1), written into the system's buffer.
   const Eigen::VectorXd& control(double t, const double* x);
 
+  // Whether the accelerations come from SnakeArticulated (n ≥ kFasterFromLinks) or SnakeModel.
+  bool uses_articulated() const { return use_articulated_; }
+
  private:
   SnakeModel model_;
   Gait gait_;
   double kp_, kd_;
   SnakeWorkspace ws_;
+  SnakeArticulated articulated_;
+  SnakeArticulatedWorkspace aws_;
+  bool use_articulated_;
+  // Accelerations for (x, u_) into acc and the fluid power, from whichever formulation is used.
+  double accelerations_and_fluid_power(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> acc);
   Eigen::VectorXd phi_ref_, phid_ref_, phidd_ref_, phi_, phid_, u_, acc_, xcache_;
   // The accelerations' by-product, the fluid power, of the last (t, x) they were evaluated at
   // (by rhs or by quadrature_rhs): a quadrature at the same (t, x) reuses it (always with rk45;

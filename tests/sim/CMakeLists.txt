@@ -5,6 +5,7 @@ eelab_test(sim_test
   rov_system_test.cpp
   simulate_test.cpp
   run_spec_test.cpp
+  snake_system_formulation_test.cpp
   mission_test.cpp)
 target_link_libraries(sim_test PRIVATE eelab_sim)
 
