@@ -16,6 +16,7 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
+matplotlib.rcParams["svg.hashsalt"] = "eelab"  # deterministic SVG ids: a redraw of the same data is the same file
 import matplotlib.pyplot as plt  # noqa: E402
 
 FAMILIES = {"BM_RhsClosedForm": "closed form (SnakeModel, O(n²) + Cholesky)",
