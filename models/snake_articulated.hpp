@@ -5,7 +5,7 @@
 // Newton-Euler assembly (newton_euler_accelerations, O(n³)). Same equations (model-notes §1),
 // same state, inputs and outputs as SnakeModel::accelerations.
 //
-// Links 0..n−1 (0 the tail, n−1 the head); joint k joins links k and k+1 at the point
+// Links 0..n−1 (the paper's 1..n: 0 the tail, n−1 the head); joint k joins links k and k+1 at the point
 //   P_k = c_k + l t̂_k = c_{k+1} − l t̂_{k+1},   t̂ = (cos θ, sin θ), n̂ = (−sin θ, cos θ),
 // c_k the link CM. Every spatial quantity of link k is a 3-vector at its CM in inertial axes:
 // motion (θ̈ [rad/s²], a_x, a_y [m/s²]: the classical CM acceleration), force (moment about the CM
@@ -13,12 +13,14 @@
 //
 //   link inertia    I_k = diag(J + λ1, m 1 + µn n̂_k n̂_kᵀ)            [kg m², kg]
 //     (the added mass µn acts on the normal CM acceleration, f_A = −µn n̂ n̂ᵀ a, and the added
-//      inertia λ1 on θ̈: both are part of the link's anisotropic spatial inertia)
+//      inertia λ1 on θ̈: both are part of the link's anisotropic spatial inertia). At the CM it
+//      has no velocity-product term: in the plane ω × Iω = 0, and f_A acts on the inertial a.
 //   external force  f^e_k = (−λ2 θ̇ − λ3|θ̇|θ̇,  f_D − µn n̂ (t̂·V_c) θ̇)          [N m, N]
 //     the fluid torques without λ1, drag f_D (eq. 6-8) and the current term of the added-mass
 //     force (eq. 5), V_c the current: all velocity-dependent, so known before the recursion.
 //   joint k         a_{k+1} = X_k a_k + s_{k+1} q̈_k + b_{k+1},  q̈_k = θ̈_{k+1} − θ̈_k
-//     X_k: motion shift from c_k to c_{k+1}, r = l(t̂_k + t̂_{k+1}): (θ̈, a + θ̈ ρ_k), ρ_k = ẑ × r
+//     X_k: motion shift from c_k to c_{k+1}, r = l(t̂_k + t̂_{k+1}): (θ̈, a + θ̈ ρ_k), ρ_k = ẑ × r;
+//     X_kᵀ shifts a force from c_{k+1} to c_k: (moment + r × f, f)
 //     s_{k+1} = (1, l n̂_{k+1})   (rotation about P_k seen at c_{k+1})
 //     b_{k+1} = (0, −l θ̇_k² t̂_k − l θ̇_{k+1}² t̂_{k+1})   (centripetal terms)
 //     joint force: the moment about P_k of what link k exerts on link k+1 is the actuator's −u_k
@@ -31,7 +33,7 @@
 // Forward pass (tail to head): a' = X_k a_k + b_j, q̈_k = (−u_k − s_jᵀ p^A_j − Uᵀ a')/d,
 //   a_j = a' + s_j q̈_k.   Then θ̈_k = a_k[0] and p̈ = (1/n) Σ_k (a_k[1], a_k[2]) (equal link masses).
 // Every I^A is symmetric positive definite (an articulated-body inertia), so d > 0 and the 3×3
-// solve at the base is well conditioned; cost ≈ 150 flops and one sincos per link.
+// solve at the base is well conditioned; cost ≈ 170 flops and one sincos per link.
 //
 // The model is a const object; the per-run buffers live in SnakeArticulatedWorkspace, and the
 // evaluation allocates nothing once the workspace exists.
