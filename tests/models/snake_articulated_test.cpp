@@ -89,6 +89,9 @@ TEST(SnakeArticulated, EqualsTheClosedFormOnRandomStatesForEveryNFrom2To200) {
 TEST(SnakeArticulated, EqualsNewtonEulerOnRandomStatesForEveryNFrom2To200) {
   // Every n = 2..200, one random state each, without current for even n and with it for odd n
   // (the Newton-Euler reference is O(n³) with dense diagonal matrices: ~0.1 s at n = 200).
+  // The worst difference (6.6e-13, n = 192, GCC 12 -O3) is the reference's own rounding: the
+  // closed form differs from Newton-Euler by as much there (6.9e-13) and from this recursion by
+  // 1.3e-13.
   double worst[2] = {0.0, 0.0};
   int worst_n[2] = {0, 0};
   for (int n = 2; n <= 200; ++n) {
