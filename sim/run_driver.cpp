@@ -15,6 +15,8 @@ bool bounded(const Eigen::VectorXd& v) { return v.allFinite() && (v.size() == 0 
 RunDriver::RunDriver(RobotSystem& sys, const StopSpec& stop, const SolverSettings& solver, const OutputSpec& output,
                      const RunHooks& hooks)
     : sys_(sys), stop_(stop), solver_(solver), output_(output), hooks_(hooks),
+      speed_max_(&RobotSystem::speed, sys.state_size(), sys.quadrature_size()),
+      forward_max_(&RobotSystem::forward_speed, sys.state_size(), sys.quadrature_size()),
       wall0_(std::chrono::steady_clock::now()) {
   res_.solver = solver;
   res_.mass_kg = sys.mass_kg();
@@ -25,8 +27,8 @@ RunDriver::RunDriver(RobotSystem& sys, const StopSpec& stop, const SolverSetting
   x_ = x_now_ = x_good_ = x0_;
   q_ = q_now_ = q_good_ = Eigen::VectorXd::Zero(nq);
   p0_ = sys.position(x0_.data());
-  res_.max_speed_m_s = sys.speed(x0_.data());
-  res_.max_forward_speed_m_s = sys.forward_speed(x0_.data());
+  speed_max_.start(sys, x0_.data());
+  forward_max_.start(sys, x0_.data());
   integ_->reset(0.0, x0_.data(), q_.data());
   dt_out_ = output.rate_hz > 0 ? 1.0 / output.rate_hz : 0.0;
   period_ = sys.cycle_period_s();
@@ -55,7 +57,7 @@ Sample RunDriver::sample_at(double t) {
 
 void RunDriver::emit(double t) {
   const Sample s = sample_at(t);
-  res_.max_speed_m_s = std::max(res_.max_speed_m_s, s.speed_m_s);
+  speed_max_.take(s.speed_m_s);
   if (hooks_.on_sample) hooks_.on_sample(s, x_.data());
   if (hooks_.keep_samples) res_.samples.push_back(s);
 }
@@ -121,10 +123,6 @@ bool RunDriver::advance(double target) {
     t_good_ = tc;
     x_good_ = x_;
     q_good_ = q_;
-    // Speeds at tc; they count towards the maxima only if the run does not end earlier in this
-    // step (else the maxima included states past the end: a run's max speed exceeded every speed
-    // it actually had).
-    const double speed_c = sys_.speed(x_.data()), forward_c = sys_.forward_speed(x_.data());
     const double g_b = distance_now() - stop_.distance_m;
     step_a_ = ta;
     step_b_ = tc;
@@ -146,17 +144,18 @@ bool RunDriver::advance(double target) {
       status_ = RunStatus::completed;
       ending_ = true;
       integ_->interpolate(te, x_.data(), q_.data());
-      res_.max_speed_m_s = std::max(res_.max_speed_m_s, sys_.speed(x_.data()));
-      res_.max_forward_speed_m_s = std::max(res_.max_forward_speed_m_s, sys_.forward_speed(x_.data()));
     } else {
-      res_.max_speed_m_s = std::max(res_.max_speed_m_s, speed_c);
-      res_.max_forward_speed_m_s = std::max(res_.max_forward_speed_m_s, forward_c);
       if (tc >= stop_.max_time_s) {
         t_end_ = stop_.max_time_s;
         status_ = RunStatus::time_limit;
         ending_ = true;
       }
     }
+    // The maxima over this step up to the end of the run if it ends inside (else they included
+    // states past the end: a run's max speed exceeded every speed it actually had), located on
+    // the dense output.
+    speed_max_.update(*integ_, sys_, ending_ ? t_end_ : tc);
+    forward_max_.update(*integ_, sys_, ending_ ? t_end_ : tc);
     g_prev_ = g_b;
   }
 }
@@ -184,6 +183,8 @@ void RunDriver::restart_at_now() {
   integ_->reset(t_now_, x_now_.data(), q_now_.data());
   stepped_ = false;
   ending_ = false;
+  speed_max_.restart();
+  forward_max_.restart();
   x_ = x_now_;
   q_ = q_now_;
   g_prev_ = distance_now() - stop_.distance_m;
@@ -220,6 +221,8 @@ RunResult RunDriver::finish() {
     if (hooks_.on_sample) hooks_.on_sample(fin, x_.data());
     if (hooks_.keep_samples) res_.samples.push_back(fin);
   }
+  res_.max_speed_m_s = speed_max_.value();
+  res_.max_forward_speed_m_s = forward_max_.value();
   res_.status = status_;
   res_.reached = status_ == RunStatus::completed;
   if (status_ == RunStatus::completed) res_.message = "distance reached";

@@ -5,7 +5,8 @@
 //
 // Samples are taken at exact multiples of 1/rate_hz on the integrator's dense output; the stop
 // event (distance reached) is located by root finding on the same interpolant; the state is
-// checked for divergence after every step.
+// checked for divergence after every step. The maxima of the speed and the forward speed are
+// located on the dense output too (sim/dense_maximum.hpp), not taken at the step ends.
 
 #include <Eigen/Dense>
 #include <chrono>
@@ -13,6 +14,7 @@
 #include <limits>
 #include <memory>
 
+#include "sim/dense_maximum.hpp"
 #include "sim/integrator.hpp"
 #include "sim/robot_system.hpp"
 #include "sim/run_result.hpp"
@@ -57,6 +59,7 @@ class RunDriver {
   OutputSpec output_;
   const RunHooks& hooks_;
   std::unique_ptr<Integrator> integ_;
+  DenseMaximum speed_max_, forward_max_;
   RunResult res_;
   Eigen::VectorXd x0_, x_, q_, x_now_, q_now_, x_good_, q_good_;
   Eigen::Vector3d p0_;
