@@ -219,12 +219,12 @@ class CvodesIntegrator final : public Integrator {
     CVodeGetNumSteps(mem_, &steps_taken);
     if (steps_taken == 0) {
       std::copy(N_VGetArrayPointer(y_), N_VGetArrayPointer(y_) + n_, x);
-      if (nq_ > 0) std::copy(N_VGetArrayPointer(q_), N_VGetArrayPointer(q_) + nq_, q);
+      if (nq_ > 0 && q) std::copy(N_VGetArrayPointer(q_), N_VGetArrayPointer(q_) + nq_, q);
       return;
     }
     CVodeGetDky(mem_, t, 0, dky_);
     std::copy(N_VGetArrayPointer(dky_), N_VGetArrayPointer(dky_) + n_, x);
-    if (nq_ > 0) {
+    if (nq_ > 0 && q) {
       CVodeGetQuadDky(mem_, t, 0, dkq_);
       std::copy(N_VGetArrayPointer(dkq_), N_VGetArrayPointer(dkq_) + nq_, q);
     }

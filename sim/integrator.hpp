@@ -40,7 +40,7 @@ class Integrator {
   virtual bool step(double t_stop) = 0;
   virtual double t() const = 0;
   virtual double t_prev() const = 0;
-  // State and quadratures at t in [t_prev(), t()].
+  // State and quadratures at t in [t_prev(), t()]; q may be null (the state only).
   virtual void interpolate(double t, double* x, double* q) = 0;
   virtual SolverStats stats() const = 0;
   virtual const std::string& error() const = 0;

@@ -65,12 +65,12 @@ class OdeintIntegrator final : public Integrator {
     // state is the initial one still held in x_. (Calling calc_state here crashed.)
     if (stats_.steps == 0) {
       std::copy(x_.begin(), x_.begin() + n_, x);
-      std::copy(x_.begin() + n_, x_.end(), q);
+      if (q) std::copy(x_.begin() + n_, x_.end(), q);
       return;
     }
     stepper_.calc_state(t, tmp_);
     std::copy(tmp_.begin(), tmp_.begin() + n_, x);
-    std::copy(tmp_.begin() + n_, tmp_.end(), q);
+    if (q) std::copy(tmp_.begin() + n_, tmp_.end(), q);
   }
 
   SolverStats stats() const override { return stats_; }

@@ -15,8 +15,7 @@ bool bounded(const Eigen::VectorXd& v) { return v.allFinite() && (v.size() == 0 
 RunDriver::RunDriver(RobotSystem& sys, const StopSpec& stop, const SolverSettings& solver, const OutputSpec& output,
                      const RunHooks& hooks)
     : sys_(sys), stop_(stop), solver_(solver), output_(output), hooks_(hooks),
-      speed_max_(&RobotSystem::speed, sys.state_size(), sys.quadrature_size()),
-      forward_max_(&RobotSystem::forward_speed, sys.state_size(), sys.quadrature_size()),
+      maxima_({&RobotSystem::speed, &RobotSystem::forward_speed}, sys.state_size()),
       wall0_(std::chrono::steady_clock::now()) {
   res_.solver = solver;
   res_.mass_kg = sys.mass_kg();
@@ -27,8 +26,7 @@ RunDriver::RunDriver(RobotSystem& sys, const StopSpec& stop, const SolverSetting
   x_ = x_now_ = x_good_ = x0_;
   q_ = q_now_ = q_good_ = Eigen::VectorXd::Zero(nq);
   p0_ = sys.position(x0_.data());
-  speed_max_.start(sys, x0_.data());
-  forward_max_.start(sys, x0_.data());
+  maxima_.start(sys, x0_.data());
   integ_->reset(0.0, x0_.data(), q_.data());
   dt_out_ = output.rate_hz > 0 ? 1.0 / output.rate_hz : 0.0;
   period_ = sys.cycle_period_s();
@@ -57,7 +55,7 @@ Sample RunDriver::sample_at(double t) {
 
 void RunDriver::emit(double t) {
   const Sample s = sample_at(t);
-  speed_max_.take(s.speed_m_s);
+  maxima_.take(0, s.speed_m_s);
   if (hooks_.on_sample) hooks_.on_sample(s, x_.data());
   if (hooks_.keep_samples) res_.samples.push_back(s);
 }
@@ -154,8 +152,8 @@ bool RunDriver::advance(double target) {
     // The maxima over this step up to the end of the run if it ends inside (else they included
     // states past the end: a run's max speed exceeded every speed it actually had), located on
     // the dense output.
-    speed_max_.update(*integ_, sys_, ending_ ? t_end_ : tc);
-    forward_max_.update(*integ_, sys_, ending_ ? t_end_ : tc);
+    // x_ holds the state at that time (tc, or the event's te).
+    maxima_.update(*integ_, sys_, ending_ ? t_end_ : tc, x_.data());
     g_prev_ = g_b;
   }
 }
@@ -183,8 +181,7 @@ void RunDriver::restart_at_now() {
   integ_->reset(t_now_, x_now_.data(), q_now_.data());
   stepped_ = false;
   ending_ = false;
-  speed_max_.restart();
-  forward_max_.restart();
+  maxima_.restart();
   x_ = x_now_;
   q_ = q_now_;
   g_prev_ = distance_now() - stop_.distance_m;
@@ -221,8 +218,8 @@ RunResult RunDriver::finish() {
     if (hooks_.on_sample) hooks_.on_sample(fin, x_.data());
     if (hooks_.keep_samples) res_.samples.push_back(fin);
   }
-  res_.max_speed_m_s = speed_max_.value();
-  res_.max_forward_speed_m_s = forward_max_.value();
+  res_.max_speed_m_s = maxima_.value(0);
+  res_.max_forward_speed_m_s = maxima_.value(1);
   res_.status = status_;
   res_.reached = status_ == RunStatus::completed;
   if (status_ == RunStatus::completed) res_.message = "distance reached";

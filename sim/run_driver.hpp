@@ -59,7 +59,7 @@ class RunDriver {
   OutputSpec output_;
   const RunHooks& hooks_;
   std::unique_ptr<Integrator> integ_;
-  DenseMaximum speed_max_, forward_max_;
+  DenseMaxima maxima_;  // 0: speed, 1: forward speed
   RunResult res_;
   Eigen::VectorXd x0_, x_, q_, x_now_, q_now_, x_good_, q_good_;
   Eigen::Vector3d p0_;
