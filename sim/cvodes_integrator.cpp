@@ -116,6 +116,8 @@ SUNLinearSolver make_dense_lu_solver(SUNContext ctx, sunindextype n) {
 
 namespace {
 
+constexpr double kNewtonConvCoef = 0.03;  // CVodeSetNonlinConvCoef for bdf (CVODES default 0.1)
+
 class CvodesIntegrator final : public Integrator {
  public:
   CvodesIntegrator(OdeSystem& system, const SolverSettings& settings) : sys_(system), settings_(settings) {
@@ -128,6 +130,12 @@ class CvodesIntegrator final : public Integrator {
       q_ = N_VNew_Serial(nq_, ctx_);
       dkq_ = N_VNew_Serial(nq_, ctx_);
     }
+    // The fused vector operations (N_VLinearCombination, N_VScaleAddMulti): without them CVODES
+    // falls back to one N_VLinearSum per Nordsieck column in the predictor, the corrector update
+    // and CVodeGetDky (issue 14; docs/benchmarks.md). CVODES clones its vectors from y_ and q_,
+    // so they all get them.
+    for (N_Vector v : {y_, dky_, q_, dkq_})
+      if (v && N_VEnableFusedOps_Serial(v, SUNTRUE) != 0) throw std::runtime_error("N_VEnableFusedOps_Serial failed");
   }
   ~CvodesIntegrator() override {
     if (mem_) CVodeFree(&mem_);
@@ -156,6 +164,11 @@ class CvodesIntegrator final : public Integrator {
       if (!A_) A_ = SUNDenseMatrix(n_, n_, ctx_);
       if (!ls_) ls_ = make_dense_lu_solver(ctx_, n_);  // SUNLinSol_Dense's algorithm, vectorised
       check(CVodeSetLinearSolver(mem_, ls_, A_), "CVodeSetLinearSolver");
+      // The Newton iteration converged to 0.03 of the local error test instead of CVODES's 0.1:
+      // the error estimates are cleaner, fewer steps fail the error test, and the runs take fewer
+      // steps for a few more Newton iterations (issue 14: n = 5 / 10 / 20 snake at 1e-8: steps
+      // −11 / −7 / −2 %, energy against a 1e-10 run as close or closer; docs/benchmarks.md).
+      check(CVodeSetNonlinConvCoef(mem_, kNewtonConvCoef), "CVodeSetNonlinConvCoef");
     } else {
       if (nls_) SUNNonlinSolFree(nls_);
       nls_ = SUNNonlinSol_FixedPoint(y_, 0, ctx_);
@@ -222,8 +235,13 @@ class CvodesIntegrator final : public Integrator {
       if (nq_ > 0 && q) std::copy(N_VGetArrayPointer(q_), N_VGetArrayPointer(q_) + nq_, q);
       return;
     }
-    CVodeGetDky(mem_, t, 0, dky_);
-    std::copy(N_VGetArrayPointer(dky_), N_VGetArrayPointer(dky_) + n_, x);
+    if (t == t_) {
+      // The end of the last step: CVode returned y(t_) in y_ (what CVodeGetDky would compute).
+      std::copy(N_VGetArrayPointer(y_), N_VGetArrayPointer(y_) + n_, x);
+    } else {
+      CVodeGetDky(mem_, t, 0, dky_);
+      std::copy(N_VGetArrayPointer(dky_), N_VGetArrayPointer(dky_) + n_, x);
+    }
     if (nq_ > 0 && q) {
       CVodeGetQuadDky(mem_, t, 0, dkq_);
       std::copy(N_VGetArrayPointer(dkq_), N_VGetArrayPointer(dkq_) + nq_, q);
