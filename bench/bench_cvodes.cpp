@@ -9,6 +9,9 @@
 //
 //   BM_Simulate/ref                           eelab::simulate() for comparison (rate 0)
 //   BM_Cvodes/ref/ls:<ls>/qerr:<0|1>/maxord:<q>
+//   BM_Cvodes14/ref/<lever>/n:<links>          issue 14: one CVODES setting or the structured
+//                                              Jacobian at a time on the production settings,
+//                                              n = 5, 10, 20 (counters: steps, RHS, Newton, order)
 
 #include <benchmark/benchmark.h>
 #include <cvodes/cvodes.h>
@@ -18,6 +21,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -89,22 +93,73 @@ struct CvOptions {
   Ls ls = Ls::sundials;
   bool quad_errcon = true;
   int max_order = 5;
+  // Issue 14 levers (0 / negative: the CVODES default).
+  bool fused = false;        // N_VEnableFusedOps_Serial on y and q (CVODES then calls the fused ops)
+  bool structured_jac = false;  // the snake's Jacobian: [[0 I],[∂f/∂q ∂f/∂q̇]], ∂f/∂p = 0, DQ over the rest
+  double nlscoef = 0;        // CVodeSetNonlinConvCoef (default 0.1)
+  long msbj = 0;             // CVodeSetJacEvalFrequency (default 51)
+  long msbp = 0;             // CVodeSetLSetupFrequency (default 20)
+  double dgmax = 0;          // CVodeSetDeltaGammaMaxLSetup (default 0.3)
+  double h0 = 0;             // CVodeSetInitStep (default: CVODES's estimate)
 };
 
+// The structured difference-quotient Jacobian (issue 14): state [q (n+2); v (n+2)], q̇ = v, so the
+// top block is [0 I]; the accelerations do not depend on the CM position p (columns n, n+1).
+// The other columns as CVODES's cvLsDenseDQJac (same increments), so the matrix equals CVODES's
+// up to the exact 0 / 1 of the top block; 2n+2 RHS calls instead of 2n+4.
+struct JacUser {
+  RobotSystem* sys = nullptr;
+  void* mem = nullptr;
+  int links = 0;
+  N_Vector ewt = nullptr;
+};
+
+int structured_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector,
+                   N_Vector) {
+  auto* u = static_cast<JacUser*>(user);
+  const int ns = static_cast<int>(N_VGetLength(y)), n = u->links, half = n + 2;
+  double h = 0;
+  CVodeGetCurrentStep(u->mem, &h);
+  CVodeGetErrWeights(u->mem, u->ewt);
+  const double* ew = N_VGetArrayPointer(u->ewt);
+  const double fnorm = N_VWrmsNorm(fy, u->ewt);
+  const double uround = 2.220446049250313e-16, srur = std::sqrt(uround);
+  const double min_inc = fnorm != 0 ? 1000.0 * std::abs(h) * uround * ns * fnorm : 1.0;
+  double* yd = N_VGetArrayPointer(y);
+  const double* f0 = N_VGetArrayPointer(fy);
+  double* f1 = N_VGetArrayPointer(tmp1);
+  SUNMatZero(J);
+  for (int i = 0; i < half; ++i) SM_ELEMENT_D(J, i, half + i) = 1.0;
+  for (int j = 0; j < ns; ++j) {
+    if (j == n || j == n + 1) continue;  // p: ∂f/∂p = 0
+    const double saved = yd[j];
+    const double inc = std::max(srur * std::abs(saved), min_inc / ew[j]);
+    yd[j] += inc;
+    const int r = u->sys->rhs(t, yd, f1) ? 0 : 1;
+    yd[j] = saved;
+    if (r != 0) return 1;
+    double* col = SM_COLUMN_D(J, j);
+    const double inv = 1.0 / inc;
+    for (int i = half; i < ns; ++i) col[i] = (f1[i] - f0[i]) * inv;
+  }
+  return 0;
+}
+
 struct CvStats {
-  long steps = 0, rhs = 0, lin_rhs = 0, jac = 0, setups = 0, newton_iters = 0;
-  double energy = 0;
+  long steps = 0, rhs = 0, lin_rhs = 0, jac = 0, setups = 0, newton_iters = 0, err_fails = 0, quad_evals = 0;
+  double energy = 0, mean_order = 0;
 };
 
 int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
-  return static_cast<RobotSystem*>(user)->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? 0 : 1;
+  return static_cast<JacUser*>(user)->sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? 0 : 1;
 }
 int f_quad(sunrealtype t, N_Vector y, N_Vector qdot, void* user) {
-  return static_cast<RobotSystem*>(user)->quadrature_rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(qdot)) ? 0
+  return static_cast<JacUser*>(user)->sys->quadrature_rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(qdot)) ? 0
                                                                                                            : 1;
 }
 
 CvStats cvodes_run(RobotSystem& sys, double t_end, double tol, const CvOptions& o) {
+  // (tol is rtol = atol of the state and the quadratures.)
   SUNContext ctx = nullptr;
   if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create");
   const int n = sys.state_size(), nq = sys.quadrature_size();
@@ -114,20 +169,35 @@ CvStats cvodes_run(RobotSystem& sys, double t_end, double tol, const CvOptions& 
   N_VConst(0.0, q);
   void* mem = CVodeCreate(CV_BDF, ctx);
   CVodeInit(mem, f_rhs, 0.0, y);
-  CVodeSetUserData(mem, &sys);
   CVodeSStolerances(mem, tol, tol);
   CVodeSetMaxNumSteps(mem, 20'000'000);
   CVodeSetMaxOrd(mem, o.max_order);
+  if (o.fused) {
+    N_VEnableFusedOps_Serial(y, SUNTRUE);
+    N_VEnableFusedOps_Serial(q, SUNTRUE);
+  }
   SUNMatrix A = SUNDenseMatrix(n, n, ctx);
   SUNLinearSolver LS = make_ls(o.ls, y, A, ctx, n);
   CVodeSetLinearSolver(mem, LS, A);
+  JacUser ju{&sys, mem, (n - 4) / 2, N_VClone(y)};
+  CVodeSetUserData(mem, &ju);
+  if (o.structured_jac) CVodeSetJacFn(mem, structured_jac);
+  if (o.nlscoef > 0) CVodeSetNonlinConvCoef(mem, o.nlscoef);
+  if (o.msbj > 0) CVodeSetJacEvalFrequency(mem, o.msbj);
+  if (o.msbp > 0) CVodeSetLSetupFrequency(mem, o.msbp);
+  if (o.dgmax > 0) CVodeSetDeltaGammaMaxLSetup(mem, o.dgmax);
+  if (o.h0 > 0) CVodeSetInitStep(mem, o.h0);
   CVodeQuadInit(mem, f_quad, q);
   CVodeQuadSStolerances(mem, tol, tol);
   CVodeSetQuadErrCon(mem, o.quad_errcon ? SUNTRUE : SUNFALSE);
   CVodeSetStopTime(mem, t_end);
   double t = 0.0;
+  long order_sum = 0;
   while (t < t_end) {
     if (CVode(mem, t_end, y, &t, CV_ONE_STEP) < 0) throw std::runtime_error("CVode failed");
+    int k = 0;
+    CVodeGetLastOrder(mem, &k);
+    order_sum += k;
     CVodeGetDky(mem, t, 0, dky);  // as the driver: the state at the end of every step
     CVodeGetQuadDky(mem, t, 0, dkq);
   }
@@ -138,12 +208,16 @@ CvStats cvodes_run(RobotSystem& sys, double t_end, double tol, const CvOptions& 
   CVodeGetNumJacEvals(mem, &s.jac);
   CVodeGetNumLinSolvSetups(mem, &s.setups);
   CVodeGetNumNonlinSolvIters(mem, &s.newton_iters);
+  CVodeGetNumErrTestFails(mem, &s.err_fails);
+  CVodeGetQuadNumRhsEvals(mem, &s.quad_evals);
+  s.mean_order = static_cast<double>(order_sum) / static_cast<double>(s.steps);
   CVodeGetQuad(mem, &t, q);
   s.energy = N_VGetArrayPointer(q)[kEnergy];
   CVodeFree(&mem);
   SUNLinSolFree(LS);
   SUNMatDestroy(A);
   for (N_Vector v : {y, q, dky, dkq}) N_VDestroy(v);
+  if (ju.ewt) N_VDestroy(ju.ewt);
   SUNContext_Free(&ctx);
   return s;
 }
@@ -156,15 +230,24 @@ std::unique_ptr<RobotSystem> make_system(Impl, const RunSpec& spec) {
 
 constexpr double kTol = 1e-8;
 
-double reference_end_time() {
-  static const double t = simulate(snake_run_spec(SolverMethod::bdf, kTol, 0.0)).time_s;
-  return t;
+RunSpec spec_of(int links) {
+  RunSpec spec = snake_run_spec(SolverMethod::bdf, kTol, 0.0);
+  spec.snake = snake_spec(links);
+  return spec;
 }
 
-void bm_cvodes(benchmark::State& state, Impl impl, CvOptions o) {
-  const RunSpec spec = snake_run_spec(SolverMethod::bdf, kTol, 0.0);
-  const double t_end = reference_end_time();
-  const double e_ref = simulate(spec).energy_j;
+void bm_cvodes(benchmark::State& state, Impl impl, CvOptions o, int links) {
+  const RunSpec spec = spec_of(links);
+  const RunResult ref = simulate(spec);
+  const double t_end = ref.time_s, e_ref = ref.energy_j;
+  // The accuracy criterion of issue 14: the energy at the same end time against a 1e-10 run.
+  CvStats fine;
+  {
+    auto sys = make_system(impl, spec);
+    CvOptions o10;
+    o10.ls = Ls::hand;
+    fine = cvodes_run(*sys, t_end, 1e-10, o10);
+  }
   CvStats s;
   {
     auto sys = make_system(impl, spec);
@@ -179,8 +262,12 @@ void bm_cvodes(benchmark::State& state, Impl impl, CvOptions o) {
   state.counters["jac_evals"] = static_cast<double>(s.jac);
   state.counters["ls_setups"] = static_cast<double>(s.setups);
   state.counters["newton_iters"] = static_cast<double>(s.newton_iters);
+  state.counters["err_fails"] = static_cast<double>(s.err_fails);
+  state.counters["quad_evals"] = static_cast<double>(s.quad_evals);
+  state.counters["mean_order"] = s.mean_order;
   state.counters["d_energy_rel"] = std::abs(s.energy - e_ref) / std::abs(e_ref);
   state.counters["energy_j"] = s.energy;
+  state.counters["d_energy_1e10"] = std::abs(s.energy - fine.energy);  // J, same t_end
 }
 
 void bm_simulate(benchmark::State& state, Impl impl) {
@@ -201,11 +288,40 @@ void register_all() {
     auto add = [&](Ls ls, const char* lname, bool qerr, int maxord) {
       const std::string name = std::string("BM_Cvodes/") + iname + "/ls:" + lname + "/qerr:" + (qerr ? "1" : "0") +
                                "/maxord:" + std::to_string(maxord);
-      RegisterBenchmark(name.c_str(), bm_cvodes, impl, CvOptions{ls, qerr, maxord})->Unit(benchmark::kMillisecond);
+      RegisterBenchmark(name.c_str(), bm_cvodes, impl, CvOptions{ls, qerr, maxord}, 10)->Unit(benchmark::kMillisecond);
     };
     for (const auto& [ls, lname] : solvers) add(ls, lname, true, 5);
     add(Ls::sundials, "sundials", false, 5);
     add(Ls::sundials, "sundials", true, 3);
+    // Issue 14 levers, each alone on top of the production settings (eelab's LU, quadrature
+    // error control, order 5): BM_Cvodes14/ref/<lever>.
+    // d_energy_rel is against eelab::simulate of the same n (the production settings).
+    auto lever = [&](const char* name, CvOptions o) {
+      for (int links : {5, 10, 20})
+        RegisterBenchmark((std::string("BM_Cvodes14/") + iname + "/" + name + "/n:" + std::to_string(links)).c_str(),
+                          bm_cvodes, impl, o, links)
+            ->Unit(benchmark::kMillisecond);
+    };
+    const CvOptions base{Ls::hand, true, 5};
+    lever("base", base);
+    auto with = [&](auto set) { CvOptions o = base; set(o); return o; };
+    lever("fused", with([](CvOptions& o) { o.fused = true; }));
+    lever("structured_jac", with([](CvOptions& o) { o.structured_jac = true; }));
+    lever("nlscoef:0.3", with([](CvOptions& o) { o.nlscoef = 0.3; }));
+    lever("nlscoef:0.03", with([](CvOptions& o) { o.nlscoef = 0.03; }));
+    lever("msbj:200", with([](CvOptions& o) { o.msbj = 200; }));
+    lever("msbj:10", with([](CvOptions& o) { o.msbj = 10; }));
+    lever("msbp:5", with([](CvOptions& o) { o.msbp = 5; }));
+    lever("msbp:50", with([](CvOptions& o) { o.msbp = 50; }));
+    lever("dgmax:0.05", with([](CvOptions& o) { o.dgmax = 0.05; }));
+    lever("dgmax:1", with([](CvOptions& o) { o.dgmax = 1.0; }));
+    lever("h0:1e-4", with([](CvOptions& o) { o.h0 = 1e-4; }));
+    lever("maxord:4", with([](CvOptions& o) { o.max_order = 4; }));
+    lever("qerr:0", with([](CvOptions& o) { o.quad_errcon = false; }));
+    lever("nlscoef:0.01", with([](CvOptions& o) { o.nlscoef = 0.01; }));
+    lever("nlscoef:0.03+maxord:4", with([](CvOptions& o) { o.nlscoef = 0.03; o.max_order = 4; }));
+    lever("nlscoef:0.03+msbp:5", with([](CvOptions& o) { o.nlscoef = 0.03; o.msbp = 5; }));
+    lever("nlscoef:0.03+msbp:5+fused", with([](CvOptions& o) { o.nlscoef = 0.03; o.msbp = 5; o.fused = true; }));
   }
 }
 

@@ -4,6 +4,7 @@
 //   BM_SnakeRun/<method>/tol:<tol>/rate:<Hz>   n = 10, RunSpec defaults (lateral, α = 30°,
 //                                              ω = 120°/s, δ = 40°, 4 m Euclidean)
 //   BM_RovRun/<method>/tol:<tol>/rate:<Hz>     RovSpec defaults (τx = 2000 N), rise 4 m, max 600 s
+//   BM_SnakeRunLinks/bdf/tol:1e-08/n:<n>      the same run for n = 5, 10, 20 links (issue 14)
 //   BM_SnakeRunProfile/...                     diagnostic: the same run through a decorator
 //                                              that times every rhs / quadrature call
 //
@@ -105,6 +106,13 @@ void register_all() {
                                  snake_run_spec(c.method, c.tol, c.rate_hz))
         ->Unit(benchmark::kMillisecond);
   }
+  for (int links : {5, 10, 20}) {
+    RunSpec spec = snake_run_spec(SolverMethod::bdf, 1e-8, 0.0);
+    spec.snake = snake_spec(links);
+    benchmark::RegisterBenchmark(("BM_SnakeRunLinks/bdf/tol:1e-08/n:" + std::to_string(links)).c_str(), run_benchmark,
+                                 spec)
+        ->Unit(benchmark::kMillisecond);
+  }
   const Case rov_cases[] = {{SolverMethod::bdf, 1e-8, 0.0},
                             {SolverMethod::rk45, 1e-8, 0.0},
                             {SolverMethod::adams, 1e-8, 0.0},
@@ -114,8 +122,7 @@ void register_all() {
                                  rov_run_spec(c.method, c.tol, c.rate_hz))
         ->Unit(benchmark::kMillisecond);
   }
-  for (const Case& c : {Case{SolverMethod::bdf, 1e-8, 0.0}, Case{SolverMethod::rk45, 1e-8, 0.0}}) {
-    benchmark::RegisterBenchmark(run_name("BM_SnakeRunProfile", c.method, c.tol, c.rate_hz).c_str(),
+XX, c.method, c.tol, c.rate_hz).c_str(),
                                  profile_benchmark, snake_run_spec(c.method, c.tol, c.rate_hz))
         ->Unit(benchmark::kMillisecond);
   }

@@ -7,6 +7,14 @@
 #                               mass-matrix solvers, CVODES linear-solver variants)
 #   scripts/bench.sh --no-build run the already built binaries
 #   scripts/bench.sh --report   only print the table from the JSON of the last runs
+#   scripts/bench.sh --issue14 [OLD_BUILD_DIR]
+#                               the figures of docs/benchmarks.md "Issue 14": instruction counts
+#                               (valgrind callgrind, load-independent) of `eelab simulate` of the
+#                               n = 5, 10, 20 snake at bdf 1e-8 and its energy against a 1e-10 run,
+#                               the CVODES levers (eelab_bench_cvodes BM_Cvodes14 counters), the run
+#                               benchmarks of this build and OLD_BUILD_DIR alternated (BM_SnakeRunLinks,
+#                               BENCH_AB_ROUNDS rounds, default 4), and `eelab paper` / `eelab sweep`
+#                               wall and CPU time at --jobs 1 and 2 alternated (BENCH_PAPER_ROUNDS, 2)
 #
 # Environment: BENCH_REPS (default 5), BENCH_MIN_TIME (seconds per repetition, default: the
 # library's 0.5), BENCH_FILTER (regex passed as --benchmark_filter), BENCH_JOBS (default 2; the
@@ -20,6 +28,8 @@ build="${BUILD_DIR:-$root/build-bench}"
 reps="${BENCH_REPS:-5}"
 jobs="${BENCH_JOBS:-2}"
 alt=0
+issue14=0
+old_build=""
 do_build=1
 report_only=0
 for arg in "$@"; do
@@ -27,13 +37,16 @@ for arg in "$@"; do
     --alt) alt=1 ;;
     --no-build) do_build=0 ;;
     --report) report_only=1; do_build=0 ;;
+    --issue14) issue14=1 ;;
     -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
-    *) echo "unknown argument: $arg" >&2; exit 2 ;;
+    *) if [[ $issue14 == 1 && -z "$old_build" && -d "$arg" ]]; then old_build="$arg"; else
+         echo "unknown argument: $arg" >&2; exit 2; fi ;;
   esac
 done
 
 targets=(eelab_bench_rhs eelab_bench_run)
 [[ $alt == 1 ]] && targets+=(eelab_bench_alt eelab_bench_cvodes)
+[[ $issue14 == 1 ]] && targets=(eelab eelab_bench_run eelab_bench_cvodes)
 
 if [[ $do_build == 1 ]]; then
   # Tests are not needed for benchmarking (and may be mid-edit): configure them off here.
@@ -43,6 +56,70 @@ fi
 
 out="$build/bench-results"
 mkdir -p "$out"
+
+if [[ $issue14 == 1 ]]; then
+  echo "machine: $(nproc) cores, load: $(cut -d' ' -f1-3 /proc/loadavg)"
+  bins=("$build")
+  [[ -n "$old_build" ]] && bins=("$old_build" "$build")
+  echo "== instructions (callgrind Ir) of eelab simulate, snake bdf 1e-8, output off; energy vs 1e-10"
+  echo "   (the process alone: eelab simulate with stop.max_time_s = 1e-4, subtract it)"
+  for b in "${bins[@]}"; do
+    for n in 0 5 10 20; do
+      set_n=(--set links="${n/#0/10}")
+      [[ $n == 0 ]] && set_n+=(--set stop.max_time_s=0.0001)
+      log="$out/callgrind.$n.log"
+      valgrind --tool=callgrind --callgrind-out-file=/dev/null "$b/eelab" simulate --preset snake \
+        --set output.rate_hz=0 "${set_n[@]}" >"$out/sim.$n.json" 2>"$log"
+      ir=$(grep -o 'Collected : [0-9]*' "$log" | grep -o '[0-9]*$')
+      fine=""
+      if [[ $n != 0 ]]; then
+        "$b/eelab" simulate --preset snake --set output.rate_hz=0 --set links=$n --set solver.rtol=1e-10 \
+          --set solver.atol=1e-10 >"$out/sim.$n.fine.json"
+      fi
+      python3 - "$b" "$n" "$ir" "$out/sim.$n.json" "$out/sim.$n.fine.json" <<'PY'
+import json, sys
+b, n, ir, a, f = sys.argv[1:]
+if n == "0":
+    print(f"  {b:<40} process alone          Ir {int(ir)/1e6:8.1f} M"); sys.exit()
+r = json.load(open(a)); s = r["solver"]; e10 = json.load(open(f))["energy_j"]
+print(f"  {b:<40} n={n:>2} Ir {int(ir)/1e6:8.1f} M  steps {s['steps']:5d} rhs {s['rhs_evals']:5d} "
+      f"fails {s['failed_steps']:3d}  E {r['energy_j']:.10f}  |E-E(1e-10)|/E {abs(r['energy_j']-e10)/e10:.2e}  "
+      f"max_speed {r['max_speed_m_s']:.9f}")
+PY
+    done
+  done
+  echo "== CVODES levers (bare loop, counters deterministic; times under the current load)"
+  "$build/bench/eelab_bench_cvodes" --benchmark_filter='BM_Cvodes14' --benchmark_min_time=0.05 \
+    --benchmark_out="$out/cvodes14.json" --benchmark_out_format=json >/dev/null
+  python3 - "$out/cvodes14.json" <<'PY'
+import json, sys
+for b in json.load(open(sys.argv[1]))["benchmarks"]:
+    print(f"  {b['name']:<46} cpu {b['cpu_time']:6.2f} ms  steps {b['steps']:5.0f} rhs {b['rhs_evals']:5.0f} "
+          f"newton {b['newton_iters']:5.0f} jac {b['jac_evals']:3.0f} fails {b['err_fails']:3.0f} "
+          f"|dE(1e-10)| {b['d_energy_1e10']:.2e} J")
+PY
+  echo "== BM_SnakeRunLinks, builds alternated (CPU / wall medians of 3 repetitions per round)"
+  for r in $(seq "${BENCH_AB_ROUNDS:-4}"); do
+    for b in "${bins[@]}"; do
+      echo "  round $r $b load $(cut -d' ' -f1 /proc/loadavg)"
+      "$b/bench/eelab_bench_run" --benchmark_filter='BM_SnakeRunLinks' --benchmark_repetitions=3 \
+        --benchmark_report_aggregates_only=true 2>/dev/null | awk '/_median/ {print "    " $1, "wall", $2, "cpu", $4, $5}'
+    done
+  done
+  echo "== eelab paper (479 runs) and eelab sweep (81 snake runs) at --jobs 1 and 2, alternated"
+  tmp="$(mktemp -d)"
+  for r in $(seq "${BENCH_PAPER_ROUNDS:-2}"); do
+    for j in 1 2; do
+      /usr/bin/time -f "  paper --jobs $j: wall %e s, cpu %U+%S s (load $(cut -d' ' -f1 /proc/loadavg))" \
+        "$build/eelab" paper --out "$tmp/paper" --jobs $j --quiet
+      /usr/bin/time -f "  sweep --jobs $j: wall %e s, cpu %U+%S s (81 runs)" \
+        "$build/eelab" sweep --preset snake links=5,10,20 gait.alpha_deg=10:90:10 gait.omega_deg_s=60,120,180 \
+        --jobs $j --quiet --out "$tmp/sweep.csv" --overwrite
+    done
+  done
+  rm -rf "$tmp"
+  exit 0
+fi
 flags=(--benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true)
 [[ -n "${BENCH_MIN_TIME:-}" ]] && flags+=(--benchmark_min_time="$BENCH_MIN_TIME")
 [[ -n "${BENCH_FILTER:-}" ]] && flags+=(--benchmark_filter="$BENCH_FILTER")
