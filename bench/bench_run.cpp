@@ -122,7 +122,8 @@ void register_all() {
                                  rov_run_spec(c.method, c.tol, c.rate_hz))
         ->Unit(benchmark::kMillisecond);
   }
-XX, c.method, c.tol, c.rate_hz).c_str(),
+  for (const Case& c : {Case{SolverMethod::bdf, 1e-8, 0.0}, Case{SolverMethod::rk45, 1e-8, 0.0}}) {
+    benchmark::RegisterBenchmark(run_name("BM_SnakeRunProfile", c.method, c.tol, c.rate_hz).c_str(),
                                  profile_benchmark, snake_run_spec(c.method, c.tol, c.rate_hz))
         ->Unit(benchmark::kMillisecond);
   }

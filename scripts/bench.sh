@@ -98,22 +98,25 @@ for b in json.load(open(sys.argv[1]))["benchmarks"]:
           f"newton {b['newton_iters']:5.0f} jac {b['jac_evals']:3.0f} fails {b['err_fails']:3.0f} "
           f"|dE(1e-10)| {b['d_energy_1e10']:.2e} J")
 PY
-  echo "== BM_SnakeRunLinks, builds alternated (CPU / wall medians of 3 repetitions per round)"
+  echo "== the n = 10 run (and BM_SnakeRunLinks where the build has it), builds alternated"
+  echo "   (CPU / wall medians of 3 repetitions per round)"
   for r in $(seq "${BENCH_AB_ROUNDS:-4}"); do
     for b in "${bins[@]}"; do
       echo "  round $r $b load $(cut -d' ' -f1 /proc/loadavg)"
-      "$b/bench/eelab_bench_run" --benchmark_filter='BM_SnakeRunLinks' --benchmark_repetitions=3 \
+      "$b/bench/eelab_bench_run" --benchmark_filter='BM_SnakeRun/bdf/tol:1e-08/rate:0$|BM_SnakeRunLinks' \
+        --benchmark_repetitions=3 \
         --benchmark_report_aggregates_only=true 2>/dev/null | awk '/_median/ {print "    " $1, "wall", $2, "cpu", $4, $5}'
     done
   done
-  echo "== eelab paper (479 runs) and eelab sweep (81 snake runs) at --jobs 1 and 2, alternated"
+  echo "== eelab paper (479 runs) and eelab sweep (54 snake runs) at --jobs 1 and 2, alternated"
   tmp="$(mktemp -d)"
   for r in $(seq "${BENCH_PAPER_ROUNDS:-2}"); do
     for j in 1 2; do
       /usr/bin/time -f "  paper --jobs $j: wall %e s, cpu %U+%S s (load $(cut -d' ' -f1 /proc/loadavg))" \
         "$build/eelab" paper --out "$tmp/paper" --jobs $j --quiet
-      /usr/bin/time -f "  sweep --jobs $j: wall %e s, cpu %U+%S s (81 runs)" \
-        "$build/eelab" sweep --preset snake links=5,10,20 gait.alpha_deg=10:90:10 gait.omega_deg_s=60,120,180 \
+      /usr/bin/time -f "  sweep --jobs $j: wall %e s, cpu %U+%S s (54 runs, load $(cut -d' ' -f1 /proc/loadavg))" \
+        "$build/eelab" sweep --preset snake links=5,10,20 gait.pattern=lateral,eel gait.alpha_deg=20,30,40 \
+        gait.omega_deg_s=90,120,150 \
         --jobs $j --quiet --out "$tmp/sweep.csv" --overwrite
     done
   done

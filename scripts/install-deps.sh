@@ -34,8 +34,9 @@ native_pkgs=(
 # prometheus: promtool, which checks GET /metrics (tests/metrics) and deploy/prometheus/;
 # slurmctld slurmd slurm-client munge: the throwaway Slurm cluster of scripts/test-slurm.sh;
 # nginx and openssl: deploy/nginx/ run for real in front of eelab with TLS (tests/deploy/).
+# valgrind: the load-independent instruction counts of scripts/bench.sh --issue14 (callgrind).
 test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev ccache postgresql prometheus
-  slurmctld slurmd slurm-client munge nginx openssl
+  slurmctld slurmd slurm-client munge nginx openssl valgrind
   python3 python3-venv python3-matplotlib python3-websocket
   octave curl gnuplot-nox fonts-freefont-otf)
 # The shared libraries of build/eelab (its NEEDED entries; CVODES carries the serial N_Vector, the
