@@ -283,7 +283,10 @@ void register_all() {
   using benchmark::RegisterBenchmark;
   const std::pair<Impl, const char*> impls[] = {{Impl::ref, "ref"}};
   const std::pair<Ls, const char*> solvers[] = {{Ls::sundials, "sundials"}, {Ls::hand, "hand"}, {Ls::eigen, "eigen"}};
-  for (const auto& [impl, iname] : impls) {
+  for (const auto& impl_name : impls) {
+    // (no structured binding: clang 14 refuses lambda captures of one)
+    const Impl impl = impl_name.first;
+    const char* const iname = impl_name.second;
     RegisterBenchmark((std::string("BM_Simulate/") + iname).c_str(), bm_simulate, impl)->Unit(benchmark::kMillisecond);
     auto add = [&](Ls ls, const char* lname, bool qerr, int maxord) {
       const std::string name = std::string("BM_Cvodes/") + iname + "/ls:" + lname + "/qerr:" + (qerr ? "1" : "0") +
