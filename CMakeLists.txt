@@ -59,7 +59,7 @@ add_library(eelab_sim
   sim/run_spec.cpp
   sim/run_result.cpp
   sim/mission.cpp
-  sim/dense_maximum.cpp
+  sim/dense_maxima.cpp
   sim/run_driver.cpp
   sim/simulate.cpp)
 target_link_libraries(eelab_sim PUBLIC eelab_models Boost::headers SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared

@@ -6,7 +6,7 @@
 // Samples are taken at exact multiples of 1/rate_hz on the integrator's dense output; the stop
 // event (distance reached) is located by root finding on the same interpolant; the state is
 // checked for divergence after every step. The maxima of the speed and the forward speed are
-// located on the dense output too (sim/dense_maximum.hpp), not taken at the step ends.
+// located on the dense output too (sim/dense_maxima.hpp), not taken at the step ends.
 
 #include <Eigen/Dense>
 #include <chrono>
@@ -14,7 +14,7 @@
 #include <limits>
 #include <memory>
 
-#include "sim/dense_maximum.hpp"
+#include "sim/dense_maxima.hpp"
 #include "sim/integrator.hpp"
 #include "sim/robot_system.hpp"
 #include "sim/run_result.hpp"

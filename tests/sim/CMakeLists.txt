@@ -4,7 +4,7 @@ eelab_test(sim_test
   snake_system_test.cpp
   rov_system_test.cpp
   simulate_test.cpp
-  dense_maximum_test.cpp
+  dense_maxima_test.cpp
   run_spec_test.cpp
   mission_test.cpp)
 target_link_libraries(sim_test PRIVATE eelab_sim)

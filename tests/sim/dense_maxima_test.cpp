@@ -1,4 +1,4 @@
-// Tests of sim/dense_maximum (through the run driver): the maxima of the speed and the forward
+// Tests of sim/dense_maxima (through the run driver): the maxima of the speed and the forward
 // speed are located on the dense output, between the solver's steps.
 //
 // The analytic case: a point in the plane pulled to the origin by a linear spring,
@@ -77,9 +77,9 @@ OutputSpec no_samples() {
   return o;
 }
 
-class DenseMaximumMethod : public ::testing::TestWithParam<SolverMethod> {};
+class DenseMaximaMethod : public ::testing::TestWithParam<SolverMethod> {};
 
-TEST_P(DenseMaximumMethod, SpeedMaximaOfTheEllipseAreTheClosedForm) {
+TEST_P(DenseMaximaMethod, SpeedMaximaOfTheEllipseAreTheClosedForm) {
   StopSpec stop;
   stop.distance_m = 1e6;  // never reached: the run ends at the time limit
   stop.max_time_s = 10.0;
@@ -93,7 +93,7 @@ TEST_P(DenseMaximumMethod, SpeedMaximaOfTheEllipseAreTheClosedForm) {
   EXPECT_NEAR(r.max_forward_speed_m_s, kA * kOmega, 5e-8);
 }
 
-TEST_P(DenseMaximumMethod, RunEndingBeforeTheMaximumKeepsTheSpeedAtTheEnd) {
+TEST_P(DenseMaximaMethod, RunEndingBeforeTheMaximumKeepsTheSpeedAtTheEnd) {
   // Stop at t* = 1 s (ωt* = 1.3 < π/2): the distance from the start, |p(t) − p(0)|² =
   // A²(1 − cos ωt)² + B² sin² ωt, grows on (0, π/ω), so it is first reached at t*; the speed grows
   // on (0, π/(2ω)), so its maximum over the run is the speed at t*, ω sqrt(B² + (A² − B²) sin² ωt*),
@@ -112,7 +112,7 @@ TEST_P(DenseMaximumMethod, RunEndingBeforeTheMaximumKeepsTheSpeedAtTheEnd) {
   EXPECT_NEAR(r.max_forward_speed_m_s, 0.0, 1e-12);
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, DenseMaximumMethod,
+INSTANTIATE_TEST_SUITE_P(Methods, DenseMaximaMethod,
                          ::testing::Values(SolverMethod::bdf, SolverMethod::adams, SolverMethod::rk45),
                          [](const ::testing::TestParamInfo<SolverMethod>& i) { return to_string(i.param); });
 

@@ -1,4 +1,4 @@
-#include "sim/dense_maximum.hpp"
+#include "sim/dense_maxima.hpp"
 
 #include <boost/math/tools/roots.hpp>
 #include <algorithm>
@@ -35,13 +35,15 @@ double DenseMaxima::slope(Integrator& integ, const RobotSystem& sys, Metric m, d
 void DenseMaxima::update(Integrator& integ, const RobotSystem& sys, double t_hi, const double* x_hi) {
   const double ta = integ.t_prev();
   const std::size_t k = metrics_.size();
-  for (std::size_t i = 0; i < k; ++i) max_[i] = std::max(max_[i], (sys.*metrics_[i])(x_hi));
+  for (std::size_t i = 0; i < k; ++i) {
+    slope_hi_[i] = (sys.*metrics_[i])(x_hi);  // m(t_hi) for now
+    max_[i] = std::max(max_[i], slope_hi_[i]);
+  }
   if (!(t_hi > ta)) return;
   // The slopes at t_hi, one-sided, from one interpolation shared by every output.
   const double lo = std::max(ta, t_hi - increment(t_hi, ta, t_hi));
   integ.interpolate(lo, x_.data(), nullptr);
-  for (std::size_t i = 0; i < k; ++i)
-    slope_hi_[i] = ((sys.*metrics_[i])(x_hi) - (sys.*metrics_[i])(x_.data())) / (t_hi - lo);
+  for (std::size_t i = 0; i < k; ++i) slope_hi_[i] = (slope_hi_[i] - (sys.*metrics_[i])(x_.data())) / (t_hi - lo);
   for (std::size_t i = 0; i < k; ++i) {
     const Metric m = metrics_[i];
     const double s_hi = slope_hi_[i];
