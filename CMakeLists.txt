@@ -56,6 +56,7 @@ add_library(eelab_sim
   sim/odeint_integrator.cpp
   sim/snake_system.cpp
   sim/rov_system.cpp
+  sim/robot_registry.cpp
   sim/run_spec.cpp
   sim/run_result.cpp
   sim/mission.cpp

@@ -14,6 +14,8 @@ class RovSystem final : public RobotSystem {
 
   const RovModel& model() const { return model_; }
   void set_thrust(const Vector6d& tau) { tau_ = tau; }
+  // Named view of a state x: the body-frame velocity ν = [u v w (m/s), p q r (rad/s)].
+  static Vector6d velocity(const double* x) { return Eigen::Map<const Vector6d>(x + kVelocityOffset); }
 
   int state_size() const override { return RovModel::kStateSize; }
   int quadrature_size() const override { return kBreakdown + 6; }
@@ -34,6 +36,7 @@ class RovSystem final : public RobotSystem {
   }
 
  private:
+  static constexpr int kVelocityOffset = 7;  // x = [η₁ (3), quaternion (4), ν (6)]
   RovModel model_;
   Vector6d tau_;
   Vector13d x0_;

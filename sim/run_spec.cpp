@@ -1,8 +1,10 @@
 #include "sim/run_spec.hpp"
 
+#include "sim/robot_registry.hpp"
+
 namespace eelab {
 
-const char* to_string(RobotKind robot) { return robot == RobotKind::snake ? "snake" : "rov"; }
+const char* to_string(RobotKind robot) { return robot_type(robot).name; }
 
 const char* to_string(DistanceMetric metric) {
   switch (metric) {

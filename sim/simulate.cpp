@@ -4,15 +4,13 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/rov_system.hpp"
+#include "sim/robot_registry.hpp"
 #include "sim/run_driver.hpp"
-#include "sim/snake_system.hpp"
 
 namespace eelab {
 
 std::unique_ptr<RobotSystem> make_robot_system(const RunSpec& spec) {
-  if (spec.robot == RobotKind::snake) return std::make_unique<SnakeSystem>(spec.snake);
-  return std::make_unique<RovSystem>(spec.rov);
+  return robot_type(spec.robot).make_system(spec);
 }
 
 double covered_distance(DistanceMetric metric, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double path) {

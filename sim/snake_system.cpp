@@ -98,6 +98,23 @@ double SnakeSystem::forward_speed(const double* x) const {
   return model_.forward_velocity(xs);
 }
 
+void SnakeSystem::link_poses(const double* x, Eigen::VectorXd& X, Eigen::VectorXd& Y, Eigen::VectorXd& theta) const {
+  const int n = model_.links();
+  const Eigen::Map<const Eigen::VectorXd> xs(x, model_.state_size());
+  X.resize(n);
+  Y.resize(n);
+  model_.link_positions(xs, X, Y);
+  theta = xs.head(n);
+}
+
+Eigen::VectorXd SnakeSystem::joint_angles(const double* x) const {
+  const int j = model_.links() - 1;
+  const Eigen::Map<const Eigen::VectorXd> xs(x, model_.state_size());
+  Eigen::VectorXd phi(j), phid(j);
+  model_.joints(xs, phi, phid);
+  return phi;
+}
+
 double SnakeSystem::power(double t, const double* x) {
   control(t, x);
   return u_.dot(phid_);

@@ -22,6 +22,11 @@ class SnakeSystem final : public RobotSystem {
   const SnakeModel& model() const { return model_; }
   const Gait& gait() const { return gait_; }
 
+  // Named views of a state x (the live frames use these, not offsets into x):
+  // link centres X, Y [m] and link angles θ [rad], each of size n; joint angles φ [rad], size n − 1.
+  void link_poses(const double* x, Eigen::VectorXd& X, Eigen::VectorXd& Y, Eigen::VectorXd& theta) const;
+  Eigen::VectorXd joint_angles(const double* x) const;
+
   int state_size() const override { return model_.state_size(); }
   int quadrature_size() const override { return kBreakdown + model_.links() - 1; }
   bool rhs(double t, const double* x, double* xdot) override;
