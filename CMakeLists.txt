@@ -79,6 +79,9 @@ add_library(eelab_api
   api/run_result_json.cpp
   api/version.cpp
   api/presets.cpp
+  api/robot_registry.cpp
+  api/snake_robot.cpp
+  api/rov_robot.cpp
   api/field_path.cpp
   api/openapi_document.cpp
   ${CMAKE_BINARY_DIR}/generated/openapi_yaml.cpp)

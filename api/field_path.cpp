@@ -4,12 +4,21 @@
 #include <stdexcept>
 
 #include "api/json_text.hpp"
+#include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 
 namespace eelab::api {
 
 namespace {
-const std::set<std::string> kSections = {"robot", "snake", "gait", "rov", "thrust", "initial", "stop", "solver", "output", "mission"};
+// The request's top-level names: the common sections and every robot's (api/robot_registry.hpp).
+const std::set<std::string>& sections() {
+  static const std::set<std::string> all = [] {
+    std::set<std::string> s = {"robot", "stop", "solver", "output", "mission"};
+    for (const RobotDescriptor* d : robots()) s.insert(d->sections.begin(), d->sections.end());
+    return s;
+  }();
+  return all;
+}
 }
 
 nlohmann::json::json_pointer field_pointer(const std::string& path) {
@@ -24,7 +33,8 @@ nlohmann::json::json_pointer field_pointer(const std::string& path) {
     // Field names are identifiers: no '~' or '/', which would be JSON-pointer syntax.
     if (name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") != std::string::npos)
       throw std::invalid_argument("field names are letters, digits and _ in \"" + path + "\"");
-    if (first && !kSections.count(name)) ptr += "/snake";  // "links" → snake.links
+    // A bare name is a field of the default robot's first section: "links" → snake.links.
+    if (first && !sections().count(name)) ptr += "/" + robots().front()->sections.front();
     first = false;
     ptr += "/" + name;
     i = j == std::string::npos ? path.size() : j;
@@ -71,8 +81,11 @@ void set_field(nlohmann::json& request, const std::string& path, const nlohmann:
 }
 
 nlohmann::json default_request_for(const nlohmann::json& request) {
-  const bool rov = request.is_object() && request.value("robot", nlohmann::json("snake")) == "rov";
-  return normalized_request(parse_run_request(nlohmann::json{{"robot", rov ? "rov" : "snake"}}));
+  const RobotDescriptor* robot = nullptr;
+  if (request.is_object() && request.contains("robot") && request["robot"].is_string())
+    robot = find_robot(request["robot"].get<std::string>());
+  if (!robot) robot = robots().front();
+  return normalized_request(parse_run_request(nlohmann::json{{"robot", robot->name()}}));
 }
 
 nlohmann::json parse_value(const std::string& text) {

@@ -1,19 +1,28 @@
 #include "api/presets.hpp"
 
-#include "api/run_request_json.hpp"
+#include "api/robot_registry.hpp"
 
 namespace eelab::api {
 
-nlohmann::json preset_snake() {
-  RunSpec spec;  // the defaults are the paper's
-  spec.robot = RobotKind::snake;
-  return normalized_request(spec);
+nlohmann::json preset_snake() { return snake_robot().preset(); }
+
+nlohmann::json preset_rov() { return rov_robot().preset(); }
+
+nlohmann::json presets() {
+  nlohmann::json all = nlohmann::json::object();
+  for (const RobotDescriptor* d : robots()) all[d->name()] = d->preset();
+  return all;
 }
 
-nlohmann::json preset_rov() {
-  return normalized_request(parse_run_request(nlohmann::json{{"robot", "rov"}}));
+const nlohmann::json* preset_named(const std::string& name) {
+  static const nlohmann::json all = presets();
+  return all.contains(name) ? &all[name] : nullptr;
 }
 
-nlohmann::json presets() { return {{"snake", preset_snake()}, {"rov", preset_rov()}}; }
+std::string preset_list() {
+  std::string names;
+  for (const RobotDescriptor* d : robots()) names += (names.empty() ? "" : ", ") + std::string(d->name());
+  return names;
+}
 
 }  // namespace eelab::api

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "api/version.hpp"
 #include "sim/mission.hpp"
@@ -40,23 +41,7 @@ json result_json(const RunSpec& spec, const RunResult& r) {
                  {"atol", r.solver.atol},               {"steps", r.stats.steps},
                  {"rhs_evals", r.stats.rhs_evals},      {"jacobian_evals", r.stats.jacobian_evals},
                  {"failed_steps", r.stats.failed_steps}};
-  const Sample& f = r.final_sample;
-  if (spec.robot == RobotKind::snake) {
-    j["final"] = {{"x_m", f.x_m}, {"y_m", f.y_m}, {"heading_deg", f.yaw_rad * kRadToDeg}};
-    j["cycle_energy_j"] = optional_number(r.cycle_energy_j);
-    j["cycle_power_w"] = optional_number(r.cycle_power_w);
-    j["max_forward_speed_m_s"] = r.max_forward_speed_m_s;
-    j["per_joint_energy_j"] = r.breakdown_energy_j;
-  } else {
-    j["final"] = {{"x_m", f.x_m},
-                  {"y_m", f.y_m},
-                  {"z_m", f.z_m},
-                  {"roll_deg", f.roll_rad * kRadToDeg},
-                  {"pitch_deg", f.pitch_rad * kRadToDeg},
-                  {"yaw_deg", f.yaw_rad * kRadToDeg}};
-    j["max_surge_m_s"] = r.max_forward_speed_m_s;
-    j["per_dof_energy_j"] = r.breakdown_energy_j;
-  }
+  robot(spec.robot).write_result(r, j);
   if (spec.mission) {
     const Endurance e = mission_endurance(*spec.mission, r);
     j["endurance"] = {{"propulsion_energy_j", e.propulsion_energy_j},

@@ -121,9 +121,9 @@ int simulate_command(const std::vector<std::string>& args) {
   try {
     nlohmann::json request;
     if (!preset.empty()) {
-      if (preset == "snake") request = api::preset_snake();
-      else if (preset == "rov") request = api::preset_rov();
-      else return fail(usage("unknown preset \"" + preset + "\" (snake, rov)"));
+      const nlohmann::json* named = api::preset_named(preset);
+      if (!named) return fail(usage("unknown preset \"" + preset + "\" (" + api::preset_list() + ")"));
+      request = *named;
     } else {
       std::string text;
       if (file == "-") {

@@ -175,9 +175,9 @@ int sweep_command(const std::vector<std::string>& args) {
     // The sweep: from the file (a sweep file or a run request) or a preset, then the command line.
     sweep::SweepSpec spec;
     if (!preset.empty()) {
-      if (preset == "snake") spec.base = api::preset_snake();
-      else if (preset == "rov") spec.base = api::preset_rov();
-      else return fail(usage("unknown preset \"" + preset + "\" (snake, rov)"));
+      const nlohmann::json* named = api::preset_named(preset);
+      if (!named) return fail(usage("unknown preset \"" + preset + "\" (" + api::preset_list() + ")"));
+      spec.base = *named;
     } else {
       std::string text;
       if (file == "-") {

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "api/json_text.hpp"
+#include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
-#include "sim/snake_system.hpp"
 
 namespace eelab::server {
 
@@ -16,7 +16,6 @@ namespace asio = boost::asio;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 const char* action_name(LiveSession::Action a) {
   return a == LiveSession::Action::pause ? "pause" : a == LiveSession::Action::resume ? "resume" : "stop";
 }
@@ -27,11 +26,12 @@ std::shared_ptr<const std::string> encode_frame(const json& frame, unsigned fiel
   json filtered;
   if (fields != kAllFields && frame.value("type", "") == "state") {
     filtered = frame;
-    if (!(fields & kPose)) {
-      for (const char* k : {"x_m", "y_m", "heading_deg", "pose", "velocity"}) filtered.erase(k);
-    }
-    if (!(fields & kLinks)) filtered.erase("links");
-    if (!(fields & kJoints)) filtered.erase("joints_deg");
+    // The robots' frame keys by their field group (api/robot_registry.hpp).
+    for (const api::RobotDescriptor* robot : api::robots())
+      for (const auto& [key, group] : robot->frame_keys) {
+        const unsigned bit = group == "pose" ? kPose : group == "links" ? kLinks : group == "joints" ? kJoints : 0u;
+        if (bit && !(fields & bit)) filtered.erase(key);
+      }
     if (!(fields & kSpeed)) filtered.erase("speed_m_s");
     if (!(fields & kPower)) filtered.erase("power_w");
     if (!(fields & kEnergy)) filtered.erase("energy_j");
@@ -169,29 +169,7 @@ void LiveSession::on_sample(const Sample& s, const double* x) {
   json f = {{"type", "state"},        {"seq", next_seq_++},         {"t", s.t_s}, {"wall_ms", wall_ms},
             {"distance_m", s.distance_m}, {"speed_m_s", s.speed_m_s}, {"power_w", s.power_w},
             {"energy_j", s.energy_j}};
-  if (spec_.robot == RobotKind::snake) {
-    const auto& snake = static_cast<const SnakeSystem&>(*system_);
-    const auto& model = snake.model();
-    const int n = model.links();
-    const Eigen::Map<const Eigen::VectorXd> xs(x, model.state_size());
-    Eigen::VectorXd X(n), Y(n), phi(n - 1), phid(n - 1);
-    model.link_positions(xs, X, Y);
-    model.joints(xs, phi, phid);
-    json links = json::array();
-    for (int i = 0; i < n; ++i) links.push_back({X[i], Y[i], xs[i] * kRadToDeg});
-    json joints = json::array();
-    for (int i = 0; i < n - 1; ++i) joints.push_back(phi[i] * kRadToDeg);
-    f["x_m"] = s.x_m;
-    f["y_m"] = s.y_m;
-    f["heading_deg"] = s.yaw_rad * kRadToDeg;
-    f["links"] = std::move(links);
-    f["joints_deg"] = std::move(joints);
-  } else {
-    f["pose"] = {s.x_m, s.y_m, s.z_m, s.roll_rad * kRadToDeg, s.pitch_rad * kRadToDeg, s.yaw_rad * kRadToDeg};
-    json vel = json::array();
-    for (int i = 7; i < 13; ++i) vel.push_back(i < 10 ? x[i] : x[i] * kRadToDeg);
-    f["velocity"] = std::move(vel);
-  }
+  api::robot(spec_.robot).write_frame(*system_, s, x, f);
   {
     std::lock_guard lock(progress_mutex_);
     progress_.sim_time_s = s.t_s;
@@ -250,10 +228,7 @@ json LiveSession::hello() const {
             {"realtime_factor", spec_.realtime_factor ? json(rate_ > 0 ? rate_ : *spec_.realtime_factor) : json(nullptr)},
             {"last_seq", next_seq_ - 1},
             {"status", ended_ ? "ended" : paused_ ? "paused" : "running"}};
-  if (spec_.robot == RobotKind::snake) {
-    h["links"] = spec_.snake.params.links;
-    h["link_length_m"] = spec_.snake.params.link_length_m;
-  }
+  api::robot(spec_.robot).write_hello(spec_, h);
   return h;
 }
 
@@ -386,11 +361,7 @@ void LiveSession::change_inputs(json body, std::function<void(json, std::optiona
     if (e.gait) self->current_gait_ = *e.gait;
     if (e.tau) self->current_tau_ = *e.tau;
     json ev = {{"event", "inputs"}, {"t_s", e.t_s}};
-    if (e.gait) {
-      ev["gait"] = api::gait_json(*e.gait);
-      ev["blend_s"] = e.blend_s;
-    }
-    if (e.tau) ev["thrust"] = {{"tau", std::vector<double>(e.tau->data(), e.tau->data() + 6)}};
+    api::robot(self->spec_.robot).write_change(e, ev);
     self->send_event(ev);
     done(self->events_.back(), std::nullopt);
   });
