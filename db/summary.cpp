@@ -41,19 +41,17 @@ std::string robot_of_request(const json& normalized_request) {
 }
 
 void summarize_request(const json& req, RunSummary& out) {
-  const auto robot = text(req, {"robot"});
-  if (robot == "snake") {
-    if (const json* links = at(req, {"snake", "links"}); links && links->is_number_integer())
-      out.links = links->get<std::int64_t>();
-    out.pattern = text(req, {"gait", "pattern"});
-    out.alpha_deg = number(req, {"gait", "alpha_deg"});
-    out.omega_deg_s = number(req, {"gait", "omega_deg_s"});
-    out.delta_deg = number(req, {"gait", "delta_deg"});
-    out.gamma_deg = number(req, {"gait", "gamma_deg"});
-  } else if (robot == "rov") {
-    if (const json* tau = at(req, {"thrust", "tau"}); tau && tau->is_array() && !tau->empty() && (*tau)[0].is_number())
-      out.tau_x_n = (*tau)[0].get<double>();
-  }
+  // Each column from its place in the normalized request; a robot's sections are only in its own
+  // requests (api/robot_registry.hpp lists the columns each robot fills), so no robot is named here.
+  if (const json* links = at(req, {"snake", "links"}); links && links->is_number_integer())
+    out.links = links->get<std::int64_t>();
+  out.pattern = text(req, {"gait", "pattern"});
+  out.alpha_deg = number(req, {"gait", "alpha_deg"});
+  out.omega_deg_s = number(req, {"gait", "omega_deg_s"});
+  out.delta_deg = number(req, {"gait", "delta_deg"});
+  out.gamma_deg = number(req, {"gait", "gamma_deg"});
+  if (const json* tau = at(req, {"thrust", "tau"}); tau && tau->is_array() && !tau->empty() && (*tau)[0].is_number())
+    out.tau_x_n = (*tau)[0].get<double>();
   out.solver_method = text(req, {"solver", "method"});
   out.rtol = number(req, {"solver", "rtol"});
 }
