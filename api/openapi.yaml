@@ -650,6 +650,23 @@ paths:
                   snake: {$ref: "#/components/schemas/RunRequest"}
                   rov: {$ref: "#/components/schemas/RunRequest"}
         "401": {$ref: "#/components/responses/Unauthorized"}
+  /api/v1/robots:
+    get:
+      tags: [meta]
+      operationId: getRobots
+      summary: The robot types, with their request fields
+      description: |
+        One entry per registered robot type (api/robot_registry.hpp): its name (the request's
+        `robot`), the request sections it owns, its stop metrics and defaults, the summary columns
+        its runs fill, the keys of its live frames, and its fields with units, defaults (the
+        preset's values) and limits, which the dashboard's forms are rendered from.
+      responses:
+        "200":
+          description: Robot types
+          content:
+            application/json:
+              schema: {$ref: "#/components/schemas/RobotTypes"}
+        "401": {$ref: "#/components/responses/Unauthorized"}
   /api/v1/health:
     get:
       tags: [meta]
@@ -885,6 +902,84 @@ components:
               field: {type: string}
               value: {}
               limit: {type: string}
+    RobotTypes:
+      type: object
+      required: [robots]
+      properties:
+        robots:
+          type: array
+          minItems: 1
+          items: {$ref: "#/components/schemas/RobotType"}
+    RobotType:
+      type: object
+      required: [name, title, sections, metrics, default_metric, default_max_time_s, summary_columns, frame_keys, hello_keys, fields]
+      properties:
+        name: {type: string, description: "The request's robot, e.g. snake"}
+        title: {type: string}
+        sections: {type: array, items: {type: string}, description: Top-level request sections of this robot}
+        metrics: {type: array, items: {type: string}, description: "Its choices of stop.metric"}
+        default_metric: {type: string}
+        default_max_time_s: {type: number}
+        summary_columns: {type: array, items: {type: string}, description: The run-list columns its runs fill}
+        frame_keys:
+          type: array
+          description: Keys of its live state frames, with the ?fields= group that selects each
+          items:
+            type: object
+            required: [key, group]
+            properties:
+              key: {type: string}
+              group: {type: string, enum: [pose, links, joints]}
+        hello_keys: {type: array, items: {type: string}}
+        fields:
+          type: array
+          items: {$ref: "#/components/schemas/RobotField"}
+    RobotField:
+      type: object
+      required: [path, key, label, unit, type, form, default]
+      properties:
+        path: {type: string, description: "Dotted request path, as problem+json errors name it"}
+        key: {type: string}
+        label: {type: string}
+        unit: {type: string}
+        type: {type: string, enum: [number, integer, choice, list, vector, matrix]}
+        form: {type: boolean, description: On the new-run form (false: advanced)}
+        default: {description: "The preset's value (any JSON)"}
+        minimum: {type: [number, "null"]}
+        maximum: {type: [number, "null"]}
+        exclusive_minimum: {type: boolean}
+        exclusive_maximum: {type: boolean}
+        choices:
+          type: array
+          items:
+            type: object
+            required: [value, label]
+            properties:
+              value: {type: string}
+              label: {type: string}
+        parts:
+          type: array
+          items:
+            type: object
+            required: [label, unit]
+            properties:
+              label: {type: string}
+              unit: {type: string}
+        legend: {type: string}
+        when:
+          type: object
+          required: [path, equals]
+          properties:
+            path: {type: string}
+            equals: {type: string}
+        length_from:
+          type: object
+          description: "A list's length: the value at path plus offset; a new list is filled with fill"
+          required: [path, offset, fill]
+          properties:
+            path: {type: string}
+            offset: {type: integer}
+            fill: {type: number}
     RunStatus:
       type: string
       enum: [queued, running, completed, time_limit, diverged, failed, cancelled]

@@ -2,6 +2,7 @@
 
 #include "api/openapi_document.hpp"
 #include "api/presets.hpp"
+#include "api/robot_registry.hpp"
 #include "api/version.hpp"
 
 namespace eelab::server {
@@ -16,6 +17,12 @@ void add_meta_routes(Router& router, std::function<HealthInfo()> health) {
   router.add("GET", "/api/v1/presets", [](HttpRequest&) {
     static const nlohmann::json presets = api::presets();
     auto r = json_response(200, presets);
+    r.set_header("Cache-Control", "public, max-age=300");
+    return r;
+  });
+  router.add("GET", "/api/v1/robots", [](HttpRequest&) {
+    static const nlohmann::json robots = api::robots_json();
+    auto r = json_response(200, robots);
     r.set_header("Cache-Control", "public, max-age=300");
     return r;
   });
