@@ -28,6 +28,7 @@ export const TERMINAL = new Set(['completed', 'time_limit', 'diverged', 'failed'
 export const getRun = (id) => api(`/api/v1/runs/${encodeURIComponent(id)}`);
 export const createRun = (req) => api('/api/v1/runs', { method: 'POST', body: req });
 export const presets = () => api('/api/v1/presets');
+export const robots = () => api('/api/v1/robots');
 export const control = (id, action, extra = {}) => api(`/api/v1/runs/${encodeURIComponent(id)}/control`, { method: 'POST', body: { action, ...extra } });
 export const changeInputs = (id, body) => api(`/api/v1/runs/${encodeURIComponent(id)}/inputs`, { method: 'PATCH', body });
 export const patchRun = (id, body) => api(`/api/v1/runs/${encodeURIComponent(id)}`, { method: 'PATCH', body });

@@ -1,34 +1,59 @@
 // View 1: the run form. Every control carries data-path, the dotted name the server uses for the
 // field (and in its problem+json errors), so requests are built and errors placed generically.
-import { createRun, presets, ApiError } from './api.js';
+// The robot choice and each robot's fields (labels, units, defaults, limits) are rendered from
+// GET /api/v1/robots, the server's robot registry; only the common fields are in index.html.
+import { createRun, presets, robots, ApiError } from './api.js';
 import { $, $$, h, getPath, setPath, showErrors } from './util.js';
 
-const VECTORS = {
-  'rov-tau': { path: 'thrust.tau', legend: 'Thrust τ, body frame', values: [2000, 0, 0, 0, 0, 0],
-    parts: [['τ₁ surge force X', 'N'], ['τ₂ sway force Y', 'N'], ['τ₃ heave force Z', 'N'],
-      ['τ₄ roll moment K', 'N·m'], ['τ₅ pitch moment M', 'N·m'], ['τ₆ yaw moment N', 'N·m']] },
-  'rov-pose': { path: 'initial.pose', legend: 'Initial pose (NED)', values: [0, 0, 0, 0, 0, 0],
-    parts: [['x north', 'm'], ['y east', 'm'], ['z down', 'm'], ['roll φ', 'deg'], ['pitch θ', 'deg'], ['yaw ψ', 'deg']] },
-  'rov-vel': { path: 'initial.velocity', legend: 'Initial velocity, body frame', values: [0, 0, -2, 0, 0, 0],
-    parts: [['u surge', 'm/s'], ['v sway', 'm/s'], ['w heave', 'm/s'], ['p roll rate', 'deg/s'], ['q pitch rate', 'deg/s'], ['r yaw rate', 'deg/s']] },
-};
-
 let form;
+let registry = [];  // GET /api/v1/robots → robots
 
-function buildVectors() {
-  for (const [id, spec] of Object.entries(VECTORS)) {
-    const box = document.getElementById(id);
-    box.append(h('p', { class: 'vector-legend' }, spec.legend));
-    spec.parts.forEach(([name, unit], i) => {
-      const fid = `f-${id}-${i}`, path = `${spec.path}[${i}]`;
+const robot = () => form.elements.robot?.value ?? '';
+const unitText = (unit) => (unit ? h('span', { class: 'unit' }, `(${unit})`) : null);
+const limits = (f) => ({ min: f.minimum ?? undefined, max: f.maximum ?? undefined });
+
+/** One control of a robot's field, in the form's markup (ids f-<key>, data-path = the request path). */
+function renderField(f) {
+  const id = `f-${f.key}`;
+  const label = h('label', { for: id }, `${f.label} `, unitText(f.unit));
+  if (f.type === 'vector') {
+    const box = h('div', { class: 'vector', id: f.key, role: 'group', 'aria-label': f.legend },
+      h('p', { class: 'vector-legend' }, f.legend));
+    f.parts.forEach((part, i) => {
+      const fid = `${id}-${i}`, path = `${f.path}[${i}]`;
       box.append(h('div', { class: 'field' },
-        h('label', { for: fid }, `${name} `, h('span', { class: 'unit' }, `(${unit})`)),
-        h('input', { id: fid, name: path, type: 'number', step: 'any', value: spec.values[i], dataset: { path } })));
+        h('label', { for: fid }, `${part.label} `, unitText(part.unit)),
+        h('input', { id: fid, name: path, type: 'number', step: 'any', value: f.default?.[i], ...limits(f), dataset: { path } })));
     });
+    return box;
   }
+  if (f.type === 'choice') {
+    const select = h('select', { id, name: f.path, dataset: { path: f.path, type: 'string' } },
+      f.choices.map((c) => h('option', { value: c.value, selected: c.value === f.default }, c.label)));
+    return h('div', { class: 'field' }, label, select);
+  }
+  if (f.type === 'list') {
+    return h('div', { class: 'field field-wide', id: `field-${f.key}`, hidden: Boolean(f.when) }, label,
+      h('input', { id, name: f.path, type: 'text', inputmode: 'decimal', autocomplete: 'off', disabled: Boolean(f.when),
+        dataset: { path: f.path, type: 'list' } }));
+  }
+  const integer = f.type === 'integer';
+  return h('div', { class: 'field' }, label,
+    h('input', { id, name: f.path, type: 'number', step: integer ? '1' : 'any', value: f.default, ...limits(f),
+      dataset: integer ? { path: f.path, type: 'int' } : { path: f.path } }));
 }
 
-const robot = () => form.elements.robot.value;
+/** The robot choice and one fieldset per robot (fs-<name>, data-robot), before the common fields. */
+function renderRobots(list) {
+  registry = list;
+  const toggle = $('#robot-toggle'), grid = $('#form-grid'), common = $('#fs-common');
+  list.forEach((r, i) => {
+    toggle.append(h('label', {}, h('input', { type: 'radio', name: 'robot', value: r.name, checked: i === 0, dataset: { testid: `robot-${r.name}` } }), ` ${r.title}`));
+    const fs = h('fieldset', { id: `fs-${r.name}`, dataset: { robot: r.name }, hidden: i > 0, disabled: i > 0 },
+      h('legend', {}, r.title), r.fields.filter((f) => f.form).map(renderField));
+    grid.insertBefore(fs, common);
+  });
+}
 
 function syncRobot() {
   for (const fs of $$('fieldset[data-robot]', form)) {
@@ -38,15 +63,23 @@ function syncRobot() {
   }
 }
 
-/** The profile field is there only for the custom pattern; it starts as links − 1 ones (= lateral undulation). */
-function syncPattern() {
-  const custom = $('#f-pattern').value === 'custom';
-  const box = $('#field-profile'), input = $('#f-profile');
-  box.hidden = !custom;
-  input.disabled = !custom;
-  const links = Number($('#f-links').value);
-  if (custom && input.value.trim() === '' && Number.isInteger(links) && links >= 2)
-    input.value = Array(links - 1).fill(1).join(', ');
+/** Fields present only when another field has a value (the snake's profile for the custom pattern); a
+ *  list that appears empty starts with its registry length of fill values (links − 1 ones = lateral undulation). */
+function syncConditional() {
+  for (const r of registry) {
+    if (r.name !== robot()) continue;
+    for (const f of r.fields.filter((x) => x.form && x.when)) {
+      const box = $(`#field-${f.key}`), input = $(`#f-${f.key}`);
+      if (!box || !input) continue;
+      const on = $(`[data-path="${f.when.path}"]`, $(`#fs-${r.name}`))?.value === f.when.equals;
+      box.hidden = !on;
+      input.disabled = !on;
+      if (on && f.length_from && input.value.trim() === '') {
+        const n = Number($(`[data-path="${f.length_from.path}"]`, $(`#fs-${r.name}`))?.value) + f.length_from.offset;
+        if (Number.isInteger(n) && n >= 1) input.value = Array(n).fill(f.length_from.fill).join(', ');
+      }
+    }
+  }
 }
 
 const activeControls = () => $$('[data-path]', form).filter((el) => !el.matches(':disabled'));
@@ -124,21 +157,30 @@ async function loadPreset() {
       const v = getPath(p, el.dataset.path);
       if (v !== undefined && v !== null) el.value = Array.isArray(v) ? v.join(', ') : String(v);
     }
-    syncPattern();
+    syncConditional();
     clearErrors();
-    status.textContent = `Loaded the paper's ${robot() === 'rov' ? 'ROV' : 'snake'} preset`;
+    status.textContent = `Loaded the paper's ${registry.find((r) => r.name === robot())?.title ?? robot()} preset`;
   } catch (err) {
     showErrors($('#form-errors'), [`Could not load the presets: ${err.message}`]);
   }
 }
 
-export function initNewRun() {
+export async function initNewRun() {
   form = $('#run-form');
-  buildVectors();
-  syncRobot();
-  for (const r of form.elements.robot) r.addEventListener('change', () => { syncRobot(); clearErrors(); });
-  $('#f-pattern').addEventListener('change', syncPattern);
-  syncPattern();
+  const start = $('[data-testid="start-run"]', form);
+  start.disabled = true;  // until the robots' fields are there
   form.addEventListener('submit', submit);
   $('#load-preset').addEventListener('click', loadPreset);
+  try {
+    renderRobots((await robots()).robots);
+  } catch (err) {
+    showErrors($('#form-errors'), [`Could not load the robot types: ${err.message}`]);
+    return;
+  }
+  syncRobot();
+  for (const r of form.elements.robot instanceof RadioNodeList ? form.elements.robot : [form.elements.robot])
+    r.addEventListener('change', () => { syncRobot(); syncConditional(); clearErrors(); });
+  form.addEventListener('change', (ev) => { if (ev.target.closest('fieldset[data-robot]')) syncConditional(); });
+  syncConditional();
+  start.disabled = false;
 }
