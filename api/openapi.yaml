@@ -943,7 +943,7 @@ components:
         label: {type: string}
         unit: {type: string}
         type: {type: string, enum: [number, integer, choice, list, vector, matrix]}
-        form: {type: boolean, description: On the new-run form (false: advanced)}
+        form: {type: boolean, description: "On the new-run form (false: an advanced field)"}
         default: {description: "The preset's value (any JSON)"}
         minimum: {type: [number, "null"]}
         maximum: {type: [number, "null"]}
