@@ -176,3 +176,26 @@ export function drawRov(canvas, { state, path, note = '' }) {
   }
   label(ctx, `ROV, from the side (x–z)${note ? ' — ' + note : ''}`);
 }
+
+/**
+ * Each robot's drawing in the live view, by its registry name (GET /api/v1/robots): what it reads
+ * from its run's request, the trail point of a state, and the picture.
+ */
+export const DRAWINGS = {
+  snake: {
+    setup: (cur, request) => {
+      cur.nLinks = request?.snake?.links ?? 10;
+      cur.linkLength = request?.snake?.link_length_m ?? 0.28;
+    },
+    trailPoint: (s) => [s.x, s.y],
+    draw: (canvas, cur, s, note) => drawSnake(canvas, { state: s, trail: cur.trail, linkLength: cur.linkLength, nLinks: cur.nLinks,
+      note: cur.replayed ? 'stored replay (link positions are not stored)' : note }),
+  },
+  rov: {
+    setup: () => {},
+    trailPoint: (s) => [s.x, s.z],
+    draw: (canvas, cur, s, note) => drawRov(canvas, { state: s, path: cur.trail, note }),
+  },
+};
+/** The drawing of a robot (the snake's for a name without one). */
+export const drawingOf = (robot) => DRAWINGS[robot] ?? DRAWINGS.snake;

@@ -2,7 +2,7 @@
 // reconnection with since=<last seq>, and the result when the run ends.
 import { api, getRun, control, changeInputs, waitRun, TERMINAL, ApiError } from './api.js';
 import { LivePlot } from './plot.js';
-import { drawSnake, drawRov } from './draw.js';
+import { drawingOf } from './draw.js';
 import { $, $$, h, fmt } from './util.js';
 
 const STREAM_RATE_HZ = 30;
@@ -97,8 +97,7 @@ function onState(f) {
   const s = normalize(f);
   cur.latest = s;
   if (s.replayed) cur.replayed = true;
-  if (cur.robot === 'snake') cur.trail.push([s.x, s.y]);
-  else cur.trail.push([s.x, s.z]);
+  cur.trail.push(drawingOf(cur.robot).trailPoint(s));
   if (cur.trail.length > MAX_TRAIL) cur.trail.splice(0, cur.trail.length - MAX_TRAIL);
   if (s.power !== undefined) plots.power.push(s.t, s.power);
   if (s.energy !== undefined) plots.energy.push(s.t, s.energy);
@@ -130,8 +129,7 @@ function draw() {
   $('#ro-n').textContent = String(cur.frames);
   $('#ro-lag').textContent = cur.dropped ? `(${cur.dropped} dropped)` : '';
   const note = cur.replayed ? 'stored replay' : '';
-  if (cur.robot === 'rov') drawRov(canvas, { state: s, path: cur.trail, note });
-  else drawSnake(canvas, { state: s, trail: cur.trail, linkLength: cur.linkLength, nLinks: cur.nLinks, note: cur.replayed && cur.robot === 'snake' ? 'stored replay (link positions are not stored)' : note });
+  drawingOf(cur.robot).draw(canvas, cur, s, note);
 }
 
 function showResult(status, r) {
@@ -273,8 +271,7 @@ export async function openLive(id) {
     let run = await getRun(id);
     if (cur !== c) return;
     c.robot = run.robot;
-    c.nLinks = run.normalized_request?.snake?.links ?? 10;
-    c.linkLength = run.normalized_request?.snake?.link_length_m ?? 0.28;
+    drawingOf(c.robot).setup(c, run.normalized_request);
     setSliders(run);
     setStatus(run.status);
     requestDraw();
