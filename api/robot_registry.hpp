@@ -64,6 +64,8 @@ struct RobotDescriptor {
   void (*read)(FieldReader& top, RunSpec& spec, std::vector<FieldError>& errors);
   // Writes this robot's sections of the normalized request.
   void (*write)(const RunSpec& spec, nlohmann::json& request);
+  // The drive of a run before any input change (its gait, its thrust...), as an InputEvent.
+  InputEvent (*initial_drive)(const RunSpec& spec);
   // Reads one input change (an entry of "events" when live is false, a live session's PATCH body
   // when true) over the current drive; r is the change's reader at `path` ("" for a body).
   InputEvent (*read_change)(FieldReader& r, const std::string& path, const RunSpec& spec, const InputEvent& drive,

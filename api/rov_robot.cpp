@@ -89,6 +89,12 @@ InputEvent read_change(FieldReader& r, const std::string&, const RunSpec& spec, 
   return e;
 }
 
+InputEvent drive_of(const RunSpec& spec) {
+  InputEvent d;
+  d.tau = spec.rov.tau;
+  return d;
+}
+
 void write_change(const InputEvent& e, json& out) {
   if (e.tau) out["thrust"] = {{"tau", to_vec(*e.tau)}};
 }
@@ -170,6 +176,7 @@ const RobotDescriptor& rov_robot() {
       .fields = fields(),
       .read = read,
       .write = write,
+      .initial_drive = drive_of,
       .read_change = read_change,
       .write_change = write_change,
       .write_result = write_result,

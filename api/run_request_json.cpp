@@ -41,9 +41,7 @@ void read_events(FieldReader& top, RunSpec& spec, std::vector<FieldError>& error
     return;
   }
   const RobotDescriptor& robot = api::robot(spec.robot);
-  InputEvent drive;  // the drive before each event: the request's, then each event's
-  drive.gait = spec.snake.gait;
-  drive.tau = spec.rov.tau;
+  InputEvent drive = robot.initial_drive(spec);  // the drive before each event: the request's, then each event's
   double last_t = 0.0;
   for (std::size_t i = 0; i < ev->size(); ++i) {
     const std::string path = "events[" + std::to_string(i) + "]";
@@ -52,8 +50,7 @@ void read_events(FieldReader& top, RunSpec& spec, std::vector<FieldError>& error
     last_t = std::max(last_t, t_s);
     InputEvent e = robot.read_change(r, path, spec, drive, false, errors);
     e.t_s = t_s;
-    if (e.gait) drive.gait = e.gait;
-    if (e.tau) drive.tau = e.tau;
+    drive.merge(e);
     r.finish();
     spec.events.push_back(e);
   }
@@ -122,14 +119,12 @@ RunSpec parse_run_request(const json& request) {
   return spec;
 }
 
-InputEvent parse_input_change(const json& body, const RunSpec& spec, const GaitSpec& current_gait,
-                              const Vector6d& current_tau) {
+InputEvent initial_drive(const RunSpec& spec) { return robot(spec.robot).initial_drive(spec); }
+
+InputEvent parse_input_change(const json& body, const RunSpec& spec, const InputEvent& drive) {
   std::vector<FieldError> errors;
   if (!body.is_object()) throw ProblemError(invalid_fields({{"", body, "the body must be a JSON object"}}));
   FieldReader r(&body, "", errors);
-  InputEvent drive;
-  drive.gait = current_gait;
-  drive.tau = current_tau;
   InputEvent e = robot(spec.robot).read_change(r, "", spec, drive, true, errors);
   r.finish();
   if (!errors.empty()) throw ProblemError(invalid_fields(std::move(errors)));

@@ -24,10 +24,11 @@ RunSpec parse_run_request_text(const std::string& text);
 nlohmann::json normalized_request(const RunSpec& spec);
 // A gait as its JSON object (the "gait" section).
 nlohmann::json gait_json(const GaitSpec& gait);
+// The drive of `spec` before any input change (the snake's gait, the ROV's thrust).
+InputEvent initial_drive(const RunSpec& spec);
 // Reads the input changes of a live session ({"gait": {...}, "blend_s": s} for the snake,
 // {"thrust": {"tau": [...]}} for the ROV) over the current drive; throws ProblemError (422).
-InputEvent parse_input_change(const nlohmann::json& body, const RunSpec& spec, const GaitSpec& current_gait,
-                              const Vector6d& current_tau);
+InputEvent parse_input_change(const nlohmann::json& body, const RunSpec& spec, const InputEvent& drive);
 // Stable 64-bit FNV-1a hash of the normalized request, as 16 hex digits.
 std::string request_hash(const RunSpec& spec);
 

@@ -106,6 +106,12 @@ InputEvent read_change(FieldReader& r, const std::string&, const RunSpec& spec, 
   return e;
 }
 
+InputEvent drive_of(const RunSpec& spec) {
+  InputEvent d;
+  d.gait = spec.snake.gait;
+  return d;
+}
+
 void write_change(const InputEvent& e, json& out) {
   if (!e.gait) return;
   out["blend_s"] = e.blend_s;
@@ -204,6 +210,7 @@ const RobotDescriptor& snake_robot() {
       .fields = fields(),
       .read = read,
       .write = write,
+      .initial_drive = drive_of,
       .read_change = read_change,
       .write_change = write_change,
       .write_result = write_result,

@@ -48,7 +48,7 @@ LiveSession::LiveSession(asio::io_context& io, std::string id, RunSpec spec, Ses
                          std::function<void()> on_done)
     : strand_(asio::make_strand(io)), timer_(strand_), pause_timer_(strand_), id_(std::move(id)),
       spec_(std::move(spec)), limits_(limits), on_finish_(std::move(on_finish)), on_done_(std::move(on_done)),
-      current_gait_(spec_.snake.gait), current_tau_(spec_.rov.tau) {}
+      drive_(api::initial_drive(spec_)) {}
 
 void LiveSession::start() {
   asio::post(strand_, [self = shared_from_this()] {
@@ -105,8 +105,7 @@ void LiveSession::tick() {
     if (!done) {
       system_->apply(driver_->now(), e);
       driver_->restart_at_now();
-      if (e.gait) current_gait_ = *e.gait;
-      if (e.tau) current_tau_ = *e.tau;
+      drive_.merge(e);
     }
   }
   if (!done) {
@@ -344,7 +343,7 @@ void LiveSession::change_inputs(json body, std::function<void(json, std::optiona
     }
     InputEvent e;
     try {
-      e = api::parse_input_change(body, self->spec_, self->current_gait_, self->current_tau_);
+      e = api::parse_input_change(body, self->spec_, self->drive_);
     } catch (const api::ProblemError& err) {
       return done(nullptr, err.problem());
     }
@@ -358,8 +357,7 @@ void LiveSession::change_inputs(json body, std::function<void(json, std::optiona
     self->system_->apply(e.t_s, e);
     self->driver_->restart_at_now();
     self->live_events_.push_back(e);
-    if (e.gait) self->current_gait_ = *e.gait;
-    if (e.tau) self->current_tau_ = *e.tau;
+    self->drive_.merge(e);
     json ev = {{"event", "inputs"}, {"t_s", e.t_s}};
     api::robot(self->spec_.robot).write_change(e, ev);
     self->send_event(ev);

@@ -121,8 +121,7 @@ class LiveSession : public std::enable_shared_from_this<LiveSession> {
   std::vector<nlohmann::json> events_;          // event frames sent (for late subscribers)
   std::vector<InputEvent> live_events_;         // input changes made during the session
   std::size_t next_scheduled_ = 0;              // next of spec_.events (scheduled changes) to apply
-  GaitSpec current_gait_;
-  Vector6d current_tau_;
+  InputEvent drive_;  // the drive now: the request's, changed by each input change (api::initial_drive)
   bool paused_ = false, ended_ = false;
   // Set by a stop request at once (any thread): the slice in progress ends at its next step.
   std::atomic<bool> stop_requested_{false};

@@ -58,6 +58,11 @@ struct InputEvent {
   std::optional<GaitSpec> gait;
   std::optional<Vector6d> tau;
   double blend_s = 0.5;
+  // The drive after `change`: what it gives replaces what this holds.
+  void merge(const InputEvent& change) {
+    if (change.gait) gait = change.gait;
+    if (change.tau) tau = change.tau;
+  }
 };
 
 struct RunSpec {
