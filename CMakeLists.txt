@@ -59,6 +59,7 @@ add_library(eelab_sim
   sim/odeint_integrator.cpp
   sim/snake_system.cpp
   sim/rov_system.cpp
+  sim/robot_registry.cpp
   sim/run_spec.cpp
   sim/run_result.cpp
   sim/mission.cpp
@@ -81,6 +82,9 @@ add_library(eelab_api
   api/run_result_json.cpp
   api/version.cpp
   api/presets.cpp
+  api/robot_registry.cpp
+  api/snake_robot.cpp
+  api/rov_robot.cpp
   api/field_path.cpp
   api/openapi_document.cpp
   ${CMAKE_BINARY_DIR}/generated/openapi_yaml.cpp)
