@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
@@ -93,28 +94,40 @@ void run_one(db::JobQueue& queue, const db::ClaimedRun& job) {
   try {
     const RunSpec spec = api::parse_run_request_text(job.normalized_request_json);
     std::atomic<bool> cancel{false};
-    std::atomic<bool> done{false};
+    // The watcher asks the store once a second whether the run was cancelled; it is woken the
+    // moment the run ends (a sleep would hold every run's result back by up to its length).
+    std::mutex m;
+    std::condition_variable cv;
+    bool done = false;
     std::thread watcher([&] {
-      while (!done) {
-        for (int i = 0; i < 10 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      std::unique_lock lock(m);
+      while (!cv.wait_for(lock, std::chrono::seconds(1), [&] { return done; })) {
+        lock.unlock();
         try {
-          if (!done && queue.is_cancelled(job.id)) cancel = true;
+          if (queue.is_cancelled(job.id)) cancel = true;
         } catch (const std::exception&) {  // the store is away for a moment: look again later
         }
+        lock.lock();
       }
     });
+    const auto stop_watching = [&] {
+      {
+        std::lock_guard lock(m);
+        done = true;
+      }
+      cv.notify_all();
+      watcher.join();
+    };
     RunHooks hooks;
     hooks.cancel = &cancel;
     RunResult result;
     try {
       result = simulate(spec, hooks);
     } catch (...) {
-      done = true;
-      watcher.join();
+      stop_watching();
       throw;
     }
-    done = true;
-    watcher.join();
+    stop_watching();
     if (cancel) {
       std::cerr << "eelab worker: run " << job.id << " was cancelled on the front end\n";
       return;
