@@ -124,7 +124,12 @@ add_library(eelab_db
   db/run_query.cpp
   db/open_store.cpp
   db/sqlite_store.cpp
+  db/sqlite_store_reads.cpp
   db/internal/sqlite.cpp
+  db/internal/sqlite_readers.cpp
+  db/internal/sqlite_rows.cpp
+  db/internal/sqlite_writer.cpp
+  db/internal/store_lock.cpp
   db/internal/codec.cpp
   db/internal/query_plan.cpp
   db/internal/schema.cpp

@@ -1,0 +1,71 @@
+// Row mapping of the SQLite store (see db/internal/sqlite_rows.hpp): result rows to records.
+#include "db/internal/sqlite_rows.hpp"
+
+#include "db/internal/validation.hpp"
+
+namespace eelab::db::detail {
+
+RunRecord read_run(const sql::Statement& s, bool docs) {
+  RunRecord r;
+  r.id = s.text(0);
+  r.robot = s.text(1);
+  r.status = parse_run_state(s.text(2)).value_or(RunState::failed);
+  r.created_at = s.text(3);
+  r.started_at = s.opt_text(4);
+  r.finished_at = s.opt_text(5);
+  r.version = s.text(6);
+  r.request_hash = s.text(7);
+  r.idempotency_key = s.opt_text(8);
+  r.sweep_id = s.opt_text(9);
+  r.tags = parse_tags(s.text(10));
+  r.note = s.text(11);
+  r.message = s.text(12);
+  auto& m = r.summary;
+  m.links = s.opt_int64(13);
+  m.pattern = s.opt_text(14);
+  m.alpha_deg = s.opt_real(15);
+  m.omega_deg_s = s.opt_real(16);
+  m.delta_deg = s.opt_real(17);
+  m.gamma_deg = s.opt_real(18);
+  m.tau_x_n = s.opt_real(19);
+  m.solver_method = s.opt_text(20);
+  m.rtol = s.opt_real(21);
+  m.distance_m = s.opt_real(22);
+  m.time_s = s.opt_real(23);
+  m.energy_j = s.opt_real(24);
+  m.cot = s.opt_real(25);
+  m.mean_power_w = s.opt_real(26);
+  m.mean_speed_m_s = s.opt_real(27);
+  m.energy_balance_residual = s.opt_real(28);
+  r.sample_rows = s.opt_int64(29).value_or(0);
+  if (docs) {
+    r.request_json = s.text(kDocColumn);
+    r.normalized_request_json = s.text(kDocColumn + 1);
+    r.result_json = s.opt_text(kDocColumn + 2);
+  }
+  return r;
+}
+
+SweepRecord read_sweep(const sql::Statement& s) {
+  SweepRecord r;
+  r.id = s.text(0);
+  r.created_at = s.text(1);
+  r.updated_at = s.text(2);
+  r.status = parse_sweep_state(s.text(3)).value_or(SweepState::failed);
+  r.spec_json = s.text(4);
+  r.total = s.int64(5);
+  r.done = s.int64(6);
+  r.failed = s.int64(7);
+  r.message = s.text(8);
+  return r;
+}
+
+std::string index_of(const detail::FieldInfo& f) {
+  return f.name == "id" ? std::string("sqlite_autoindex_runs_1") : "runs_by_" + std::string(f.name);
+}
+
+std::string get_run_sql() {
+  return std::string("SELECT ") + kRunColumns + kDocColumns + " FROM runs r" + kDocJoin + " WHERE r.id = ?";
+}
+
+}  // namespace eelab::db::detail
