@@ -1,3 +1,8 @@
+// The PostgreSQL store (db/postgres_store.hpp), its opening and its writes: connecting,
+// migrating and taking the owner lock, each write's validation and its transaction, finish_run's
+// failure record in place of a result that cannot be stored, and the shared queue of
+// `eelab worker` (claim_run, is_cancelled, requeue_orphans). The store's state is
+// db/internal/postgres_store_impl.hpp; the reads are db/postgres_store_reads.cpp.
 #include "db/postgres_store.hpp"
 
 #include <atomic>
@@ -13,7 +18,10 @@
 #include <unordered_map>
 
 #include "db/internal/codec.hpp"
+#include "db/internal/postgres_pool.hpp"
+#include "db/internal/postgres_rows.hpp"
 #include "db/internal/postgres_schema.hpp"
+#include "db/internal/postgres_store_impl.hpp"
 #include "db/internal/query_plan.hpp"
 #include "db/internal/validation.hpp"
 #include "db/open_store.hpp"
@@ -28,167 +36,13 @@ using detail::check_samples;
 using detail::check_text;
 using detail::checked_tags;
 using detail::parse_document;
-
-constexpr const char* kRunColumns =
-    "r.id, r.robot, r.status, r.created_at, r.started_at, r.finished_at, r.version, r.request_hash, "
-    "r.idempotency_key, r.sweep_id, r.tags, r.note, r.message, "
-    "r.links, r.pattern, r.alpha_deg, r.omega_deg_s, r.delta_deg, r.gamma_deg, r.tau_x_n, r.solver_method, r.rtol, "
-    "r.distance_m, r.time_s, r.energy_j, r.cot, r.mean_power_w, r.mean_speed_m_s, r.energy_balance_residual, "
-    "(SELECT s.row_count FROM samples s WHERE s.run_id = r.id)";
-constexpr int kDocColumn = 30;
-constexpr const char* kDocColumns = ", d.request, d.normalized_request, d.result";
-constexpr const char* kDocJoin = " LEFT JOIN run_documents d ON d.run_id = r.id";
-constexpr const char* kSweepColumns = "id, created_at, updated_at, status, spec, total, done, failed, message";
-
-// Statement parameters as text (NULL as nullopt): PostgreSQL infers each one's type from the
-// column it meets; doubles are written with 17 significant digits, so they round-trip exactly.
-class Params {
- public:
-  Params& add(std::optional<std::string> v) {
-    values_.push_back(std::move(v));
-    return *this;
-  }
-  Params& add(const std::string& v) { return add(std::optional<std::string>(v)); }
-  Params& add(const char* v) { return add(std::optional<std::string>(v)); }
-  Params& add(std::int64_t v) { return add(std::to_string(v)); }
-  Params& add(const std::optional<std::int64_t>& v) { return v ? add(*v) : add(std::optional<std::string>()); }
-  Params& add(double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return add(std::string(buf));
-  }
-  Params& add(const std::optional<double>& v) { return v ? add(*v) : add(std::optional<std::string>()); }
-  Params& add(const sql::Value& v) {
-    switch (v.index()) {
-      case 1: return add(std::get<std::int64_t>(v));
-      case 2: return add(std::get<double>(v));
-      case 3: return add(std::get<std::string>(v));
-      default: return add(std::optional<std::string>());
-    }
-  }
-  pqxx::result exec(pqxx::transaction_base& tx, const std::string& sql) const {
-    std::vector<const char*> ptrs;
-    ptrs.reserve(values_.size());
-    for (const auto& v : values_) ptrs.push_back(v ? v->c_str() : nullptr);
-    return tx.exec_params(sql, pqxx::prepare::make_dynamic_params(ptrs));
-  }
-
- private:
-  std::vector<std::optional<std::string>> values_;
-};
-
-// The query plan's "?" placeholders as $1, $2, ... (outside quoted literals).
-std::string numbered(const std::string& sql) {
-  std::string out;
-  int n = 0;
-  bool quoted = false;
-  for (char c : sql) {
-    if (c == '\'') quoted = !quoted;
-    if (c == '?' && !quoted) {
-      out += '$';
-      out += std::to_string(++n);
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-std::optional<std::string> opt_text(const pqxx::field& f) {
-  return f.is_null() ? std::nullopt : std::optional<std::string>(f.c_str());
-}
-std::optional<double> opt_real(const pqxx::field& f) {
-  return f.is_null() ? std::nullopt : std::optional<double>(f.as<double>());
-}
-std::optional<std::int64_t> opt_int(const pqxx::field& f) {
-  return f.is_null() ? std::nullopt : std::optional<std::int64_t>(f.as<std::int64_t>());
-}
-
-RunRecord read_run(const pqxx::row& s, bool docs) {
-  RunRecord r;
-  r.id = s[0].c_str();
-  r.robot = s[1].c_str();
-  r.status = parse_run_state(s[2].c_str()).value_or(RunState::failed);
-  r.created_at = s[3].c_str();
-  r.started_at = opt_text(s[4]);
-  r.finished_at = opt_text(s[5]);
-  r.version = s[6].c_str();
-  r.request_hash = s[7].c_str();
-  r.idempotency_key = opt_text(s[8]);
-  r.sweep_id = opt_text(s[9]);
-  r.tags = detail::parse_tags(s[10].c_str());
-  r.note = s[11].c_str();
-  r.message = s[12].c_str();
-  auto& m = r.summary;
-  m.links = opt_int(s[13]);
-  m.pattern = opt_text(s[14]);
-  m.alpha_deg = opt_real(s[15]);
-  m.omega_deg_s = opt_real(s[16]);
-  m.delta_deg = opt_real(s[17]);
-  m.gamma_deg = opt_real(s[18]);
-  m.tau_x_n = opt_real(s[19]);
-  m.solver_method = opt_text(s[20]);
-  m.rtol = opt_real(s[21]);
-  m.distance_m = opt_real(s[22]);
-  m.time_s = opt_real(s[23]);
-  m.energy_j = opt_real(s[24]);
-  m.cot = opt_real(s[25]);
-  m.mean_power_w = opt_real(s[26]);
-  m.mean_speed_m_s = opt_real(s[27]);
-  m.energy_balance_residual = opt_real(s[28]);
-  r.sample_rows = opt_int(s[29]).value_or(0);
-  if (docs) {
-    r.request_json = s[kDocColumn].c_str();
-    r.normalized_request_json = s[kDocColumn + 1].c_str();
-    r.result_json = opt_text(s[kDocColumn + 2]);
-  }
-  return r;
-}
-
-SweepRecord read_sweep(const pqxx::row& s) {
-  SweepRecord r;
-  r.id = s[0].c_str();
-  r.created_at = s[1].c_str();
-  r.updated_at = s[2].c_str();
-  r.status = parse_sweep_state(s[3].c_str()).value_or(SweepState::failed);
-  r.spec_json = s[4].c_str();
-  r.total = s[5].as<std::int64_t>();
-  r.done = s[6].as<std::int64_t>();
-  r.failed = s[7].as<std::int64_t>();
-  r.message = s[8].c_str();
-  return r;
-}
+using detail::pg::Params;
+using detail::pg::Unrecorded;
+using detail::pg::UnrecordedSweep;
 
 // PostgreSQL text cannot hold NUL characters; SQLite's can. Refused here as bad input.
 void check_no_nul(const std::string& field, const std::string& value) {
   if (value.find('\0') != std::string::npos) throw ValidationError(field, "", "no NUL characters (U+0000)");
-}
-
-// A libpqxx exception as the store's error (db/errors.hpp); rethrows the store's own.
-[[noreturn]] void rethrow_as_store_error() {
-  try {
-    throw;
-  } catch (const StoreError&) {
-    throw;
-  } catch (const pqxx::broken_connection& e) {
-    throw DatabaseError(std::string("PostgreSQL: ") + e.what(), "the database server cannot be reached", true);
-  } catch (const pqxx::sql_error& e) {
-    const std::string state = e.sqlstate();
-    const std::string what = "PostgreSQL error " + state + ": " + e.what();
-    if (state == "40001" || state == "40P01" || state == "55P03" || state == "57014")
-      throw DatabaseError(what, "the write conflicted with another transaction or waited too long", true);
-    if (state == "53100") throw DatabaseError(what, "the disk or the store's size limit is full", false);
-    if (state == "25006") throw DatabaseError(what, "the database is read-only", false);
-    if (state == "54000" || state == "54001") throw DatabaseError(what, "a value is larger than the store's limit", false);
-    if (state.rfind("08", 0) == 0 || state.rfind("57P", 0) == 0 || state == "53300")
-      throw DatabaseError(what, "the database server cannot be reached or refuses connections", true);
-    if (state.rfind("23", 0) == 0) throw DatabaseError(what, "the write conflicts with the stored data", false);
-    throw DatabaseError(what, "a database error", false);
-  } catch (const pqxx::in_doubt_error& e) {
-    throw DatabaseError(std::string("PostgreSQL: ") + e.what(), "the connection was lost during a commit", true);
-  } catch (const pqxx::failure& e) {
-    throw DatabaseError(std::string("PostgreSQL: ") + e.what(), "a database error", false);
-  }
 }
 
 template <class T>
@@ -218,239 +72,9 @@ std::future<T> as_future(F fn) {
   return p.get_future();
 }
 
-struct Unrecorded {
-  std::string finished_at, message;
-};
-struct UnrecordedSweep {
-  std::string status, updated_at;
-  std::optional<std::string> message;
-};
-
 }  // namespace
 
 // -----------------------------------------------------------------------------------------------
-struct PostgresStore::Impl {
-  std::string url;
-  PostgresOptions options;
-  int schema_version = 0;
-  detail::IdGenerator ids;
-  std::int64_t owner_key = 0;
-  std::unique_ptr<pqxx::connection> owner_conn;  // holds pg_advisory_lock(owner_key)
-
-  std::mutex pool_mutex;
-  std::condition_variable pool_ready;
-  std::vector<std::unique_ptr<pqxx::connection>> idle;
-  std::size_t open_connections = 0;
-
-  std::mutex progress_mutex;
-  std::unordered_map<std::string, RunProgress> progress;
-
-  std::mutex unrecorded_mutex;
-  std::condition_variable retry_wake;
-  std::map<std::string, Unrecorded> unrecorded;
-  std::map<std::string, UnrecordedSweep> unrecorded_sweeps;
-  bool stopping = false;
-  std::thread retry_thread;
-
-  ~Impl() {
-    {
-      std::lock_guard lock(unrecorded_mutex);
-      stopping = true;
-    }
-    retry_wake.notify_all();
-    if (retry_thread.joinable()) retry_thread.join();
-  }
-
-  // --- connections --------------------------------------------------------------------------
-  class Lease {
-   public:
-    Lease(Impl& impl, std::unique_ptr<pqxx::connection> c) : impl_(impl), c_(std::move(c)) {}
-    ~Lease() { impl_.give_back(std::move(c_)); }
-    pqxx::connection& operator*() { return *c_; }
-    void drop() { c_.reset(); }  // broken: not back into the pool
-
-   private:
-    Impl& impl_;
-    std::unique_ptr<pqxx::connection> c_;
-  };
-
-  Lease acquire() {
-    std::unique_lock lock(pool_mutex);
-    if (!pool_ready.wait_for(lock, options.acquire_timeout,
-                             [&] { return !idle.empty() || open_connections < options.max_connections; }))
-      throw DatabaseError("PostgreSQL: no pooled connection free within the acquire timeout",
-                          "every connection to the database is busy", true);
-    if (!idle.empty()) {
-      auto c = std::move(idle.back());
-      idle.pop_back();
-      return Lease(*this, std::move(c));
-    }
-    ++open_connections;
-    lock.unlock();
-    try {
-      return Lease(*this, std::make_unique<pqxx::connection>(url));
-    } catch (...) {
-      {
-        std::lock_guard relock(pool_mutex);
-        --open_connections;
-      }
-      pool_ready.notify_one();
-      rethrow_as_store_error();
-    }
-  }
-
-  void give_back(std::unique_ptr<pqxx::connection> c) {
-    {
-      std::lock_guard lock(pool_mutex);
-      if (c && c->is_open()) idle.push_back(std::move(c));
-      else --open_connections;
-    }
-    pool_ready.notify_one();
-  }
-
-  // Runs fn(tx) in one transaction on a pooled connection and commits; errors as db/errors.hpp.
-  template <class F>
-  auto transact(F fn) -> decltype(fn(std::declval<pqxx::work&>())) {
-    Lease c = acquire();
-    try {
-      pqxx::work tx(*c);
-      if constexpr (std::is_void_v<decltype(fn(tx))>) {
-        fn(tx);
-        tx.commit();
-      } else {
-        auto out = fn(tx);
-        tx.commit();
-        return out;
-      }
-    } catch (const pqxx::broken_connection&) {
-      c.drop();
-      rethrow_as_store_error();
-    } catch (...) {
-      rethrow_as_store_error();
-    }
-  }
-  template <class F>
-  auto read(F fn) {
-    return transact(std::move(fn));  // a read-only use of the same path: one snapshot per call
-  }
-
-  // --- memory-only state --------------------------------------------------------------------
-  void attach(RunRecord& r) {
-    {
-      std::lock_guard lock(unrecorded_mutex);
-      if (auto it = unrecorded.find(r.id); it != unrecorded.end() && !is_terminal(r.status)) {
-        r.status = RunState::failed;
-        r.finished_at = it->second.finished_at;
-        r.message = it->second.message;
-        r.result_json.reset();
-        r.sample_rows = 0;
-        return;
-      }
-    }
-    if (r.status != RunState::running) return;
-    std::lock_guard lock(progress_mutex);
-    if (auto it = progress.find(r.id); it != progress.end()) r.progress = it->second;
-  }
-  void attach(SweepRecord& s) {
-    std::lock_guard lock(unrecorded_mutex);
-    if (auto it = unrecorded_sweeps.find(s.id);
-        it != unrecorded_sweeps.end() && (s.status == SweepState::queued || s.status == SweepState::running)) {
-      s.status = parse_sweep_state(it->second.status).value_or(SweepState::failed);
-      s.updated_at = it->second.updated_at;
-      if (it->second.message) s.message = *it->second.message;
-    }
-  }
-  void drop_progress(const std::string& id) {
-    std::lock_guard lock(progress_mutex);
-    progress.erase(id);
-  }
-
-  // --- writes -------------------------------------------------------------------------------
-  // A run recorded `failed` without result, summary or samples; no change once it has finished.
-  // A point of a sweep on the shared queue that has ended: counted in its sweep in the
-  // transaction that ends it (so exactly once); the sweep completes with its last point.
-  static void count_in_sweep(pqxx::work& tx, const std::string& id, const std::string& status, const std::string& at) {
-    Params().add(status).add(at).add(id).exec(
-        tx, "UPDATE sweeps s SET done = s.done + 1, failed = s.failed + CASE WHEN $1 IN ('diverged', 'failed') "
-            "THEN 1 ELSE 0 END, updated_at = $2, status = CASE WHEN s.done + 1 >= s.total THEN 'completed' "
-            "ELSE 'running' END FROM runs r WHERE r.id = $3 AND r.runner = 'pool' AND s.id = r.sweep_id "
-            "AND s.status IN ('queued', 'running')");
-  }
-
-  static void write_failure(pqxx::work& tx, const std::string& id, const std::string& finished_at,
-                            const std::string& message) {
-    const auto r = Params()
-                       .add(finished_at)
-                       .add(message)
-                       .add(id)
-                       .exec(tx,
-                             "UPDATE runs SET status = 'failed', finished_at = $1, message = $2, distance_m = NULL, "
-                             "time_s = NULL, energy_j = NULL, cot = NULL, mean_power_w = NULL, mean_speed_m_s = NULL, "
-                             "energy_balance_residual = NULL WHERE id = $3 AND status IN ('queued', 'running') "
-                             "RETURNING id");
-    if (!r.empty()) count_in_sweep(tx, id, "failed", finished_at);
-  }
-
-  void keep_unrecorded(const std::string& id, Unrecorded u) {
-    {
-      std::lock_guard lock(unrecorded_mutex);
-      unrecorded[id] = std::move(u);
-    }
-    retry_wake.notify_all();
-  }
-
-  // The retry thread: writes kept failures once the database takes them.
-  void retry_loop() {
-    std::unique_lock lock(unrecorded_mutex);
-    while (!stopping) {
-      retry_wake.wait_for(lock, options.retry_interval, [&] { return stopping; });
-      if (stopping) return;
-      if (unrecorded.empty() && unrecorded_sweeps.empty()) continue;
-      auto runs = unrecorded;
-      auto sweeps = unrecorded_sweeps;
-      lock.unlock();
-      std::vector<std::string> done_runs, done_sweeps;
-      for (const auto& entry : runs) {  // (no structured bindings: clang 14 cannot capture them)
-        const std::string& id = entry.first;
-        const Unrecorded& u = entry.second;
-        try {
-          transact([&](pqxx::work& tx) { write_failure(tx, id, u.finished_at, u.message); });
-          done_runs.push_back(id);
-        } catch (const std::exception&) {  // not yet: the next round
-        }
-      }
-      for (const auto& entry : sweeps) {
-        const std::string& id = entry.first;
-        const UnrecordedSweep& u = entry.second;
-        try {
-          transact([&](pqxx::work& tx) {
-            Params().add(u.status).add(u.message).add(u.updated_at).add(id).exec(
-                tx, "UPDATE sweeps SET status = $1, message = coalesce($2, message), updated_at = $3 "
-                    "WHERE id = $4 AND status IN ('queued', 'running')");
-          });
-          done_sweeps.push_back(id);
-        } catch (const std::exception&) {
-        }
-      }
-      lock.lock();
-      for (const auto& id : done_runs) unrecorded.erase(id);
-      for (const auto& id : done_sweeps) unrecorded_sweeps.erase(id);
-    }
-  }
-
-  RunRecord load(pqxx::work& tx, const std::string& id) {
-    const auto rows = Params().add(id).exec(
-        tx, std::string("SELECT ") + kRunColumns + kDocColumns + " FROM runs r" + kDocJoin + " WHERE r.id = $1");
-    if (rows.empty()) throw NotFoundError("run", id);
-    return read_run(rows[0], true);
-  }
-
-  [[noreturn]] static void refuse(pqxx::work& tx, const std::string& id, const char* wanted) {
-    const auto rows = Params().add(id).exec(tx, "SELECT status FROM runs WHERE id = $1");
-    if (rows.empty()) throw NotFoundError("run", id);
-    throw ConflictError("run " + id + " is " + std::string(rows[0][0].c_str()) + ", not " + wanted);
-  }
-};
 
 // -----------------------------------------------------------------------------------------------
 PostgresStore::PostgresStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -464,6 +88,7 @@ std::unique_ptr<PostgresStore> PostgresStore::open(const std::string& url, Postg
   auto impl = std::make_unique<Impl>();
   impl->url = url;
   impl->options = options;
+  impl->pool.configure(url, options.max_connections, options.acquire_timeout);
   const std::string shown = redacted_url(url);
   try {
     impl->owner_conn = std::make_unique<pqxx::connection>(url);
@@ -654,74 +279,6 @@ void PostgresStore::update_progress(const std::string& id, const RunProgress& pr
   impl_->progress[id] = progress;
 }
 
-std::optional<RunRecord> PostgresStore::get_run(const std::string& id) const {
-  auto rec = impl_->read([&](pqxx::work& tx) -> std::optional<RunRecord> {
-    const auto rows = Params().add(id).exec(
-        tx, std::string("SELECT ") + kRunColumns + kDocColumns + " FROM runs r" + kDocJoin + " WHERE r.id = $1");
-    if (rows.empty()) return std::nullopt;
-    return read_run(rows[0], true);
-  });
-  if (rec) impl_->attach(*rec);
-  return rec;
-}
-
-RunPage PostgresStore::list_runs(const RunQuery& query) const {
-  const detail::ListPlan plan = detail::plan_list(query, detail::TextSearch::ilike);
-  const std::string select = std::string("SELECT ") + kRunColumns + (query.include_documents ? kDocColumns : "") +
-                             " FROM runs r" + (query.include_documents ? kDocJoin : "");
-  const bool resume_in_null_phase = plan.cursor && plan.cursor->null_phase;
-  std::vector<std::string> conditions = plan.conditions;
-  std::vector<sql::Value> binds = plan.binds;
-  if (plan.tag) {
-    conditions.push_back("EXISTS (SELECT 1 FROM run_tags t WHERE t.tag = ? AND t.run_id = r.id)");
-    binds.push_back(*plan.tag);
-  }
-  RunPage page;
-  std::size_t value_rows = 0;
-  impl_->read([&](pqxx::work& tx) {
-    {
-      Params p;
-      for (const auto& v : binds) p.add(v);
-      page.total = p.exec(tx, numbered("SELECT count(*) FROM runs r" + detail::where_clause(conditions)))[0][0].as<std::int64_t>();
-    }
-    const std::size_t want = plan.limit + 1;
-    for (const auto& phase : detail::page_phases(plan, conditions, true)) {
-      if (!phase.with_values && page.items.size() >= want) break;
-      Params p;
-      for (const auto& v : binds) p.add(v);
-      for (const auto& v : phase.binds) p.add(v);
-      p.add(static_cast<std::int64_t>(want - page.items.size()));
-      for (const auto& row : p.exec(tx, numbered(select + phase.sql))) page.items.push_back(read_run(row, query.include_documents));
-      if (phase.with_values) value_rows = page.items.size();
-    }
-  });
-  if (page.items.size() > plan.limit) {
-    page.items.resize(plan.limit);
-    const std::size_t last = plan.limit - 1;
-    page.next_cursor =
-        detail::encode_cursor(detail::cursor_after(page.items[last], plan, resume_in_null_phase || last >= value_rows));
-  }
-  for (auto& item : page.items) impl_->attach(item);
-  return page;
-}
-
-std::optional<SampleTable> PostgresStore::get_samples(const std::string& id) const {
-  return impl_->read([&](pqxx::work& tx) -> std::optional<SampleTable> {
-    const auto rows = Params().add(id).exec(tx, "SELECT columns, row_count, data FROM samples WHERE run_id = $1");
-    if (rows.empty()) return std::nullopt;
-    SampleTable t;
-    const json cols = json::parse(rows[0][0].c_str(), nullptr, false);
-    if (cols.is_array())
-      for (const auto& c : cols) t.columns.push_back(c.get<std::string>());
-    const pqxx::binarystring data(rows[0][2]);
-    if (data.size() % 8 != 0 || (!t.columns.empty() && data.size() / 8 != rows[0][1].as<std::size_t>() * t.columns.size()))
-      throw DatabaseError("PostgreSQL: samples of run " + id + " do not match their row count", "the stored data is damaged",
-                          false);
-    t.values = detail::unpack_doubles(data.data(), data.size());
-    return t;
-  });
-}
-
 RunRecord PostgresStore::patch_run(const std::string& id, const RunPatch& patch) {
   std::optional<std::vector<std::string>> tags;
   if (patch.tags) tags = checked_tags(*patch.tags);
@@ -840,30 +397,6 @@ std::future<void> PostgresStore::update_sweep(const std::string& id, SweepUpdate
   return ready_void();
 }
 
-std::optional<SweepRecord> PostgresStore::get_sweep(const std::string& id) const {
-  auto rec = impl_->read([&](pqxx::work& tx) -> std::optional<SweepRecord> {
-    const auto rows = Params().add(id).exec(tx, std::string("SELECT ") + kSweepColumns + " FROM sweeps WHERE id = $1");
-    if (rows.empty()) return std::nullopt;
-    return read_sweep(rows[0]);
-  });
-  if (rec) impl_->attach(*rec);
-  return rec;
-}
-
-std::vector<SweepRecord> PostgresStore::list_sweeps(std::size_t limit) const {
-  if (limit < 1 || limit > kMaxListLimit)
-    throw QueryError("limit", std::to_string(limit), "1 <= limit <= " + std::to_string(kMaxListLimit));
-  auto out = impl_->read([&](pqxx::work& tx) {
-    std::vector<SweepRecord> v;
-    for (const auto& row : Params().add(static_cast<std::int64_t>(limit)).exec(
-             tx, std::string("SELECT ") + kSweepColumns + " FROM sweeps ORDER BY created_at DESC, id DESC LIMIT $1::bigint"))
-      v.push_back(read_sweep(row));
-    return v;
-  });
-  for (auto& s : out) impl_->attach(s);
-  return out;
-}
-
 std::future<void> PostgresStore::put_sweep_report(const std::string& id, std::string report_json) {
   parse_document("report", report_json);
   check_no_nul("report", report_json);
@@ -874,14 +407,6 @@ std::future<void> PostgresStore::put_sweep_report(const std::string& id, std::st
           tx, "INSERT INTO sweep_reports (sweep_id, report) VALUES ($1, $2) "
               "ON CONFLICT (sweep_id) DO UPDATE SET report = EXCLUDED.report");
     });
-  });
-}
-
-std::optional<std::string> PostgresStore::get_sweep_report(const std::string& id) const {
-  return impl_->read([&](pqxx::work& tx) -> std::optional<std::string> {
-    const auto rows = Params().add(id).exec(tx, "SELECT report FROM sweep_reports WHERE sweep_id = $1");
-    if (rows.empty()) return std::nullopt;
-    return std::string(rows[0][0].c_str());
   });
 }
 
@@ -932,22 +457,6 @@ std::int64_t PostgresStore::requeue_orphans() {
     }
     return n;
   });
-}
-
-bool PostgresStore::integrity_check(std::vector<std::string>* problems) const {
-  std::vector<std::string> found = impl_->read([](pqxx::work& tx) {
-    std::vector<std::string> f;
-    for (const auto& row : tx.exec("SELECT run_id FROM run_documents d WHERE NOT EXISTS (SELECT 1 FROM runs r WHERE r.id = d.run_id)"))
-      f.push_back(std::string("run_documents row without a run: ") + row[0].c_str());
-    for (const auto& row : tx.exec("SELECT id FROM runs r WHERE NOT EXISTS (SELECT 1 FROM run_documents d WHERE d.run_id = r.id)"))
-      f.push_back(std::string("run without its documents: ") + row[0].c_str());
-    for (const auto& row : tx.exec(
-             "SELECT run_id FROM samples WHERE length(data) <> 8 * row_count * json_array_length(columns::json)"))
-      f.push_back(std::string("samples whose size does not match their row count: run ") + row[0].c_str());
-    return f;
-  });
-  if (problems) *problems = found;
-  return found.empty();
 }
 
 }  // namespace eelab::db

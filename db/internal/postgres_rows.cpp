@@ -1,0 +1,112 @@
+// Row mapping of the PostgreSQL store (see db/internal/postgres_rows.hpp).
+#include "db/internal/postgres_rows.hpp"
+
+#include <cstdio>
+
+#include "db/internal/validation.hpp"
+
+namespace eelab::db::detail::pg {
+
+Params& Params::add(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return add(std::string(buf));
+}
+Params& Params::add(const sql::Value& v) {
+  switch (v.index()) {
+    case 1: return add(std::get<std::int64_t>(v));
+    case 2: return add(std::get<double>(v));
+    case 3: return add(std::get<std::string>(v));
+    default: return add(std::optional<std::string>());
+  }
+}
+pqxx::result Params::exec(pqxx::transaction_base& tx, const std::string& sql) const {
+  std::vector<const char*> ptrs;
+  ptrs.reserve(values_.size());
+  for (const auto& v : values_) ptrs.push_back(v ? v->c_str() : nullptr);
+  return tx.exec_params(sql, pqxx::prepare::make_dynamic_params(ptrs));
+}
+
+// The query plan's "?" placeholders as $1, $2, ... (outside quoted literals).
+std::string numbered(const std::string& sql) {
+  std::string out;
+  int n = 0;
+  bool quoted = false;
+  for (char c : sql) {
+    if (c == '\'') quoted = !quoted;
+    if (c == '?' && !quoted) {
+      out += '$';
+      out += std::to_string(++n);
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::optional<std::string> opt_text(const pqxx::field& f) {
+  return f.is_null() ? std::nullopt : std::optional<std::string>(f.c_str());
+}
+std::optional<double> opt_real(const pqxx::field& f) {
+  return f.is_null() ? std::nullopt : std::optional<double>(f.as<double>());
+}
+std::optional<std::int64_t> opt_int(const pqxx::field& f) {
+  return f.is_null() ? std::nullopt : std::optional<std::int64_t>(f.as<std::int64_t>());
+}
+
+RunRecord read_run(const pqxx::row& s, bool docs) {
+  RunRecord r;
+  r.id = s[0].c_str();
+  r.robot = s[1].c_str();
+  r.status = parse_run_state(s[2].c_str()).value_or(RunState::failed);
+  r.created_at = s[3].c_str();
+  r.started_at = opt_text(s[4]);
+  r.finished_at = opt_text(s[5]);
+  r.version = s[6].c_str();
+  r.request_hash = s[7].c_str();
+  r.idempotency_key = opt_text(s[8]);
+  r.sweep_id = opt_text(s[9]);
+  r.tags = parse_tags(s[10].c_str());
+  r.note = s[11].c_str();
+  r.message = s[12].c_str();
+  auto& m = r.summary;
+  m.links = opt_int(s[13]);
+  m.pattern = opt_text(s[14]);
+  m.alpha_deg = opt_real(s[15]);
+  m.omega_deg_s = opt_real(s[16]);
+  m.delta_deg = opt_real(s[17]);
+  m.gamma_deg = opt_real(s[18]);
+  m.tau_x_n = opt_real(s[19]);
+  m.solver_method = opt_text(s[20]);
+  m.rtol = opt_real(s[21]);
+  m.distance_m = opt_real(s[22]);
+  m.time_s = opt_real(s[23]);
+  m.energy_j = opt_real(s[24]);
+  m.cot = opt_real(s[25]);
+  m.mean_power_w = opt_real(s[26]);
+  m.mean_speed_m_s = opt_real(s[27]);
+  m.energy_balance_residual = opt_real(s[28]);
+  r.sample_rows = opt_int(s[29]).value_or(0);
+  if (docs) {
+    r.request_json = s[kDocColumn].c_str();
+    r.normalized_request_json = s[kDocColumn + 1].c_str();
+    r.result_json = opt_text(s[kDocColumn + 2]);
+  }
+  return r;
+}
+
+SweepRecord read_sweep(const pqxx::row& s) {
+  SweepRecord r;
+  r.id = s[0].c_str();
+  r.created_at = s[1].c_str();
+  r.updated_at = s[2].c_str();
+  r.status = parse_sweep_state(s[3].c_str()).value_or(SweepState::failed);
+  r.spec_json = s[4].c_str();
+  r.total = s[5].as<std::int64_t>();
+  r.done = s[6].as<std::int64_t>();
+  r.failed = s[7].as<std::int64_t>();
+  r.message = s[8].c_str();
+  return r;
+}
+
+}  // namespace eelab::db::detail::pg
