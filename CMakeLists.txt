@@ -112,6 +112,7 @@ add_library(eelab_server
   server/stream_message.cpp
   server/stream_service.cpp
   server/sweep_results.cpp
+  server/sweep_scheduler.cpp
   server/sweep_service.cpp
   server/optimization_service.cpp)
 target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep eelab_optimize Boost::headers Threads::Threads)

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
-#include <system_error>
 
 #include "api/field_reader.hpp"
 #include "api/run_request_json.hpp"
@@ -40,7 +39,7 @@ std::vector<sweep::Point> grid_of(const json& spec) {
 }  // namespace
 
 SweepService::SweepService(db::Store& store, const ServerConfig& config, CpuBudget* cpu)
-    : cpu_(cpu), store_(store), config_(config) {}
+    : cpu_(cpu), store_(store), config_(config), scheduler_(store, config) {}
 
 sweep::Runner SweepService::runner() const {
   return [cpu = cpu_](const RunSpec& spec, const RunHooks& hooks) {
@@ -51,18 +50,7 @@ sweep::Runner SweepService::runner() const {
 
 SweepService::~SweepService() { shutdown(); }
 
-void SweepService::shutdown() {
-  std::map<std::string, std::shared_ptr<Live>> live;
-  {
-    std::lock_guard lock(mutex_);
-    stopping_ = true;
-    live = live_;
-    for (auto& [id, l] : live) l->cancel = true;
-  }
-  turn_.notify_all();
-  for (auto& [id, l] : live)
-    if (l->thread.joinable()) l->thread.join();
-}
+void SweepService::shutdown() { scheduler_.shutdown(); }
 
 void SweepService::add_routes(Router& r) {
   r.add("POST", "/api/v1/sweeps", [this](HttpRequest& q) { return create(q); });
@@ -90,10 +78,9 @@ json SweepService::document(const db::SweepRecord& rec) const {
               {"runs", "/api/v1/runs?sweep_id=" + rec.id},
               {"results", "/api/v1/sweeps/" + rec.id + "/results"}};
   if (is_paper(spec)) doc["report"] = "/api/v1/sweeps/" + rec.id + "/report";
-  std::lock_guard lock(mutex_);
-  if (auto it = live_.find(rec.id); it != live_.end() && !it->second->finished) {
-    doc["runs_per_s"] = it->second->runs_per_s.load();
-    const double eta = it->second->eta_s.load();
+  if (const auto rate = scheduler_.rate(rec.id)) {
+    doc["runs_per_s"] = rate->runs_per_s;
+    const double eta = rate->eta_s;
     doc["eta_s"] = eta >= 0 ? json(eta) : json(nullptr);
   } else {
     doc["runs_per_s"] = nullptr;
@@ -125,28 +112,25 @@ void SweepService::store_row(const std::string& sweep_id, const sweep::Point& p,
   store_.update_sweep(sweep_id, u);
 }
 
-std::optional<HttpResponse> SweepService::admit() {
-  std::lock_guard lock(mutex_);
-  if (stopping_) return problem_response(503, "Stopping", "the server is stopping");
-  // Join the threads of sweeps that have ended.
-  for (auto it = live_.begin(); it != live_.end();) {
-    if (it->second->finished) {
-      it->second->thread.join();
-      it = live_.erase(it);
-    } else {
-      ++it;
-    }
+HttpResponse SweepService::refusal_response(const SweepScheduler::Refusal& r, const std::string& id) const {
+  using Kind = SweepScheduler::Refusal::Kind;
+  switch (r.kind) {
+    case Kind::stopping: return problem_response(503, "Stopping", "the server is stopping");
+    case Kind::already_queued:
+      return problem_response(409, "Sweep already queued", "sweep " + id + " is already queued or running");
+    case Kind::no_thread: return problem_response(503, "Busy", "sweep " + id + " could not be started: " + r.reason);
+    case Kind::too_many: break;
   }
-  return too_many();
+  auto resp = problem_response(503, "Too many sweeps",
+                               std::to_string(r.pending) + " sweeps are queued or running (at most " +
+                                   std::to_string(config_.max_pending_sweeps) + ", --max-pending-sweeps)");
+  resp.set_header("Retry-After", "10");
+  return resp;
 }
 
-std::optional<HttpResponse> SweepService::too_many() const {
-  if (pending() < static_cast<std::size_t>(config_.max_pending_sweeps)) return std::nullopt;
-  auto r = problem_response(503, "Too many sweeps",
-                            std::to_string(pending()) + " sweeps are queued or running (at most " +
-                                std::to_string(config_.max_pending_sweeps) + ", --max-pending-sweeps)");
-  r.set_header("Retry-After", "10");
-  return r;
+std::optional<HttpResponse> SweepService::admit() {
+  if (auto refused = scheduler_.admit()) return refusal_response(*refused, "");
+  return std::nullopt;
 }
 
 HttpResponse SweepService::start(const json& spec, std::size_t total, Work work) {
@@ -161,99 +145,12 @@ HttpResponse SweepService::start(const json& spec, std::size_t total, Work work)
 HttpResponse SweepService::launch(const db::SweepRecord& rec, Work work, std::optional<db::SweepUpdate> requeue) {
   const std::string id = rec.id;
   const bool resumed = requeue.has_value();
-  auto live = std::make_shared<Live>();
-  {
-    // The thread is made under the lock too: it waits for this lock first, so `live->thread` is
-    // assigned before anyone (admit, shutdown) can see the sweep finished and join it.
-    std::lock_guard lock(mutex_);
-    std::optional<HttpResponse> refused;
-    if (stopping_) refused = problem_response(503, "Stopping", "the server is stopping");
-    else if (auto it = live_.find(id); it != live_.end() && !it->second->finished)
-      refused = problem_response(409, "Sweep already queued", "sweep " + id + " is already queued or running");
-    else refused = too_many();  // admit() checked before the record existed; another POST may have come since
-    if (refused) {
-      if (!resumed) {  // the new record must not stay queued
-        db::SweepUpdate u;
-        u.status = db::SweepState::cancelled;
-        u.message = "not started: the server refused it (HTTP " + std::to_string(refused->status) + ")";
-        store_.update_sweep(id, u).get();
-      }
-      return *refused;
-    }
-    if (resumed) store_.update_sweep(id, *requeue).get();  // status queued, counts from the stored runs
-    if (auto it = live_.find(id); it != live_.end()) {  // the thread of its earlier run has ended
-      it->second->thread.join();
-      live_.erase(it);
-    }
-    try {
-      live->thread = std::thread([this, id, live, work = std::move(work)] { run_queued(id, *live, work); });
-    } catch (const std::system_error& e) {  // no thread: the sweep never enters the queue
-      db::SweepUpdate u;
-      u.status = db::SweepState::failed;
-      u.message = std::string("no thread to run it: ") + e.what();
-      store_.update_sweep(id, u).get();
-      return problem_response(503, "Busy", "sweep " + id + " could not be started: " + e.what());
-    }
-    live_[id] = live;
-    waiting_.push_back(id);
-  }
+  if (auto refused = scheduler_.launch(rec, std::move(work), std::move(requeue))) return refusal_response(*refused, id);
   store_.flush();
   const auto now = store_.get_sweep(id);
   auto resp = json_response(resumed ? 200 : 201, document(now ? *now : rec));
   if (!resumed) resp.set_header("Location", "/api/v1/sweeps/" + id);
   return resp;
-}
-
-void SweepService::run_queued(const std::string& id, Live& live, const Work& work) {
-  bool go = false;
-  {
-    // Wait for this sweep's turn: the oldest queued one takes the next free slot.
-    std::unique_lock lock(mutex_);
-    turn_.wait(lock, [&] { return live.cancel || (running_ < config_.max_sweeps && waiting_.front() == id); });
-    waiting_.erase(std::find(waiting_.begin(), waiting_.end(), id));
-    if (!live.cancel) {
-      ++running_;
-      go = true;
-    }
-  }
-  turn_.notify_all();  // the next in line may be at the front now
-  db::SweepUpdate fin;
-  fin.status = db::SweepState::cancelled;  // before it started, unless it runs below
-  if (go) {
-    try {
-      db::SweepUpdate started;
-      started.status = db::SweepState::running;
-      store_.update_sweep(id, started);
-      fin.status = work(id, live) ? db::SweepState::cancelled : db::SweepState::completed;
-    } catch (const db::DatabaseError& e) {  // the store cannot take the points: the rest can be resumed
-      fin.status = db::SweepState::failed;
-      fin.message = "failed: a point could not be stored: " + e.cause() + " (" + e.what() + "); POST /api/v1/sweeps/" + id +
-                    "/resume runs the rest";
-    } catch (const std::exception& e) {  // a store error, a run that threw past the engine
-      fin.status = db::SweepState::failed;
-      fin.message = std::string("failed: ") + e.what();
-    }
-    {
-      std::lock_guard lock(mutex_);
-      --running_;
-    }
-    turn_.notify_all();
-  }
-  if (fin.status == db::SweepState::cancelled) {
-    std::lock_guard lock(mutex_);
-    fin.message = stopping_ ? "cancelled: the server stopped; POST /api/v1/sweeps/" + id + "/resume runs the rest"
-                            : std::string("cancelled on request");
-  }
-  try {
-    store_.update_sweep(id, fin).get();
-  } catch (const std::exception& e) {  // the store is failing: say so, never take the server down
-    std::fprintf(stderr, "eelab serve: sweep %s: its final status was not stored: %s\n", id.c_str(), e.what());
-  }
-  live.finished = true;
-}
-
-std::size_t SweepService::pending() const {
-  return static_cast<std::size_t>(std::count_if(live_.begin(), live_.end(), [](const auto& kv) { return !kv.second->finished; }));
 }
 
 SweepService::ProgressHook SweepService::progress_hook(Live& live) {
@@ -481,17 +378,8 @@ HttpResponse SweepService::cancel(HttpRequest& req) {
   const std::string id = req.params["id"];
   const auto rec = store_.get_sweep(id);
   if (!rec) return no_sweep(id);
-  std::shared_ptr<Live> live;
-  {
-    std::lock_guard lock(mutex_);
-    if (auto it = live_.find(id); it != live_.end() && !it->second->finished) live = it->second;
-  }
-  if (!live) return problem_response(409, "Sweep not running", "sweep " + id + " is " + db::to_string(rec->status));
-  {
-    std::lock_guard lock(mutex_);
-    live->cancel = true;
-  }
-  turn_.notify_all();  // a queued sweep stops waiting
+  if (!scheduler_.cancel(id))
+    return problem_response(409, "Sweep not running", "sweep " + id + " is " + db::to_string(rec->status));
   return json_response(200, document(*rec));
 }
 

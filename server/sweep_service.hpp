@@ -13,22 +13,21 @@
 //
 // Sweeps run one at a time (--max-sweeps), each on --workers threads, in the order they were
 // created; the others wait with status queued. More than --max-pending-sweeps queued or
-// running sweeps get 503.
+// running sweeps get 503. The scheduling (queue, turns, threads, cancellation) is
+// server/sweep_scheduler, which knows no HTTP; this file holds the handlers, each sweep's Work
+// (running its points and storing each finished one) and the documents.
 
-#include <atomic>
-#include <condition_variable>
-#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <thread>
 
 #include "db/store.hpp"
 #include "server/cpu_budget.hpp"
 #include "server/router.hpp"
 #include "server/server_config.hpp"
+#include "server/sweep_scheduler.hpp"
 #include "sweep/engine.hpp"
 
 namespace eelab::server {
@@ -51,15 +50,8 @@ class SweepService {
   HttpResponse resume(HttpRequest& req);
 
  private:
-  struct Live {
-    std::atomic<bool> cancel{false};
-    std::atomic<double> runs_per_s{0}, eta_s{-1};
-    std::atomic<bool> finished{false};
-    std::thread thread;
-  };
-  // What a sweep's thread does: runs the points, calling store_row for each finished one;
-  // returns whether it was cancelled (an exception marks the sweep failed).
-  using Work = std::function<bool(const std::string& id, Live& live)>;
+  using Live = SweepScheduler::Live;
+  using Work = SweepScheduler::Work;  // runs the points, calling store_row for each finished one
 
   using ProgressHook = std::function<void(const sweep::Progress&)>;
 
@@ -68,11 +60,11 @@ class SweepService {
   std::optional<HttpResponse> admit();
   // Records a new sweep (queued) and launches it: 201.
   HttpResponse start(const nlohmann::json& spec, std::size_t total, Work work);
-  // Queues the recorded sweep and starts its thread (run_queued): 201 with the sweep's document,
-  // or 200 for a resumed one, whose `requeue` update (status queued, counts) is applied first.
+  // Hands the recorded sweep to the scheduler: 201 with the sweep's document, or 200 for a
+  // resumed one, whose `requeue` update (status queued, counts) is applied first.
   HttpResponse launch(const db::SweepRecord& rec, Work work, std::optional<db::SweepUpdate> requeue);
-  // The sweep's thread: waits for its turn, runs `work`, stores the final status.
-  void run_queued(const std::string& id, Live& live, const Work& work);
+  // The problem document of a refusal (503, or 409 for a sweep already queued).
+  HttpResponse refusal_response(const SweepScheduler::Refusal& r, const std::string& id) const;
   // Runs the grid's points at the indices `todo`, storing each finished one.
   Work grid_work(std::vector<sweep::Point> points, std::vector<std::size_t> todo);
   std::optional<HttpResponse> load_grid(const db::SweepRecord& rec, std::vector<sweep::Point>& points) const;  // 409 if unreadable
@@ -82,18 +74,11 @@ class SweepService {
   unsigned jobs() const;                   // threads of one sweep (--workers)
   sweep::Runner runner() const;            // simulate, holding a CPU slot
   CpuBudget* cpu_;
-  std::size_t pending() const;             // queued or running sweeps; call with mutex_ held
-  std::optional<HttpResponse> too_many() const;  // 503 at --max-pending-sweeps; call with mutex_ held
 
   db::Store& store_;
   const ServerConfig& config_;
-  mutable std::mutex mutex_;
   std::mutex resume_mutex_;  // resumes one at a time
-  std::map<std::string, std::shared_ptr<Live>> live_;
-  std::deque<std::string> waiting_;  // queued sweeps, oldest first
-  int running_ = 0;
-  std::condition_variable turn_;     // a slot freed, a sweep was cancelled or the server stops
-  bool stopping_ = false;
+  SweepScheduler scheduler_;  // last: its threads (running this service's Work) end first
 };
 
 }  // namespace eelab::server
