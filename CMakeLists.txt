@@ -112,6 +112,7 @@ add_library(eelab_server
   server/stream_message.cpp
   server/stream_service.cpp
   server/sweep_results.cpp
+  server/sweep_scheduler.cpp
   server/sweep_service.cpp
   server/optimization_service.cpp)
 target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep eelab_optimize Boost::headers Threads::Threads)
@@ -124,7 +125,12 @@ add_library(eelab_db
   db/run_query.cpp
   db/open_store.cpp
   db/sqlite_store.cpp
+  db/sqlite_store_reads.cpp
   db/internal/sqlite.cpp
+  db/internal/sqlite_readers.cpp
+  db/internal/sqlite_rows.cpp
+  db/internal/sqlite_writer.cpp
+  db/internal/store_lock.cpp
   db/internal/codec.cpp
   db/internal/query_plan.cpp
   db/internal/schema.cpp
@@ -136,7 +142,8 @@ option(EELAB_POSTGRES "Build the PostgreSQL store backend (libpqxx)" ON)
 if(EELAB_POSTGRES)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx libpq)
-  target_sources(eelab_db PRIVATE db/postgres_store.cpp db/internal/postgres_schema.cpp)
+  target_sources(eelab_db PRIVATE db/postgres_store.cpp db/postgres_store_reads.cpp db/internal/postgres_pool.cpp db/internal/postgres_rows.cpp
+    db/internal/postgres_schema.cpp)
   target_link_libraries(eelab_db PRIVATE PkgConfig::PQXX)
   target_compile_definitions(eelab_db PRIVATE EELAB_WITH_POSTGRES=1)
 endif()
