@@ -16,5 +16,9 @@ add_library(eelab_sweep
   stats.cpp
   paper.cpp
   paper_report.cpp
+  paper_report_format.cpp
+  paper_report_rov.cpp
+  paper_report_tables.cpp
+  paper_report_claims.cpp
   ${CMAKE_BINARY_DIR}/generated/paper_grids_builtin.cpp)
 target_link_libraries(eelab_sweep PUBLIC eelab_api Threads::Threads)
