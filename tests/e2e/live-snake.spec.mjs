@@ -58,7 +58,9 @@ test('a snake run started from the form streams frames, completes and lands in t
 });
 
 test('pause, resume, α changed mid-run, a dropped stream reconnecting with since, and stop', async ({ page }) => {
-  const id = await startSnake(page, { distance: 4, rtf: 1 });
+  const id = await startSnake(page, { distance: 12, rtf: 1 });
+  // 12 m (about 23 s at real time): long enough that the run is still going at the reconnect
+  // below on a loaded machine (at 4 m it sometimes ended first; the test stops it at the end).
   const log = page.getByTestId('event-log');
   await expect(log.locator('li[data-event="status"]').first()).toContainText('running');
   await expect.poll(() => points(page, 'power-plot')).toBeGreaterThan(3);

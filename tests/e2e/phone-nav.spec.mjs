@@ -20,7 +20,8 @@ test('at 390 × 844 every tab is on screen and opens its view', async ({ page })
     expect(box.x + box.width, `tab ${name} ends on screen`).toBeLessThanOrEqual(390);
     expect(box.y + box.height).toBeLessThanOrEqual(844);
     await tab.click(); // a real click at the tab's centre, no scrolling forced
-    await expect(page).toHaveURL(new RegExp(`#/${name}$`));
+    // A view may open on its latest item (the paper view on the newest report in the store): #/paper/ID.
+    await expect(page).toHaveURL(new RegExp(`#/${name}(/[^/]+)?$`));
     await expect(page.locator(`main > section.view[data-view="${name}"]`)).toBeVisible();
     await expect(tab).toHaveAttribute('aria-current', 'page');
   }
