@@ -81,14 +81,13 @@ double number_token(const std::string& path, const std::string& text, const std:
   return v;
 }
 
-// Round off the last bits of accumulated steps: 0.1 + 2*0.1 gives 0.3, not 0.30000000000000004.
+}  // namespace
+
 double tidy(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.15g", v);
   return std::strtod(buf, nullptr);
 }
-
-}  // namespace
 
 std::vector<json> stepped_values(const std::string& path, double lo, double hi, double step, bool integers) {
   const std::string text = json(lo).dump() + ":" + json(hi).dump() + ":" + json(step).dump();

@@ -41,6 +41,11 @@ std::vector<nlohmann::json> stepped_values(const std::string& path, double lo, d
 std::vector<nlohmann::json> spaced_values(const std::string& path, double lo, double hi, long long count,
                                           bool integers);
 
+// v rounded to 15 significant digits: drops the last bits of a computed grid value (0.1 + 2*0.1
+// gives 0.3, not 0.30000000000000004; 360/19 gives 18.9473684210526) while every value written
+// with at most 15 significant digits (all a double holds exactly in decimal) comes back unchanged.
+double tidy(double v);
+
 // A sweep-file axis: {"path": P, "values": [v, ...]}, {"path": P, "values": "10:90:10"} (the
 // command-line syntax), {"path": P, "range": {"from": a, "to": b, "step": s}} or
 // {"path": P, "range": {"from": a, "to": b, "count": k}}. `where` names it in errors ("axes[1]").

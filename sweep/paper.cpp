@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "api/field_path.hpp"
+#include "sweep/axis.hpp"
 #include "sweep/row_io.hpp"
 
 namespace eelab::sweep::paper {
@@ -59,12 +60,6 @@ json with_solver(const json& base, const json& solver) {
   json r = base;
   for (const auto& [k, v] : solver.items()) r["solver"][k] = v;
   return r;
-}
-
-double tidy(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
-  return std::strtod(buf, nullptr);
 }
 
 }  // namespace
