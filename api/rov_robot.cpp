@@ -5,6 +5,7 @@
 #include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "api/vector_json.hpp"
+#include "models/angles.hpp"
 #include "sim/rov_system.hpp"
 
 namespace eelab::api {
@@ -12,8 +13,6 @@ namespace eelab::api {
 using nlohmann::json;
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 // The limits of the fields, shared by the reader and the dashboard's description.
 const Range kMass{0, 1e7, true}, kForce{0, 1e9}, kOffset{-100, 100}, kThrust{-1e7, 1e7};

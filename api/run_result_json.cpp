@@ -5,6 +5,7 @@
 #include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "api/version.hpp"
+#include "models/angles.hpp"
 #include "sim/mission.hpp"
 
 namespace eelab::api {
@@ -12,7 +13,6 @@ namespace eelab::api {
 using nlohmann::json;
 
 namespace {
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "api/vector_json.hpp"
+#include "models/angles.hpp"
 #include "sim/snake_system.hpp"
 
 namespace eelab::api {
@@ -12,8 +13,6 @@ namespace eelab::api {
 using nlohmann::json;
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 // The limits of the fields, shared by the reader and the dashboard's description.
 constexpr int kMinLinks = 2, kMaxLinks = 200;

@@ -1,5 +1,6 @@
 #include "sim/run_spec.hpp"
 
+#include "models/angles.hpp"
 #include "sim/robot_registry.hpp"
 
 namespace eelab {
@@ -17,23 +18,19 @@ const char* to_string(DistanceMetric metric) {
   return "?";
 }
 
-namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-}
-
 GaitParams GaitSpec::to_params() const {
-  return {pattern, alpha_deg * kDeg, omega_deg_s * kDeg, delta_deg * kDeg, gamma_deg * kDeg, profile};
+  return {pattern, alpha_deg * kDegToRad, omega_deg_s * kDegToRad, delta_deg * kDegToRad, gamma_deg * kDegToRad, profile};
 }
 
 Vector6d RovSpec::pose_si() const {
   Vector6d v = initial_pose;
-  v.tail<3>() *= kDeg;
+  v.tail<3>() *= kDegToRad;
   return v;
 }
 
 Vector6d RovSpec::velocity_si() const {
   Vector6d v = initial_velocity;
-  v.tail<3>() *= kDeg;
+  v.tail<3>() *= kDegToRad;
   return v;
 }
 
