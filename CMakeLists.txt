@@ -77,6 +77,7 @@ add_library(eelab_api
   api/problem.cpp
   api/json_text.cpp
   api/json_writer.cpp
+  api/csv.cpp
   api/field_reader.cpp
   api/run_request_json.cpp
   api/run_result_json.cpp

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "api/csv.hpp"
 #include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "api/version.hpp"
@@ -76,7 +77,7 @@ std::vector<double> sample_values(const std::vector<Sample>& samples) {
 }
 
 void write_table_csv_header(std::ostream& out, const std::vector<std::string>& columns) {
-  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
+  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << csv_field(columns[c]);
   out << "\n";
 }
 

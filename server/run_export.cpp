@@ -4,6 +4,7 @@
 #include <set>
 #include <sstream>
 
+#include "api/csv.hpp"
 #include "api/json_text.hpp"
 #include "api/run_result_json.hpp"
 #include "server/run_service.hpp"
@@ -28,13 +29,7 @@ void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std
 
 std::string csv_cell(const json& v) {
   if (v.is_null()) return "";
-  std::string s = v.is_string() ? v.get<std::string>() : api::dump_json_text(v);
-  if (s.find_first_of(",\"\n\r") != std::string::npos) {
-    std::string q = "\"";
-    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return q + "\"";
-  }
-  return s;
+  return api::csv_field(v.is_string() ? v.get<std::string>() : api::dump_json_text(v));
 }
 
 json jsonl_line(const db::RunRecord& r) {
@@ -77,8 +72,8 @@ BodyChunks runs_csv_body(const db::Store& store, db::RunQuery query) {
   return [st, &store](std::string& piece) {
     std::ostringstream out;
     if (!st->header_sent) {
-      for (std::size_t c = 0; c < st->columns.size(); ++c) out << (c ? "," : "") << st->columns[c];
-      for (const auto& p : st->param_cols) out << ",request." << p;
+      for (std::size_t c = 0; c < st->columns.size(); ++c) out << (c ? "," : "") << api::csv_field(st->columns[c]);
+      for (const auto& p : st->param_cols) out << "," << api::csv_field("request." + p);
       out << "\r\n";
       st->header_sent = true;
     }

@@ -110,28 +110,6 @@ json row_json(const Row& row) {
   return j;
 }
 
-std::string csv_record(const std::vector<std::string>& cells) {
-  std::string out;
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    if (i) out += ',';
-    const std::string& c = cells[i];
-    const bool quote = c.find_first_of(",\"\r\n") != std::string::npos ||
-                       (!c.empty() && (c.front() == ' ' || c.back() == ' '));
-    if (!quote) {
-      out += c;
-      continue;
-    }
-    out += '"';
-    for (char ch : c) {
-      if (ch == '"') out += '"';
-      out += ch;
-    }
-    out += '"';
-  }
-  out += '\n';
-  return out;
-}
-
 namespace {
 
 class CsvWriter : public RowWriter {

@@ -16,6 +16,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "api/csv.hpp"
 #include "sweep/engine.hpp"
 
 namespace eelab::sweep {
@@ -33,8 +34,9 @@ std::vector<std::string> label_names(const Columns& columns);
 // The row's cells in csv_header order (labels first, in the row's own order).
 std::vector<std::string> row_cells(const Row& row);
 nlohmann::json row_json(const Row& row);
-// One CSV record: cells quoted when they hold a comma, quote, CR/LF or edge spaces.
-std::string csv_record(const std::vector<std::string>& cells);
+// One CSV record: api::csv_record (api/csv.hpp), cells quoted when they hold a comma, quote,
+// CR/LF or edge spaces.
+using api::csv_record;
 // Shortest round-trip text of a double.
 std::string number_text(double v);
 
