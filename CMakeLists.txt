@@ -149,7 +149,7 @@ add_subdirectory(sweep)
 # optimize/: `eelab optimize` (NLopt, pagmo2) on the sweep engine.
 add_subdirectory(optimize)
 
-add_executable(eelab cli/main.cpp cli/usage.cpp cli/simulate_command.cpp cli/serve_command.cpp cli/worker_command.cpp)
+add_executable(eelab cli/main.cpp cli/usage.cpp cli/options.cpp cli/simulate_command.cpp cli/serve_command.cpp cli/worker_command.cpp)
 target_link_libraries(eelab PRIVATE eelab_api eelab_server)
 target_compile_definitions(eelab PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_sources(eelab PRIVATE cli/sweep_command.cpp cli/cluster_sweep.cpp cli/paper_command.cpp cli/optimize_command.cpp)

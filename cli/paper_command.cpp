@@ -10,6 +10,7 @@
 #include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "cli/usage.hpp"
 #include "sweep/paper.hpp"
 #include "sweep/progress_text.hpp"
@@ -65,49 +66,34 @@ int paper_command(const std::vector<std::string>& args) {
   bool quick = false, quiet = false;
   unsigned jobs = 0;
   double progress_interval = 5.0, tol = 0.0;
-  std::string command = "eelab paper";
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    command += " " + a;
-    auto value = [&]() -> const std::string* {
-      if (i + 1 >= args.size()) return nullptr;
-      command += " " + args[i + 1];
-      return &args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kPaperHelp;
-      return 0;
-    } else if (a == "--quick") {
-      quick = true;
-    } else if (a == "--quiet" || a == "-q") {
-      quiet = true;
-    } else if (a == "--out" || a == "--grids" || a == "--jobs" || a == "--progress-interval" || a == "--tol") {
-      const std::string* v = value();
-      if (!v) return fail(usage(a + " needs a value"));
-      if (a == "--out") {
-        out_dir = *v;
-      } else if (a == "--grids") {
-        grids_path = *v;
-      } else if (a == "--tol") {
-        const auto x = parse_positive(*v);
-        if (!x) return fail(usage("--tol needs a positive number, got \"" + *v + "\""));
-        tol = *x;
-      } else if (a == "--jobs") {
-        const auto n = parse_integer(*v, 1, 1024);
-        if (!n) return fail(usage("--jobs needs an integer 1..1024, got \"" + *v + "\""));
-        jobs = static_cast<unsigned>(*n);
-      } else {
-        const auto x = parse_positive(*v);
-        if (!x) return fail(usage("--progress-interval needs a positive number of seconds, got \"" + *v + "\""));
-        progress_interval = *x;
-      }
-    } else {
-      return fail(usage("unknown argument \"" + a + "\""));
-    }
-  }
-  if (out_dir.empty()) return fail(usage("--out DIR is required"));
-
+  std::string command = "eelab paper";  // the command line, as the report quotes it
+  for (const std::string& a : args) command += " " + a;
   try {
+    OptionReader r(args, "paper");
+    while (r.next()) {
+      if (r.is_help()) {
+        std::cout << kPaperHelp;
+        return 0;
+      } else if (r.is({"--quick"})) {
+        quick = true;
+      } else if (r.is({"--quiet", "-q"})) {
+        quiet = true;
+      } else if (r.is({"--out"})) {
+        out_dir = r.value();
+      } else if (r.is({"--grids"})) {
+        grids_path = r.value();
+      } else if (r.is({"--tol"})) {
+        tol = r.positive();
+      } else if (r.is({"--jobs"})) {
+        jobs = static_cast<unsigned>(r.integer(1, 1024));
+      } else if (r.is({"--progress-interval"})) {
+        progress_interval = r.positive(" of seconds");
+      } else {
+        r.fail("unknown argument \"" + r.arg() + "\"");
+      }
+    }
+    if (out_dir.empty()) return fail(usage("--out DIR is required"));
+
     sweep::paper::Grids grids;
     if (grids_path.empty()) {
       grids = sweep::paper::builtin_grids();

@@ -11,6 +11,7 @@
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "cli/usage.hpp"
 #include "sim/simulate.hpp"
 
@@ -83,42 +84,33 @@ int simulate_command(const std::vector<std::string>& args) {
   std::string file, preset, samples_path;
   std::vector<std::pair<std::string, std::string>> sets;
   bool pretty = false, print_request = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&](const char* name) -> const std::string* {
-      if (i + 1 >= args.size()) return nullptr;
-      (void)name;
-      return &args[++i];
-    };
-    if (a == "--help" || a == "-h") {
-      std::cout << kSimulateHelp;
-      return 0;
-    } else if (a == "--pretty") {
-      pretty = true;
-    } else if (a == "--print-request") {
-      print_request = true;
-    } else if (a == "--preset" || a == "--samples" || a == "--set") {
-      const std::string* v = value(a.c_str());
-      if (!v) return fail(usage(a + " needs a value"));
-      if (a == "--preset") preset = *v;
-      else if (a == "--samples") samples_path = *v;
-      else {
-        const auto eq = v->find('=');
-        if (eq == std::string::npos || eq == 0) return fail(usage("--set needs PATH=VALUE, got \"" + *v + "\""));
-        sets.emplace_back(v->substr(0, eq), v->substr(eq + 1));
-      }
-    } else if (a.size() > 1 && a[0] == '-' ) {
-      return fail(usage("unknown option \"" + a + "\""));
-    } else if (file.empty()) {
-      file = a;
-    } else {
-      return fail(usage("more than one request file given"));
-    }
-  }
-  if (!file.empty() && !preset.empty()) return fail(usage("give either FILE or --preset, not both"));
-  if (file.empty() && preset.empty()) return fail(usage("no request: give FILE, - for stdin, or --preset"));
-
   try {
+    OptionReader r(args, "simulate");
+    while (r.next()) {
+      if (r.is_help()) {
+        std::cout << kSimulateHelp;
+        return 0;
+      } else if (r.is({"--pretty"})) {
+        pretty = true;
+      } else if (r.is({"--print-request"})) {
+        print_request = true;
+      } else if (r.is({"--preset"})) {
+        preset = r.value();
+      } else if (r.is({"--samples"})) {
+        samples_path = r.value();
+      } else if (r.is({"--set"})) {
+        sets.push_back(r.path_value());
+      } else if (r.is_option()) {
+        r.fail("unknown option \"" + r.arg() + "\"");
+      } else if (file.empty()) {
+        file = r.arg();
+      } else {
+        r.fail("more than one request file given");
+      }
+    }
+    if (!file.empty() && !preset.empty()) return fail(usage("give either FILE or --preset, not both"));
+    if (file.empty() && preset.empty()) return fail(usage("no request: give FILE, - for stdin, or --preset"));
+
     nlohmann::json request;
     if (!preset.empty()) {
       const nlohmann::json* named = api::preset_named(preset);

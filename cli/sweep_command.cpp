@@ -18,6 +18,7 @@
 #include "api/problem.hpp"
 #include "cli/cluster_sweep.hpp"
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
 #include "cli/usage.hpp"
 #include "sweep/grid.hpp"
 #include "sweep/progress_text.hpp"
@@ -101,77 +102,64 @@ int sweep_command(const std::vector<std::string>& args) {
   unsigned jobs = 0;
   double progress_interval = 5.0;
   ClusterSweepOptions cluster;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string* { return i + 1 < args.size() ? &args[++i] : nullptr; };
-    if (a == "--help" || a == "-h") {
-      std::cout << kSweepHelp;
-      return 0;
-    } else if (a.rfind("--sbatch-arg=", 0) == 0) {
-      cluster.sbatch_args.push_back(a.substr(std::string("--sbatch-arg=").size()));
-    } else if (a == "--wait") {
-      cluster.wait = true;
-    } else if (a == "--db" || a == "--slurm" || a == "--sbatch-arg" || a == "--worker-idle-s") {
-      const std::string* v = value();
-      if (!v) return fail(usage(a + " needs a value"));
-      if (a == "--db") cluster.db = *v;
-      else if (a == "--sbatch-arg") cluster.sbatch_args.push_back(*v);
-      else {
-        char* end = nullptr;
-        const long n = std::strtol(v->c_str(), &end, 10);
-        if (v->empty() || *end || n < 1 || n > 100000) return fail(usage(a + " needs an integer 1..100000, got \"" + *v + "\""));
-        (a == "--slurm" ? cluster.slurm_tasks : cluster.worker_idle_s) = static_cast<int>(n);
-      }
-    } else if (a == "--overwrite") {
-      overwrite = true;
-    } else if (a == "--dry-run") {
-      dry_run = true;
-    } else if (a == "--print-sweep") {
-      print_sweep = true;
-    } else if (a == "--quiet" || a == "-q") {
-      quiet = true;
-    } else if (a == "--preset" || a == "--set" || a == "--axis" || a == "--out" || a == "--format" || a == "--jobs" ||
-               a == "--invalid" || a == "--progress-interval") {
-      const std::string* v = value();
-      if (!v) return fail(usage(a + " needs a value"));
-      if (a == "--preset") {
-        preset = *v;
-      } else if (a == "--set") {
-        const auto eq = v->find('=');
-        if (eq == std::string::npos || eq == 0) return fail(usage("--set needs PATH=VALUE, got \"" + *v + "\""));
-        sets.emplace_back(v->substr(0, eq), v->substr(eq + 1));
-      } else if (a == "--axis") {
-        axis_args.push_back(*v);
-      } else if (a == "--out") {
-        out_path = *v;
-      } else if (a == "--format") {
-        format_name = *v;
-      } else if (a == "--invalid") {
-        if (*v != "fail" && *v != "row") return fail(usage("--invalid is fail or row, got \"" + *v + "\""));
-        invalid_policy = *v;
-      } else if (a == "--jobs") {
-        const auto n = parse_integer(*v, 1, 1024);
-        if (!n) return fail(usage("--jobs needs an integer 1..1024, got \"" + *v + "\""));
-        jobs = static_cast<unsigned>(*n);
-      } else {
-        const auto x = parse_positive(*v);
-        if (!x) return fail(usage("--progress-interval needs a positive number of seconds, got \"" + *v + "\""));
-        progress_interval = *x;
-      }
-    } else if (a.size() > 1 && a[0] == '-') {
-      return fail(usage("unknown option \"" + a + "\""));
-    } else if (a.find('=') != std::string::npos) {
-      axis_args.push_back(a);
-    } else if (file.empty()) {
-      file = a;
-    } else {
-      return fail(usage("more than one input file given (an axis is PATH=VALUES)"));
-    }
-  }
-  if (!file.empty() && !preset.empty()) return fail(usage("give either FILE or --preset, not both"));
-  if (file.empty() && preset.empty()) return fail(usage("no base request: give FILE, - for stdin, or --preset"));
-
   try {
+    OptionReader r(args, "sweep");
+    while (r.next()) {
+      const std::string& a = r.arg();
+      if (r.is_help()) {
+        std::cout << kSweepHelp;
+        return 0;
+      } else if (a.rfind("--sbatch-arg=", 0) == 0) {
+        cluster.sbatch_args.push_back(a.substr(std::string("--sbatch-arg=").size()));
+      } else if (r.is({"--wait"})) {
+        cluster.wait = true;
+      } else if (r.is({"--db"})) {
+        cluster.db = r.value();
+      } else if (r.is({"--sbatch-arg"})) {
+        cluster.sbatch_args.push_back(r.value());
+      } else if (r.is({"--slurm"})) {
+        cluster.slurm_tasks = static_cast<int>(r.integer(1, 100000));
+      } else if (r.is({"--worker-idle-s"})) {
+        cluster.worker_idle_s = static_cast<int>(r.integer(1, 100000));
+      } else if (r.is({"--overwrite"})) {
+        overwrite = true;
+      } else if (r.is({"--dry-run"})) {
+        dry_run = true;
+      } else if (r.is({"--print-sweep"})) {
+        print_sweep = true;
+      } else if (r.is({"--quiet", "-q"})) {
+        quiet = true;
+      } else if (r.is({"--preset"})) {
+        preset = r.value();
+      } else if (r.is({"--set"})) {
+        sets.push_back(r.path_value());
+      } else if (r.is({"--axis"})) {
+        axis_args.push_back(r.value());
+      } else if (r.is({"--out"})) {
+        out_path = r.value();
+      } else if (r.is({"--format"})) {
+        format_name = r.value();
+      } else if (r.is({"--invalid"})) {
+        const std::string& v = r.value();
+        if (v != "fail" && v != "row") r.fail("--invalid is fail or row, got \"" + v + "\"");
+        invalid_policy = v;
+      } else if (r.is({"--jobs"})) {
+        jobs = static_cast<unsigned>(r.integer(1, 1024));
+      } else if (r.is({"--progress-interval"})) {
+        progress_interval = r.positive(" of seconds");
+      } else if (r.is_option()) {
+        r.fail("unknown option \"" + a + "\"");
+      } else if (a.find('=') != std::string::npos) {
+        axis_args.push_back(a);
+      } else if (file.empty()) {
+        file = a;
+      } else {
+        r.fail("more than one input file given (an axis is PATH=VALUES)");
+      }
+    }
+    if (!file.empty() && !preset.empty()) return fail(usage("give either FILE or --preset, not both"));
+    if (file.empty() && preset.empty()) return fail(usage("no base request: give FILE, - for stdin, or --preset"));
+
     // The sweep: from the file (a sweep file or a run request) or a preset, then the command line.
     sweep::SweepSpec spec;
     if (!preset.empty()) {
