@@ -9,11 +9,12 @@
 #include <stdexcept>
 
 #include "models/gait.hpp"
+#include "tests/support/test_numbers.hpp"
 
 namespace eelab {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using test::kDeg;
 
 GaitParams make_gait(GaitPattern pattern, double alpha_deg, double omega_deg_s, double delta_deg, double gamma_deg) {
   GaitParams g;

@@ -10,7 +10,7 @@
 
 #include "counting_allocator.hpp"
 #include "models/snake_articulated.hpp"
-#include "snake_random_state.hpp"
+#include "tests/support/random_state.hpp"
 
 namespace eelab {
 namespace {

@@ -18,22 +18,19 @@
 #include "models/snake_articulated.hpp"
 #include "models/snake_model.hpp"
 #include "models/snake_newton_euler.hpp"
-#include "snake_random_state.hpp"
+#include "tests/support/random_state.hpp"
+#include "tests/support/test_numbers.hpp"
 
 namespace eelab {
 namespace {
+
+using test::sci;
 
 SnakeParams params_for(int n, double vx, double vy) {
   SnakeParams p;
   p.links = n;
   p.current_m_s = {vx, vy};
   return p;
-}
-
-std::string sci(double v) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(3) << v;
-  return os.str();
 }
 
 // ‖a − b‖∞ / max(‖b‖∞, 1): the relative difference of two acceleration vectors, with the scale of
@@ -80,8 +77,8 @@ TEST(SnakeArticulated, EqualsTheClosedFormOnRandomStatesForEveryNFrom2To200) {
         EXPECT_LT(e, kTol) << cur.name << ", n = " << n << ", trial " << trial;
       }
     }
-    RecordProperty(std::string("worst_vs_closed_form_") + cur.name, sci(worst) + " at n = " + std::to_string(worst_n));
-    std::cout << "articulated vs closed form (" << cur.name << "): worst " << sci(worst) << " at n = " << worst_n
+    RecordProperty(std::string("worst_vs_closed_form_") + cur.name, sci(worst, 3) + " at n = " + std::to_string(worst_n));
+    std::cout << "articulated vs closed form (" << cur.name << "): worst " << sci(worst, 3) << " at n = " << worst_n
               << "\n";
   }
 }
@@ -110,8 +107,8 @@ TEST(SnakeArticulated, EqualsNewtonEulerOnRandomStatesForEveryNFrom2To200) {
   }
   for (int k = 0; k < 2; ++k) {
     RecordProperty(std::string("worst_vs_newton_euler_") + kCurrents[k].name,
-                   sci(worst[k]) + " at n = " + std::to_string(worst_n[k]));
-    std::cout << "articulated vs Newton-Euler (" << kCurrents[k].name << "): worst " << sci(worst[k]) << " at n = "
+                   sci(worst[k], 3) + " at n = " + std::to_string(worst_n[k]));
+    std::cout << "articulated vs Newton-Euler (" << kCurrents[k].name << "): worst " << sci(worst[k], 3) << " at n = "
               << worst_n[k] << "\n";
   }
 }

@@ -12,7 +12,7 @@
 #include <random>
 
 #include "models/snake_model.hpp"
-#include "snake_random_state.hpp"
+#include "tests/support/random_state.hpp"
 
 namespace eelab {
 namespace {

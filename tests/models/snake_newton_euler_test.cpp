@@ -15,17 +15,13 @@
 
 #include "models/snake_model.hpp"
 #include "models/snake_newton_euler.hpp"
+#include "tests/support/random_state.hpp"
+#include "tests/support/test_numbers.hpp"
 
 namespace eelab {
 namespace {
 
-// Numbers for RecordProperty (shown in the XML report), in scientific notation.
-std::string sci(double v) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(4) << v;
-  return os.str();
-}
-
+using test::sci;
 
 struct Case {
   int n;
@@ -46,19 +42,12 @@ TEST_P(ClosedFormVsNewtonEuler, AgreeOnRandomStates) {
   const SnakeModel model(P);
   SnakeWorkspace ws(c.n);
   std::mt19937 rng(1000u + 17u * static_cast<unsigned>(c.n) + (c.vx != 0.0 ? 1u : 0u));
-  std::uniform_real_distribution<double> ang(-std::numbers::pi, std::numbers::pi), rate(-2, 2), vel(-1, 1),
-      torque(-1, 1), pos(-3, 3);
   const int n = c.n;
   double worst = 0.0;
   for (int trial = 0; trial < 20; ++trial) {
-    Eigen::VectorXd x(2 * n + 4), u(n - 1);
-    for (int i = 0; i < n; ++i) x[i] = ang(rng);
-    x[n] = pos(rng);
-    x[n + 1] = pos(rng);
-    for (int i = 0; i < n; ++i) x[n + 2 + i] = rate(rng);
-    x[2 * n + 2] = vel(rng);
-    x[2 * n + 3] = vel(rng);
-    for (int k = 0; k < n - 1; ++k) u[k] = torque(rng);
+    const Eigen::VectorXd x =
+        test::random_snake_state(n, rng, {.angle = std::numbers::pi, .position = 3, .rate = 2, .velocity = 1});
+    const Eigen::VectorXd u = test::random_joint_torques(n, rng);
 
     Eigen::VectorXd a_cf(n + 2);
     model.accelerations(x, u, ws, a_cf);

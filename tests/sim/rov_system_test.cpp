@@ -12,19 +12,13 @@
 
 #include "sim/rov_system.hpp"
 #include "sim/simulate.hpp"
+#include "tests/support/test_numbers.hpp"
 
 namespace eelab {
 namespace {
 
-// Numbers for RecordProperty (shown in the XML report), in scientific notation.
-std::string sci(double v) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(4) << v;
-  return os.str();
-}
-
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using test::sci;
+using test::kDeg;
 
 TEST(RovSystem, InitialStateFromThePapersSetUp) {
   // RovSpec defaults (model-notes §2): η(0) = 0, ν(0) = [0, 0, −2, 0, 0, 0]; the state is

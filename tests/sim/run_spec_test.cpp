@@ -7,11 +7,12 @@
 
 #include "sim/run_result.hpp"
 #include "sim/run_spec.hpp"
+#include "tests/support/test_numbers.hpp"
 
 namespace eelab {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
+using test::kDeg;
 
 TEST(RunSpec, GaitSpecConvertsDegreesToRadians) {
   // α, δ, γ in degrees and ω in degrees per second (model-notes §1) → radians and rad/s; pattern

@@ -16,17 +16,12 @@
 #include <vector>
 
 #include "sim/simulate.hpp"
+#include "tests/support/test_numbers.hpp"
 
 namespace eelab {
 namespace {
 
-// Numbers for RecordProperty (shown in the XML report), in scientific notation.
-std::string sci(double v) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(4) << v;
-  return os.str();
-}
-
+using test::sci;
 
 // Uniform acceleration along x from rest: x = ½ a t², v = a t. "Thrust" F = m a, so the actuator
 // power is P = F v and E(t) = ½ m (a t)² (work-energy theorem). The distance d is reached at

@@ -15,19 +15,14 @@
 #include "models/snake_newton_euler.hpp"
 #include "sim/simulate.hpp"
 #include "sim/snake_system.hpp"
+#include "tests/support/random_state.hpp"
+#include "tests/support/test_numbers.hpp"
 
 namespace eelab {
 namespace {
 
-// Numbers for RecordProperty (shown in the XML report), in scientific notation.
-std::string sci(double v) {
-  std::ostringstream os;
-  os << std::scientific << std::setprecision(4) << v;
-  return os.str();
-}
-
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+using test::sci;
+using test::kDeg;
 
 SnakeSpec snake_spec(int n, GaitPattern pattern = GaitPattern::lateral, double alpha = 30, double omega = 120,
                      double delta = 40, double gamma = 0) {
@@ -43,15 +38,8 @@ SnakeSpec snake_spec(int n, GaitPattern pattern = GaitPattern::lateral, double a
 
 // A random state near the gait's range: θ ∈ [−1, 1], θ̇ ∈ [−2, 2], ṗ ∈ [−0.5, 0.5].
 std::vector<double> random_state(int n, std::mt19937& rng) {
-  std::uniform_real_distribution<double> ang(-1, 1), rate(-2, 2), vel(-0.5, 0.5), pos(-3, 3);
-  std::vector<double> x(2 * n + 4);
-  for (int i = 0; i < n; ++i) x[i] = ang(rng);
-  x[n] = pos(rng);
-  x[n + 1] = pos(rng);
-  for (int i = 0; i < n; ++i) x[n + 2 + i] = rate(rng);
-  x[2 * n + 2] = vel(rng);
-  x[2 * n + 3] = vel(rng);
-  return x;
+  const Eigen::VectorXd x = test::random_snake_state(n, rng, {.angle = 1, .position = 3, .rate = 2, .velocity = 0.5});
+  return {x.data(), x.data() + x.size()};
 }
 
 TEST(SnakeSystem, SizesAndConstants) {
