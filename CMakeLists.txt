@@ -77,6 +77,7 @@ add_library(eelab_api
   api/problem.cpp
   api/json_text.cpp
   api/json_writer.cpp
+  api/csv.cpp
   api/field_reader.cpp
   api/run_request_json.cpp
   api/run_result_json.cpp
@@ -155,7 +156,7 @@ add_subdirectory(sweep)
 # optimize/: `eelab optimize` (NLopt, pagmo2) on the sweep engine.
 add_subdirectory(optimize)
 
-add_executable(eelab cli/main.cpp cli/usage.cpp cli/simulate_command.cpp cli/serve_command.cpp cli/worker_command.cpp)
+add_executable(eelab cli/main.cpp cli/usage.cpp cli/options.cpp cli/simulate_command.cpp cli/serve_command.cpp cli/worker_command.cpp)
 target_link_libraries(eelab PRIVATE eelab_api eelab_server)
 target_compile_definitions(eelab PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_sources(eelab PRIVATE cli/sweep_command.cpp cli/cluster_sweep.cpp cli/paper_command.cpp cli/optimize_command.cpp)

@@ -2,9 +2,11 @@
 
 #include <cstdio>
 
+#include "api/csv.hpp"
 #include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "api/version.hpp"
+#include "models/angles.hpp"
 #include "sim/mission.hpp"
 
 namespace eelab::api {
@@ -12,7 +14,6 @@ namespace eelab::api {
 using nlohmann::json;
 
 namespace {
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 json optional_number(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 }  // namespace
 
@@ -76,7 +77,7 @@ std::vector<double> sample_values(const std::vector<Sample>& samples) {
 }
 
 void write_table_csv_header(std::ostream& out, const std::vector<std::string>& columns) {
-  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << columns[c];
+  for (std::size_t c = 0; c < columns.size(); ++c) out << (c ? "," : "") << csv_field(columns[c]);
   out << "\n";
 }
 
