@@ -8,7 +8,7 @@
 #include <cmath>
 #include <random>
 
-#include "counting_allocator.hpp"
+#include "tests/support/counting_allocator.hpp"
 #include "models/snake_articulated.hpp"
 #include "tests/support/random_state.hpp"
 

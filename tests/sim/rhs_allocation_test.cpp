@@ -21,107 +21,10 @@
 #include "sim/rov_system.hpp"
 #include "sim/snake_system.hpp"
 
-// ---- counting allocation functions ------------------------------------------------------------
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_new_calls{0}, g_malloc_calls{0}, g_free_calls{0};
-
-inline void count(std::atomic<long>& c) {
-  if (g_counting.load(std::memory_order_relaxed)) c.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
-
-void* malloc(std::size_t n) {
-  count(g_malloc_calls);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t k, std::size_t n) {
-  count(g_malloc_calls);
-  return __libc_calloc(k, n);
-}
-void* realloc(void* p, std::size_t n) {
-  count(g_malloc_calls);
-  return __libc_realloc(p, n);
-}
-void free(void* p) {
-  if (p) count(g_free_calls);
-  __libc_free(p);
-}
-}
-
-namespace {
-void* counted_new(std::size_t n) {
-  count(g_new_calls);
-  void* p = __libc_malloc(n ? n : 1);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-void* counted_new_aligned(std::size_t n, std::align_val_t al) {
-  count(g_new_calls);
-  void* p = __libc_memalign(static_cast<std::size_t>(al), n ? n : 1);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-void counted_delete(void* p) noexcept {
-  if (p) count(g_free_calls);
-  __libc_free(p);
-}
-}  // namespace
-
-void* operator new(std::size_t n) { return counted_new(n); }
-void* operator new[](std::size_t n) { return counted_new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  try {
-    return counted_new(n);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
-  try {
-    return counted_new(n);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t n, std::align_val_t al) { return counted_new_aligned(n, al); }
-void* operator new[](std::size_t n, std::align_val_t al) { return counted_new_aligned(n, al); }
-void operator delete(void* p) noexcept { counted_delete(p); }
-void operator delete[](void* p) noexcept { counted_delete(p); }
-void operator delete(void* p, std::size_t) noexcept { counted_delete(p); }
-void operator delete[](void* p, std::size_t) noexcept { counted_delete(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { counted_delete(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { counted_delete(p); }
-void operator delete(void* p, std::align_val_t) noexcept { counted_delete(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { counted_delete(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_delete(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { counted_delete(p); }
+#include "tests/support/counting_allocator.hpp"  // counted(): the allocation functions of this executable
 
 namespace eelab {
 namespace {
-
-struct Counts {
-  long news = 0, mallocs = 0, frees = 0;
-  long allocations() const { return news + mallocs; }
-};
-
-// Runs f with counting on and returns what it allocated.
-template <class F>
-Counts counted(F&& f) {
-  g_new_calls = g_malloc_calls = g_free_calls = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return {g_new_calls.load(), g_malloc_calls.load(), g_free_calls.load()};
-}
 
 void* volatile g_sink = nullptr;  // keeps the sanity allocations observable
 

@@ -1,6 +1,6 @@
 #pragma once
-// Counting global allocation functions for an allocation test (the pattern of
-// tests/sim/rhs_allocation_test.cpp): operator new / new[] / delete / delete[] (all the usual
+// Counting global allocation functions for an allocation test (tests/sim/rhs_allocation_test.cpp,
+// tests/models/snake_articulated_allocation_test.cpp): operator new / new[] / delete / delete[] (all the usual
 // variants) and malloc / calloc / realloc / free (glibc: forwarded to __libc_malloc & co). The
 // second is needed because Eigen allocates its dynamic-size temporaries with std::malloc, not with
 // operator new. Counting is switched on only around the calls under test (eelab::counted).
