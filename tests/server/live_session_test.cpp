@@ -6,19 +6,12 @@
 #include <boost/asio/io_context.hpp>
 #include <optional>
 
+#include "tests/support/run_specs.hpp"
+
 using namespace eelab;
 using namespace eelab::server;
 
-namespace {
-// A snake run long enough that, unstopped, it would take many slices.
-RunSpec slow_run() {
-  RunSpec s;
-  s.snake.gait.omega_deg_s = 20;
-  s.stop.distance_m = 100;
-  s.stop.max_time_s = 1e5;
-  return s;
-}
-}  // namespace
+using eelab::test::slow_run;
 
 // The race the ShutdownCancelsRunningAndQueued test once lost under TSan: RunManager registers a
 // session, then starts it; a stop in between (shutdown, DELETE) reached the session before its

@@ -8,25 +8,15 @@
 #include <mutex>
 #include <set>
 
+#include "tests/support/run_specs.hpp"
+
 using namespace eelab;
 using namespace eelab::server;
 
+using eelab::test::quick_run;
+using eelab::test::slow_run;
+
 namespace {
-// A snake run that takes a while (slow gait, long distance) and a quick one.
-RunSpec slow_run() {
-  RunSpec s;
-  s.snake.gait.omega_deg_s = 20;
-  s.stop.distance_m = 100;
-  s.stop.max_time_s = 1e5;
-  return s;
-}
-RunSpec quick_run() {
-  RunSpec s;
-  s.snake.params.links = 3;
-  s.stop.distance_m = 0.05;
-  s.solver.rtol = 1e-6;
-  return s;
-}
 struct Recorder {
   std::mutex m;
   std::condition_variable cv;
