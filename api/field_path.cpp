@@ -19,7 +19,7 @@ const std::set<std::string>& sections() {
   }();
   return all;
 }
-}
+}  // namespace
 
 nlohmann::json::json_pointer field_pointer(const std::string& path) {
   if (path.empty()) throw std::invalid_argument("empty field path");

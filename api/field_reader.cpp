@@ -127,7 +127,8 @@ std::vector<double> FieldReader::numbers(const char* key, const std::vector<doub
 std::optional<std::vector<std::vector<double>>> FieldReader::matrix(const char* key, std::size_t size) {
   const auto* v = get(key);
   if (!v) return std::nullopt;
-  const std::string shape = "must be a " + std::to_string(size) + "x" + std::to_string(size) + " array of finite numbers";
+  const std::string shape =
+      "must be a " + std::to_string(size) + "x" + std::to_string(size) + " array of finite numbers";
   if (!v->is_array() || v->size() != size) {
     fail(key, *v, shape);
     return std::nullopt;

@@ -15,9 +15,7 @@ namespace eelab::api {
 struct Range {
   double lo, hi;
   bool lo_open = false, hi_open = false;
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
   std::string text(const std::string& name) const;  // e.g. "0 < rtol < 1"
 };
 

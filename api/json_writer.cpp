@@ -3,8 +3,8 @@
 namespace eelab::api {
 
 JsonWriter::JsonWriter(std::string& out)
-    : out_(out),
-      numbers_(nlohmann::detail::output_adapter<char, std::string>(out), ' ', nlohmann::json::error_handler_t::replace) {}
+    : out_(out), numbers_(nlohmann::detail::output_adapter<char, std::string>(out), ' ',
+                          nlohmann::json::error_handler_t::replace) {}
 
 void JsonWriter::separate() {
   if (after_key_) {

@@ -9,5 +9,5 @@ nlohmann::json preset_snake();  // n = 10, lateral undulation, α = 30°, ω = 1
 nlohmann::json preset_rov();    // τx = 2000 N, ν(0) = [0 0 −2 0 0 0], 4 m rise
 nlohmann::json presets();       // {"snake": ..., "rov": ...}: one per registered robot
 const nlohmann::json* preset_named(const std::string& name);  // null when no robot has that name
-std::string preset_list();  // the preset names, comma-separated: "snake, rov"
+std::string preset_list();                                    // the preset names, comma-separated: "snake, rov"
 }  // namespace eelab::api

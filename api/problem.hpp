@@ -10,9 +10,9 @@
 namespace eelab::api {
 
 struct FieldError {
-  std::string field;   // dotted path, e.g. "gait.alpha_deg" or "thrust.tau[2]"
+  std::string field;     // dotted path, e.g. "gait.alpha_deg" or "thrust.tau[2]"
   nlohmann::json value;  // the value given (null when missing)
-  std::string limit;   // the rule it broke, e.g. "|alpha_deg| <= 180"
+  std::string limit;     // the rule it broke, e.g. "|alpha_deg| <= 180"
 };
 
 struct Problem {

@@ -68,7 +68,8 @@ json field_json(const RobotField& f, const json& preset) {
   }
   if (f.when) j["when"] = {{"path", f.when->first}, {"equals", f.when->second}};
   if (f.length_from)
-    j["length_from"] = {{"path", f.length_from->path}, {"offset", f.length_from->offset}, {"fill", f.length_from->fill}};
+    j["length_from"] = {
+        {"path", f.length_from->path}, {"offset", f.length_from->offset}, {"fill", f.length_from->fill}};
   return j;
 }
 

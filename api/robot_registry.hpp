@@ -23,12 +23,12 @@ namespace eelab::api {
 
 // One field of a robot's request sections as the dashboard shows it (GET /api/v1/robots).
 struct RobotField {
-  std::string path{};   // dotted request path, as in problem+json errors: "gait.alpha_deg"
-  std::string key{};    // short name (form control ids, sweep axes): "alpha"
-  std::string label{};  // "α amplitude"
-  std::string unit{};   // "deg" ("" when dimensionless)
-  std::string type{};   // "number" | "integer" | "choice" | "list" | "vector" | "matrix"
-  std::optional<Range> range{};                                // limits (of each element for list/vector)
+  std::string path{};            // dotted request path, as in problem+json errors: "gait.alpha_deg"
+  std::string key{};             // short name (form control ids, sweep axes): "alpha"
+  std::string label{};           // "α amplitude"
+  std::string unit{};            // "deg" ("" when dimensionless)
+  std::string type{};            // "number" | "integer" | "choice" | "list" | "vector" | "matrix"
+  std::optional<Range> range{};  // limits (of each element for list/vector)
   std::vector<std::pair<std::string, std::string>> choices{};  // choice: value, label
   std::vector<std::pair<std::string, std::string>> parts{};    // vector: each element's label and unit
   std::string legend{};                                        // vector: the group's heading
@@ -40,7 +40,7 @@ struct RobotField {
     double fill;
   };
   std::optional<LengthFrom> length_from{};
-  bool form = true;                                          // on the new-run form (else advanced)
+  bool form = true;  // on the new-run form (else advanced)
 };
 
 struct RobotDescriptor {

@@ -138,10 +138,14 @@ json normalized_request(const RunSpec& spec) {
   const RobotDescriptor& robot = api::robot(spec.robot);
   j["robot"] = robot.name();
   robot.write(spec, j);
-  j["stop"] = {{"distance_m", spec.stop.distance_m}, {"metric", to_string(spec.stop.metric)},
+  j["stop"] = {{"distance_m", spec.stop.distance_m},
+               {"metric", to_string(spec.stop.metric)},
                {"max_time_s", spec.stop.max_time_s}};
-  j["solver"] = {{"method", to_string(spec.solver.method)}, {"rtol", spec.solver.rtol}, {"atol", spec.solver.atol},
-                 {"max_step_s", spec.solver.max_step_s}, {"max_steps", spec.solver.max_steps}};
+  j["solver"] = {{"method", to_string(spec.solver.method)},
+                 {"rtol", spec.solver.rtol},
+                 {"atol", spec.solver.atol},
+                 {"max_step_s", spec.solver.max_step_s},
+                 {"max_steps", spec.solver.max_steps}};
   j["output"] = {{"rate_hz", spec.output.rate_hz}};
   if (spec.realtime_factor) j["realtime_factor"] = *spec.realtime_factor;
   if (spec.mission)

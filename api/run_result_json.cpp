@@ -38,9 +38,12 @@ json result_json(const RunSpec& spec, const RunResult& r) {
                          {"kinetic_added_change_j", r.audit.kinetic_added_change_j},
                          {"potential_change_j", r.audit.potential_change_j},
                          {"dissipated_j", r.audit.dissipated_j}};
-  j["solver"] = {{"method", to_string(r.solver.method)}, {"rtol", r.solver.rtol},
-                 {"atol", r.solver.atol},               {"steps", r.stats.steps},
-                 {"rhs_evals", r.stats.rhs_evals},      {"jacobian_evals", r.stats.jacobian_evals},
+  j["solver"] = {{"method", to_string(r.solver.method)},
+                 {"rtol", r.solver.rtol},
+                 {"atol", r.solver.atol},
+                 {"steps", r.stats.steps},
+                 {"rhs_evals", r.stats.rhs_evals},
+                 {"jacobian_evals", r.stats.jacobian_evals},
                  {"failed_steps", r.stats.failed_steps}};
   robot(spec.robot).write_result(r, j);
   if (spec.mission) {
@@ -61,8 +64,8 @@ json result_json(const RunSpec& spec, const RunResult& r) {
 }
 
 const std::vector<std::string>& sample_columns() {
-  static const std::vector<std::string> cols = {"t_s",       "x_m",     "y_m",      "z_m",      "roll_deg", "pitch_deg",
-                                                "yaw_deg",   "speed_m_s", "power_w", "energy_j", "distance_m"};
+  static const std::vector<std::string> cols = {"t_s",     "x_m",       "y_m",     "z_m",      "roll_deg",  "pitch_deg",
+                                                "yaw_deg", "speed_m_s", "power_w", "energy_j", "distance_m"};
   return cols;
 }
 

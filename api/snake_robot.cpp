@@ -55,7 +55,8 @@ void read_snake(FieldReader& top, SnakeSpec& s, std::vector<FieldError>& errors)
 }
 
 // Reads a gait object at `path` over the values in `g` (defaults, or the gait before an event).
-void read_gait_object(const json* obj, const std::string& path, int links, GaitSpec& g, std::vector<FieldError>& errors) {
+void read_gait_object(const json* obj, const std::string& path, int links, GaitSpec& g,
+                      std::vector<FieldError>& errors) {
   FieldReader r(obj, path, errors);
   g.pattern = pattern_from(r.choice("pattern", pattern_name(g.pattern), {"lateral", "eel", "custom"}));
   g.alpha_deg = r.number("alpha_deg", g.alpha_deg, kAlpha);
@@ -83,10 +84,18 @@ void read(FieldReader& top, RunSpec& spec, std::vector<FieldError>& errors) {
 void write(const RunSpec& spec, json& j) {
   const auto& s = spec.snake;
   const auto& p = s.params;
-  j["snake"] = {{"links", p.links},       {"link_length_m", p.link_length_m}, {"link_mass_kg", p.link_mass_kg},
-                {"ct", p.ct},             {"cn", p.cn},                       {"mu_n", p.mu_n},
-                {"lambda1", p.lambda1},   {"lambda2", p.lambda2},             {"lambda3", p.lambda3},
-                {"kp", s.kp},             {"kd", s.kd},                       {"current_m_s", {p.current_m_s[0], p.current_m_s[1]}}};
+  j["snake"] = {{"links", p.links},
+                {"link_length_m", p.link_length_m},
+                {"link_mass_kg", p.link_mass_kg},
+                {"ct", p.ct},
+                {"cn", p.cn},
+                {"mu_n", p.mu_n},
+                {"lambda1", p.lambda1},
+                {"lambda2", p.lambda2},
+                {"lambda3", p.lambda3},
+                {"kp", s.kp},
+                {"kd", s.kd},
+                {"current_m_s", {p.current_m_s[0], p.current_m_s[1]}}};
   j["gait"] = gait_json(s.gait);
 }
 
@@ -97,8 +106,9 @@ InputEvent read_change(FieldReader& r, const std::string&, const RunSpec& spec, 
   e.blend_s = r.number("blend_s", 0.5, kBlend);
   const json* g = r.object("gait");
   if (!g)
-    r.fail("gait", nullptr, live ? "required: the gait values to change (alpha_deg, omega_deg_s, delta_deg, gamma_deg, pattern)"
-                                 : "required: the gait values that change");
+    r.fail("gait", nullptr,
+           live ? "required: the gait values to change (alpha_deg, omega_deg_s, delta_deg, gamma_deg, pattern)"
+                : "required: the gait values that change");
   GaitSpec gait = drive.gait ? *drive.gait : spec.snake.gait;
   read_gait_object(g, r.field("gait"), spec.snake.params.links, gait, errors);
   e.gait = gait;
@@ -156,41 +166,131 @@ json preset() {
   return normalized_request(spec);
 }
 
+// clang-format off (one field a line reads as a table)
 std::vector<RobotField> fields() {
   const Range links{kMinLinks, kMaxLinks};
   std::vector<RobotField> f = {
       {.path = "snake.links", .key = "links", .label = "Links", .unit = "count", .type = "integer", .range = links},
-      {.path = "gait.pattern", .key = "pattern", .label = "Gait pattern", .type = "choice",
+      {.path = "gait.pattern",
+       .key = "pattern",
+       .label = "Gait pattern",
+       .type = "choice",
        .choices = {{"lateral", "lateral undulation"}, {"eel", "eel-like"}, {"custom", "custom amplitude profile"}}},
-      {.path = "gait.profile", .key = "profile", .label = "Amplitude profile g(i, n)",
-       .unit = "one factor per joint, n − 1 numbers, comma-separated; joint i swings α·g(i, n)", .type = "list",
-       .range = kProfile, .when = std::pair<std::string, std::string>{"gait.pattern", "custom"},
+      {.path = "gait.profile",
+       .key = "profile",
+       .label = "Amplitude profile g(i, n)",
+       .unit = "one factor per joint, n − 1 numbers, comma-separated; joint i swings α·g(i, n)",
+       .type = "list",
+       .range = kProfile,
+       .when = std::pair<std::string, std::string>{"gait.pattern", "custom"},
        .length_from = RobotField::LengthFrom{"snake.links", -1, 1.0}},
-      {.path = "gait.alpha_deg", .key = "alpha", .label = "α amplitude", .unit = "deg", .type = "number", .range = kAlpha},
-      {.path = "gait.omega_deg_s", .key = "omega", .label = "ω angular frequency", .unit = "deg/s", .type = "number", .range = kOmega},
-      {.path = "gait.delta_deg", .key = "delta", .label = "δ phase offset", .unit = "deg", .type = "number", .range = kDelta},
-      {.path = "gait.gamma_deg", .key = "gamma", .label = "γ joint offset", .unit = "deg", .type = "number", .range = kGamma},
+      {.path = "gait.alpha_deg",
+       .key = "alpha",
+       .label = "α amplitude",
+       .unit = "deg",
+       .type = "number",
+       .range = kAlpha},
+      {.path = "gait.omega_deg_s",
+       .key = "omega",
+       .label = "ω angular frequency",
+       .unit = "deg/s",
+       .type = "number",
+       .range = kOmega},
+      {.path = "gait.delta_deg",
+       .key = "delta",
+       .label = "δ phase offset",
+       .unit = "deg",
+       .type = "number",
+       .range = kDelta},
+      {.path = "gait.gamma_deg",
+       .key = "gamma",
+       .label = "γ joint offset",
+       .unit = "deg",
+       .type = "number",
+       .range = kGamma},
       {.path = "snake.kp", .key = "kp", .label = "kp joint gain", .unit = "N·m/rad", .type = "number", .range = kKp},
       {.path = "snake.kd", .key = "kd", .label = "kd joint gain", .unit = "N·m·s/rad", .type = "number", .range = kKd},
-      {.path = "snake.current_m_s[0]", .key = "vx", .label = "Current Vx", .unit = "m/s", .type = "number", .range = kCurrent},
-      {.path = "snake.current_m_s[1]", .key = "vy", .label = "Current Vy", .unit = "m/s", .type = "number", .range = kCurrent},
-      {.path = "snake.link_length_m", .key = "link_length", .label = "Link length 2l", .unit = "m", .type = "number", .range = kLinkLength, .form = false},
-      {.path = "snake.link_mass_kg", .key = "link_mass", .label = "Link mass m", .unit = "kg", .type = "number", .range = kLinkMass, .form = false},
-      {.path = "snake.ct", .key = "ct", .label = "Tangential drag ct", .unit = "N·s/m, N·s²/m²", .type = "number", .range = kDrag, .form = false},
-      {.path = "snake.cn", .key = "cn", .label = "Normal drag cn", .unit = "N·s/m, N·s²/m²", .type = "number", .range = kDrag, .form = false},
-      {.path = "snake.mu_n", .key = "mu_n", .label = "Added mass μn", .unit = "kg", .type = "number", .range = kDrag, .form = false},
-      {.path = "snake.lambda1", .key = "lambda1", .label = "Added inertia λ1", .unit = "kg·m²", .type = "number", .range = kLambda, .form = false},
-      {.path = "snake.lambda2", .key = "lambda2", .label = "Linear fluid torque λ2", .unit = "N·m·s", .type = "number", .range = kLambda, .form = false},
-      {.path = "snake.lambda3", .key = "lambda3", .label = "Quadratic fluid torque λ3", .unit = "N·m·s²", .type = "number", .range = kLambda, .form = false},
+      {.path = "snake.current_m_s[0]",
+       .key = "vx",
+       .label = "Current Vx",
+       .unit = "m/s",
+       .type = "number",
+       .range = kCurrent},
+      {.path = "snake.current_m_s[1]",
+       .key = "vy",
+       .label = "Current Vy",
+       .unit = "m/s",
+       .type = "number",
+       .range = kCurrent},
+      {.path = "snake.link_length_m",
+       .key = "link_length",
+       .label = "Link length 2l",
+       .unit = "m",
+       .type = "number",
+       .range = kLinkLength,
+       .form = false},
+      {.path = "snake.link_mass_kg",
+       .key = "link_mass",
+       .label = "Link mass m",
+       .unit = "kg",
+       .type = "number",
+       .range = kLinkMass,
+       .form = false},
+      {.path = "snake.ct",
+       .key = "ct",
+       .label = "Tangential drag ct",
+       .unit = "N·s/m, N·s²/m²",
+       .type = "number",
+       .range = kDrag,
+       .form = false},
+      {.path = "snake.cn",
+       .key = "cn",
+       .label = "Normal drag cn",
+       .unit = "N·s/m, N·s²/m²",
+       .type = "number",
+       .range = kDrag,
+       .form = false},
+      {.path = "snake.mu_n",
+       .key = "mu_n",
+       .label = "Added mass μn",
+       .unit = "kg",
+       .type = "number",
+       .range = kDrag,
+       .form = false},
+      {.path = "snake.lambda1",
+       .key = "lambda1",
+       .label = "Added inertia λ1",
+       .unit = "kg·m²",
+       .type = "number",
+       .range = kLambda,
+       .form = false},
+      {.path = "snake.lambda2",
+       .key = "lambda2",
+       .label = "Linear fluid torque λ2",
+       .unit = "N·m·s",
+       .type = "number",
+       .range = kLambda,
+       .form = false},
+      {.path = "snake.lambda3",
+       .key = "lambda3",
+       .label = "Quadratic fluid torque λ3",
+       .unit = "N·m·s²",
+       .type = "number",
+       .range = kLambda,
+       .form = false},
   };
   return f;
 }
+// clang-format on
 
 }  // namespace
 
 json gait_json(const GaitSpec& g) {
-  json j = {{"pattern", pattern_name(g.pattern)}, {"alpha_deg", g.alpha_deg}, {"omega_deg_s", g.omega_deg_s},
-            {"delta_deg", g.delta_deg}, {"gamma_deg", g.gamma_deg}};
+  json j = {{"pattern", pattern_name(g.pattern)},
+            {"alpha_deg", g.alpha_deg},
+            {"omega_deg_s", g.omega_deg_s},
+            {"delta_deg", g.delta_deg},
+            {"gamma_deg", g.gamma_deg}};
   if (g.pattern == GaitPattern::custom) j["profile"] = g.profile;
   return j;
 }
@@ -204,7 +304,8 @@ const RobotDescriptor& snake_robot() {
       .default_metric = "euclidean",
       .default_max_time_s = 1000.0,
       .summary_columns = {"links", "pattern", "alpha_deg", "omega_deg_s", "delta_deg", "gamma_deg"},
-      .frame_keys = {{"x_m", "pose"}, {"y_m", "pose"}, {"heading_deg", "pose"}, {"links", "links"}, {"joints_deg", "joints"}},
+      .frame_keys =
+          {{"x_m", "pose"}, {"y_m", "pose"}, {"heading_deg", "pose"}, {"links", "links"}, {"joints_deg", "joints"}},
       .hello_keys = {"links", "link_length_m"},
       .fields = fields(),
       .read = read,

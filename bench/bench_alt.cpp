@@ -88,8 +88,8 @@ void register_all() {
       {Solver::hand, "hand"}, {Solver::eigen_llt, "eigen_llt"}, {Solver::lu, "lu"}};
   for (int n : {5, 10, 20, 32, 33, 50, 200})
     for (const auto& [solver, name] : solvers)
-      benchmark::RegisterBenchmark((std::string("BM_MassSolve/") + name + "/" + std::to_string(n)).c_str(),
-                                   mass_solve, solver, n);
+      benchmark::RegisterBenchmark((std::string("BM_MassSolve/") + name + "/" + std::to_string(n)).c_str(), mass_solve,
+                                   solver, n);
 }
 
 }  // namespace

@@ -32,13 +32,13 @@ inline std::vector<double> snake_state(const SnakeSystem& sys) {
   std::vector<double> x(sys.state_size());
   sys.initial_state(x.data());
   for (int i = 0; i < n; ++i) {
-    x[i] += 0.3;               // heading θ̄ = 0.3 rad
-    x[n + 2 + i] += 0.05;      // heading rate
+    x[i] += 0.3;           // heading θ̄ = 0.3 rad
+    x[n + 2 + i] += 0.05;  // heading rate
   }
-  x[n] = 0.7;                  // px
-  x[n + 1] = -0.2;             // py
-  x[2 * n + 2] = 0.12;         // ṗx
-  x[2 * n + 3] = 0.03;         // ṗy
+  x[n] = 0.7;           // px
+  x[n + 1] = -0.2;      // py
+  x[2 * n + 2] = 0.12;  // ṗx
+  x[2 * n + 3] = 0.03;  // ṗy
   return x;
 }
 
@@ -112,9 +112,7 @@ class CountingSystem final : public RobotSystem {
   double power(double t, const double* x) override { return in_.power(t, x); }
   double cycle_period_s() const override { return in_.cycle_period_s(); }
   void apply(double t, const InputEvent& event) override { in_.apply(t, event); }
-  EnergyAudit audit(const double* x0, const double* x1, const double* q1) override {
-    return in_.audit(x0, x1, q1);
-  }
+  EnergyAudit audit(const double* x0, const double* x1, const double* q1) override { return in_.audit(x0, x1, q1); }
 
  private:
   using Clock = std::chrono::steady_clock;

@@ -94,13 +94,13 @@ struct CvOptions {
   bool quad_errcon = true;
   int max_order = 5;
   // Issue 14 levers (0 / negative: the CVODES default).
-  bool fused = false;        // N_VEnableFusedOps_Serial on y and q (CVODES then calls the fused ops)
+  bool fused = false;           // N_VEnableFusedOps_Serial on y and q (CVODES then calls the fused ops)
   bool structured_jac = false;  // the snake's Jacobian: [[0 I],[∂f/∂q ∂f/∂q̇]], ∂f/∂p = 0, DQ over the rest
-  double nlscoef = 0;        // CVodeSetNonlinConvCoef (default 0.1)
-  long msbj = 0;             // CVodeSetJacEvalFrequency (default 51)
-  long msbp = 0;             // CVodeSetLSetupFrequency (default 20)
-  double dgmax = 0;          // CVodeSetDeltaGammaMaxLSetup (default 0.3)
-  double h0 = 0;             // CVodeSetInitStep (default: CVODES's estimate)
+  double nlscoef = 0;           // CVodeSetNonlinConvCoef (default 0.1)
+  long msbj = 0;                // CVodeSetJacEvalFrequency (default 51)
+  long msbp = 0;                // CVodeSetLSetupFrequency (default 20)
+  double dgmax = 0;             // CVodeSetDeltaGammaMaxLSetup (default 0.3)
+  double h0 = 0;                // CVodeSetInitStep (default: CVODES's estimate)
 };
 
 // The structured difference-quotient Jacobian (issue 14): state [q (n+2); v (n+2)], q̇ = v, so the
@@ -114,8 +114,7 @@ struct JacUser {
   N_Vector ewt = nullptr;
 };
 
-int structured_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector,
-                   N_Vector) {
+int structured_jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector, N_Vector) {
   auto* u = static_cast<JacUser*>(user);
   const int ns = static_cast<int>(N_VGetLength(y)), n = u->links, half = n + 2;
   double h = 0;
@@ -154,8 +153,7 @@ int f_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return static_cast<JacUser*>(user)->sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? 0 : 1;
 }
 int f_quad(sunrealtype t, N_Vector y, N_Vector qdot, void* user) {
-  return static_cast<JacUser*>(user)->sys->quadrature_rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(qdot)) ? 0
-                                                                                                           : 1;
+  return static_cast<JacUser*>(user)->sys->quadrature_rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(qdot)) ? 0 : 1;
 }
 
 CvStats cvodes_run(RobotSystem& sys, double t_end, double tol, const CvOptions& o) {
@@ -307,7 +305,11 @@ void register_all() {
     };
     const CvOptions base{Ls::hand, true, 5};
     lever("base", base);
-    auto with = [&](auto set) { CvOptions o = base; set(o); return o; };
+    auto with = [&](auto set) {
+      CvOptions o = base;
+      set(o);
+      return o;
+    };
     lever("fused", with([](CvOptions& o) { o.fused = true; }));
     lever("structured_jac", with([](CvOptions& o) { o.structured_jac = true; }));
     lever("nlscoef:0.3", with([](CvOptions& o) { o.nlscoef = 0.3; }));
@@ -322,9 +324,19 @@ void register_all() {
     lever("maxord:4", with([](CvOptions& o) { o.max_order = 4; }));
     lever("qerr:0", with([](CvOptions& o) { o.quad_errcon = false; }));
     lever("nlscoef:0.01", with([](CvOptions& o) { o.nlscoef = 0.01; }));
-    lever("nlscoef:0.03+maxord:4", with([](CvOptions& o) { o.nlscoef = 0.03; o.max_order = 4; }));
-    lever("nlscoef:0.03+msbp:5", with([](CvOptions& o) { o.nlscoef = 0.03; o.msbp = 5; }));
-    lever("nlscoef:0.03+msbp:5+fused", with([](CvOptions& o) { o.nlscoef = 0.03; o.msbp = 5; o.fused = true; }));
+    lever("nlscoef:0.03+maxord:4", with([](CvOptions& o) {
+            o.nlscoef = 0.03;
+            o.max_order = 4;
+          }));
+    lever("nlscoef:0.03+msbp:5", with([](CvOptions& o) {
+            o.nlscoef = 0.03;
+            o.msbp = 5;
+          }));
+    lever("nlscoef:0.03+msbp:5+fused", with([](CvOptions& o) {
+            o.nlscoef = 0.03;
+            o.msbp = 5;
+            o.fused = true;
+          }));
   }
 }
 

@@ -97,9 +97,9 @@ void register_all() {
   // rate 0 (no time series) is the headline configuration: it measures the integration alone.
   // The 50 Hz variants (the RunSpec default) show what output sampling adds.
   const Case snake_cases[] = {
-      {SolverMethod::bdf, 1e-4, 0.0},    {SolverMethod::bdf, 1e-8, 0.0},   {SolverMethod::rk45, 1e-8, 0.0},
+      {SolverMethod::bdf, 1e-4, 0.0},   {SolverMethod::bdf, 1e-8, 0.0},  {SolverMethod::rk45, 1e-8, 0.0},
       {SolverMethod::adams, 1e-8, 0.0},  // CVODES Adams (functional iteration), for comparison
-      {SolverMethod::bdf, 1e-4, 50.0},   {SolverMethod::bdf, 1e-8, 50.0},  {SolverMethod::rk45, 1e-8, 50.0},
+      {SolverMethod::bdf, 1e-4, 50.0},  {SolverMethod::bdf, 1e-8, 50.0}, {SolverMethod::rk45, 1e-8, 50.0},
   };
   for (const Case& c : snake_cases) {
     benchmark::RegisterBenchmark(run_name("BM_SnakeRun", c.method, c.tol, c.rate_hz).c_str(), run_benchmark,
@@ -123,8 +123,8 @@ void register_all() {
         ->Unit(benchmark::kMillisecond);
   }
   for (const Case& c : {Case{SolverMethod::bdf, 1e-8, 0.0}, Case{SolverMethod::rk45, 1e-8, 0.0}}) {
-    benchmark::RegisterBenchmark(run_name("BM_SnakeRunProfile", c.method, c.tol, c.rate_hz).c_str(),
-                                 profile_benchmark, snake_run_spec(c.method, c.tol, c.rate_hz))
+    benchmark::RegisterBenchmark(run_name("BM_SnakeRunProfile", c.method, c.tol, c.rate_hz).c_str(), profile_benchmark,
+                                 snake_run_spec(c.method, c.tol, c.rate_hz))
         ->Unit(benchmark::kMillisecond);
   }
 }

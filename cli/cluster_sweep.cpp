@@ -58,10 +58,12 @@ int run_program(const std::vector<std::string>& argv, std::string& out) {
 
 }  // namespace
 
-int run_cluster_sweep(const sweep::SweepSpec& spec, const std::vector<sweep::Point>& points, const ClusterSweepOptions& o) {
+int run_cluster_sweep(const sweep::SweepSpec& spec, const std::vector<sweep::Point>& points,
+                      const ClusterSweepOptions& o) {
   std::unique_ptr<db::Store> store;
   try {
-    if (!db::is_postgres_url(o.db)) throw db::OpenError(db::OpenError::Reason::unsupported, o.db, "a sweep on workers needs --db postgresql://…");
+    if (!db::is_postgres_url(o.db))
+      throw db::OpenError(db::OpenError::Reason::unsupported, o.db, "a sweep on workers needs --db postgresql://…");
     store = db::open_store(o.db);
   } catch (const db::StoreError& e) {
     std::cerr << "eelab sweep: cannot use the database \"" << db::redacted_url(o.db) << "\": " << e.what() << "\n";
@@ -94,8 +96,8 @@ int run_cluster_sweep(const sweep::SweepSpec& spec, const std::vector<sweep::Poi
   if (o.slurm_tasks > 0) {
     const std::string worker = quoted(self_path()) + " worker --db " + quoted(o.db) + " --jobs 1 --exit-when-idle " +
                                std::to_string(o.worker_idle_s);
-    std::vector<std::string> argv = {"sbatch", "--parsable", "--job-name", "eelab-" + sw.id,
-                                     "--array", "0-" + std::to_string(o.slurm_tasks - 1)};
+    std::vector<std::string> argv = {"sbatch",         "--parsable", "--job-name",
+                                     "eelab-" + sw.id, "--array",    "0-" + std::to_string(o.slurm_tasks - 1)};
     for (const auto& a : o.sbatch_args) argv.push_back(a);
     argv.push_back("--wrap");
     argv.push_back(worker);

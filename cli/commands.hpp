@@ -9,7 +9,7 @@ int simulate_command(const std::vector<std::string>& args);
 int serve_command(const std::vector<std::string>& args);
 // eelab worker: runs the shared PostgreSQL queue's runs (cli/worker_command.cpp).
 int worker_command(const std::vector<std::string>& args);
-int sweep_command(const std::vector<std::string>& args);  // eelab sweep (cli/sweep_command.cpp)
-int paper_command(const std::vector<std::string>& args);  // eelab paper (cli/paper_command.cpp)
+int sweep_command(const std::vector<std::string>& args);     // eelab sweep (cli/sweep_command.cpp)
+int paper_command(const std::vector<std::string>& args);     // eelab paper (cli/paper_command.cpp)
 int optimize_command(const std::vector<std::string>& args);  // eelab optimize (cli/optimize_command.cpp)
-}
+}  // namespace eelab::cli

@@ -133,7 +133,8 @@ int optimize_command(const std::vector<std::string>& args) {
         std::snprintf(line, sizeof line, "optimize: %zu/%zu evaluations, best %s %s, %.0f s%s%s", p.evaluations,
                       p.budget, problem.objectives[0].field.c_str(),
                       p.best ? api::dump_json_text(*p.best).c_str() : "(none feasible yet)", p.elapsed_s,
-                      p.eta_s ? ", ETA " : "", p.eta_s ? (std::to_string(static_cast<long>(*p.eta_s)) + " s").c_str() : "");
+                      p.eta_s ? ", ETA " : "",
+                      p.eta_s ? (std::to_string(static_cast<long>(*p.eta_s)) + " s").c_str() : "");
         std::cerr << (tty ? "\r" : "") << line << (tty ? "\x1b[K" : "\n") << std::flush;
       };
     auto previous = std::signal(SIGINT, on_sigint);

@@ -48,8 +48,6 @@ double OptionReader::positive(std::string_view unit) {
   return *x;
 }
 
-void OptionReader::fail(const std::string& detail) const {
-  throw api::ProblemError(usage_problem(detail, command_));
-}
+void OptionReader::fail(const std::string& detail) const { throw api::ProblemError(usage_problem(detail, command_)); }
 
 }  // namespace eelab::cli

@@ -147,10 +147,11 @@ int paper_command(const std::vector<std::string>& args) {
     }
     if (!quiet) {
       char rate[64];
-      std::snprintf(rate, sizeof rate, "%.1f", outcome.summary.wall_time_s > 0 ? outcome.summary.done / outcome.summary.wall_time_s : 0.0);
+      std::snprintf(rate, sizeof rate, "%.1f",
+                    outcome.summary.wall_time_s > 0 ? outcome.summary.done / outcome.summary.wall_time_s : 0.0);
       std::cerr << "paper: " << outcome.summary.done << " runs (" << outcome.summary.failed << " failed) in "
-                << sweep::format_duration(outcome.summary.wall_time_s) << ", " << rate << " runs/s on " << outcome.summary.jobs
-                << (outcome.summary.jobs == 1 ? " thread" : " threads") << "\n";
+                << sweep::format_duration(outcome.summary.wall_time_s) << ", " << rate << " runs/s on "
+                << outcome.summary.jobs << (outcome.summary.jobs == 1 ? " thread" : " threads") << "\n";
       for (const auto& w : written) std::cerr << "  wrote " << w << "\n";
     }
     if (outcome.summary.cancelled) {

@@ -75,7 +75,8 @@ int serve_command(const std::vector<std::string>& args) {
   try {
     store = db::open_store(config.db_path);
   } catch (const db::OpenError& e) {
-    std::cerr << "eelab serve: cannot use the database \"" << db::redacted_url(config.db_path) << "\": " << e.what() << "\n";
+    std::cerr << "eelab serve: cannot use the database \"" << db::redacted_url(config.db_path) << "\": " << e.what()
+              << "\n";
     return 1;
   }
   const auto cancelled = store->mark_unfinished_as_cancelled();
@@ -148,21 +149,23 @@ int serve_command(const std::vector<std::string>& args) {
         if (auto refused = server::check_host(config, req)) return respond(std::move(*refused));
         if (auto refused = server::check_origin(config, req, false)) return respond(std::move(*refused));
         if (router.runs_on_io_thread(req)) return respond(answer(req));
-        blocking.post([&answer, req = std::move(req), respond = std::move(respond)]() mutable { respond(answer(req)); });
+        blocking.post(
+            [&answer, req = std::move(req), respond = std::move(respond)]() mutable { respond(answer(req)); });
       },
       [&](server::HttpRequest&& req, server::Decide decide) {
         if (auto refused = server::check_host(config, req)) return decide({std::move(*refused), {}});
         if (auto refused = server::check_origin(config, req, true)) return decide({std::move(*refused), {}});
-        blocking.post([&streams, &optimizations, &ws_limits, req = std::move(req), decide = std::move(decide)]() mutable {
-          server::UpgradeDecision d;
-          try {
-            d = server::OptimizationService::is_stream_path(req.path) ? optimizations.decide_upgrade(req, ws_limits)
-                                                                      : streams.decide(req);
-          } catch (...) {
-            d = {server::problem_for_current_exception(), {}};
-          }
-          decide(std::move(d));
-        });
+        blocking.post(
+            [&streams, &optimizations, &ws_limits, req = std::move(req), decide = std::move(decide)]() mutable {
+              server::UpgradeDecision d;
+              try {
+                d = server::OptimizationService::is_stream_path(req.path) ? optimizations.decide_upgrade(req, ws_limits)
+                                                                          : streams.decide(req);
+              } catch (...) {
+                d = {server::problem_for_current_exception(), {}};
+              }
+              decide(std::move(d));
+            });
       },
       [&blocking](std::function<void()> work) { blocking.post(std::move(work)); });
   unsigned short port = 0;
@@ -173,8 +176,8 @@ int serve_command(const std::vector<std::string>& args) {
     return 1;
   }
   http.start();
-  std::cout << "eelab serve: listening on http://" << config.host << ":" << port << " (db " << db::redacted_url(config.db_path)
-            << ", " << config.workers << " workers)" << std::endl;
+  std::cout << "eelab serve: listening on http://" << config.host << ":" << port << " (db "
+            << db::redacted_url(config.db_path) << ", " << config.workers << " workers)" << std::endl;
 
   int sig = 0;
   sigwait(&stop_signals, &sig);

@@ -266,8 +266,8 @@ int sweep_command(const std::vector<std::string>& args) {
       const unsigned threads = jobs ? jobs : std::max(1u, std::thread::hardware_concurrency());
       std::cerr << "sweep: " << points.size() << " points";
       if (existing_rows) std::cerr << ", " << will_skip << " already in " << out_path << " (resuming)";
-      std::cerr << ", " << points.size() - will_skip << " to run on " << threads << (threads == 1 ? " thread" : " threads")
-                << "\n";
+      std::cerr << ", " << points.size() - will_skip << " to run on " << threads
+                << (threads == 1 ? " thread" : " threads") << "\n";
     }
 
     sweep::SweepOptions opt;

@@ -45,7 +45,8 @@ long number_option(const std::string& flag, const std::string& v, long lo, long 
   char* end = nullptr;
   const long n = std::strtol(v.c_str(), &end, 10);
   if (v.empty() || *end || n < lo || n > hi)
-    throw std::invalid_argument(flag + " = \"" + v + "\": an integer from " + std::to_string(lo) + " to " + std::to_string(hi));
+    throw std::invalid_argument(flag + " = \"" + v + "\": an integer from " + std::to_string(lo) + " to " +
+                                std::to_string(hi));
   return n;
 }
 
@@ -207,7 +208,8 @@ int worker_command(const std::vector<std::string>& args) {
         try {
           if (t == 0 && std::chrono::steady_clock::now() >= next_orphan_check) {
             if (const auto n = queue->requeue_orphans(); n > 0)
-              std::cerr << "eelab worker: " << n << " run(s) of ended workers re-queued (or failed on their second attempt)\n";
+              std::cerr << "eelab worker: " << n
+                        << " run(s) of ended workers re-queued (or failed on their second attempt)\n";
             next_orphan_check = std::chrono::steady_clock::now() + std::chrono::seconds(2);
           }
           if (o.max_jobs == 0 || started.fetch_add(1) < o.max_jobs) {

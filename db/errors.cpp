@@ -7,9 +7,7 @@
 namespace eelab::db {
 
 InputError::InputError(std::string field, std::string value, std::string limit)
-    : StoreError(field + ": " + limit + " (got \"" + value + "\")"),
-      field_(std::move(field)),
-      value_(std::move(value)),
+    : StoreError(field + ": " + limit + " (got \"" + value + "\")"), field_(std::move(field)), value_(std::move(value)),
       limit_(std::move(limit)) {}
 
 NotFoundError::NotFoundError(std::string kind, std::string id)
@@ -43,7 +41,8 @@ std::string sqlite_cause(int code) {
   switch (code & 0xff) {
     case SQLITE_FULL: return "the disk or the store's size limit is full";
     case SQLITE_BUSY:
-    case SQLITE_LOCKED: return "the database's write lock was held by another connection for longer than the busy timeout";
+    case SQLITE_LOCKED:
+      return "the database's write lock was held by another connection for longer than the busy timeout";
     case SQLITE_READONLY: return "the database is read-only";
     case SQLITE_TOOBIG: return "a value is larger than the store's limit";
     case SQLITE_IOERR: return "an I/O error (a read-only or failing file system?)";
@@ -57,10 +56,8 @@ std::string sqlite_cause(int code) {
 }  // namespace
 
 DatabaseError::DatabaseError(int code, const std::string& message)
-    : StoreError("SQLite error " + std::to_string(code) + ": " + message),
-      code_(code),
-      busy_((code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED),
-      cause_(sqlite_cause(code)) {}
+    : StoreError("SQLite error " + std::to_string(code) + ": " + message), code_(code),
+      busy_((code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED), cause_(sqlite_cause(code)) {}
 
 std::string unstored_result_message(const std::string& status, std::exception_ptr error) {
   std::string cause = "a store error", what;

@@ -104,7 +104,7 @@ class DatabaseError : public StoreError {
   // Another backend's: its message, the cause in words (as cause() below) and whether a retry
   // may succeed.
   DatabaseError(const std::string& message, std::string cause, bool busy);
-  int code() const { return code_; }  // SQLite's extended result code; 0 for other backends
+  int code() const { return code_; }   // SQLite's extended result code; 0 for other backends
   bool busy() const { return busy_; }  // worth retrying (HTTP 503 with a short Retry-After)
   // What went wrong, in words for a run's message or a problem's title: "the disk or the
   // store's size limit is full", "the database is read-only", "the write lock was held by

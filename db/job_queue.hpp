@@ -34,7 +34,7 @@ class JobQueue {
   virtual Store& store() = 0;
   virtual std::optional<ClaimedRun> claim_run() = 0;
   virtual bool is_cancelled(const std::string& id) = 0;  // the run has ended (cancelled) meanwhile
-  virtual std::int64_t requeue_orphans() = 0;             // runs re-queued or failed
+  virtual std::int64_t requeue_orphans() = 0;            // runs re-queued or failed
 };
 
 }  // namespace eelab::db

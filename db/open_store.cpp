@@ -26,7 +26,8 @@ std::unique_ptr<Store> open_store(const std::string& target) {
   if (is_postgres_url(target)) return PostgresStore::open(target);
 #endif
   if (is_postgres_url(target))
-    throw OpenError(OpenError::Reason::unsupported, redacted_url(target), "this eelab was built without PostgreSQL support");
+    throw OpenError(OpenError::Reason::unsupported, redacted_url(target),
+                    "this eelab was built without PostgreSQL support");
   return std::make_unique<SqliteStore>(SqliteStore::open(target));
 }
 

@@ -33,7 +33,6 @@ namespace eelab::db {
 
 namespace {
 
-using nlohmann::json;
 using detail::check_samples;
 using detail::check_text;
 using detail::checked_tags;
@@ -41,6 +40,7 @@ using detail::parse_document;
 using detail::pg::Params;
 using detail::pg::Unrecorded;
 using detail::pg::UnrecordedSweep;
+using nlohmann::json;
 
 // PostgreSQL text cannot hold NUL characters; SQLite's can. Refused here as bad input.
 void check_no_nul(const std::string& field, const std::string& value) {
@@ -160,10 +160,25 @@ std::future<RunRecord> PostgresStore::submit_run(NewRun in) {
           const auto& m = rec.summary;
           const auto inserted =
               Params()
-                  .add(rec.id).add(rec.robot).add(rec.created_at).add(rec.version).add(rec.request_hash)
-                  .add(rec.idempotency_key).add(rec.sweep_id).add(tags_json).add(rec.note)
-                  .add(m.links).add(m.pattern).add(m.alpha_deg).add(m.omega_deg_s).add(m.delta_deg).add(m.gamma_deg)
-                  .add(m.tau_x_n).add(m.solver_method).add(m.rtol).add(for_workers ? std::optional<std::int64_t>() : owner)
+                  .add(rec.id)
+                  .add(rec.robot)
+                  .add(rec.created_at)
+                  .add(rec.version)
+                  .add(rec.request_hash)
+                  .add(rec.idempotency_key)
+                  .add(rec.sweep_id)
+                  .add(tags_json)
+                  .add(rec.note)
+                  .add(m.links)
+                  .add(m.pattern)
+                  .add(m.alpha_deg)
+                  .add(m.omega_deg_s)
+                  .add(m.delta_deg)
+                  .add(m.gamma_deg)
+                  .add(m.tau_x_n)
+                  .add(m.solver_method)
+                  .add(m.rtol)
+                  .add(for_workers ? std::optional<std::int64_t>() : owner)
                   .add(for_workers ? "pool" : "server")
                   .exec(tx,
                         "INSERT INTO runs (id, robot, status, created_at, version, request_hash, idempotency_key, "
@@ -172,12 +187,16 @@ std::future<RunRecord> PostgresStore::submit_run(NewRun in) {
                         "$7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19, $20) "
                         "ON CONFLICT (idempotency_key) DO NOTHING RETURNING id");
           if (inserted.empty()) {  // the key is taken (by a committed run)
-            const auto existing = Params().add(*rec.idempotency_key).exec(tx, "SELECT id FROM runs WHERE idempotency_key = $1");
+            const auto existing =
+                Params().add(*rec.idempotency_key).exec(tx, "SELECT id FROM runs WHERE idempotency_key = $1");
             if (existing.empty()) throw DatabaseError("PostgreSQL: idempotency key race", "a concurrent write", true);
             throw IdempotencyConflict(impl_->load(tx, existing[0][0].c_str()));
           }
-          Params().add(rec.id).add(rec.request_json).add(rec.normalized_request_json).exec(
-              tx, "INSERT INTO run_documents (run_id, request, normalized_request) VALUES ($1, $2, $3)");
+          Params()
+              .add(rec.id)
+              .add(rec.request_json)
+              .add(rec.normalized_request_json)
+              .exec(tx, "INSERT INTO run_documents (run_id, request, normalized_request) VALUES ($1, $2, $3)");
           for (const auto& t : rec.tags)
             Params().add(rec.id).add(t).exec(tx, "INSERT INTO run_tags (run_id, tag) VALUES ($1, $2)");
         });
@@ -192,8 +211,12 @@ std::future<RunRecord> PostgresStore::submit_run(NewRun in) {
 std::future<void> PostgresStore::mark_running(const std::string& id, Timestamp started_at) {
   return as_future<void>([&] {
     impl_->transact([&](pqxx::work& tx) {
-      const auto r = Params().add(format_utc(started_at)).add(id).exec(
-          tx, "UPDATE runs SET status = 'running', started_at = $1 WHERE id = $2 AND status = 'queued' RETURNING id");
+      const auto r = Params()
+                         .add(format_utc(started_at))
+                         .add(id)
+                         .exec(tx,
+                               "UPDATE runs SET status = 'running', started_at = $1 WHERE id = $2 AND status = "
+                               "'queued' RETURNING id");
       if (r.empty()) Impl::refuse(tx, id, "queued");
     });
   });
@@ -201,7 +224,8 @@ std::future<void> PostgresStore::mark_running(const std::string& id, Timestamp s
 
 std::future<void> PostgresStore::finish_run(const std::string& id, FinishRun f) {
   if (!is_terminal(f.status))
-    throw ValidationError("status", to_string(f.status), "a terminal status (completed, time_limit, diverged, cancelled, failed)");
+    throw ValidationError("status", to_string(f.status),
+                          "a terminal status (completed, time_limit, diverged, cancelled, failed)");
   check_text("message", f.message, 10'000, true);
   check_no_nul("message", f.message);
   RunSummary summary;
@@ -211,7 +235,8 @@ std::future<void> PostgresStore::finish_run(const std::string& id, FinishRun f) 
     check_no_nul("result", f.result_json);
     summarize_result(doc, summary);
     if (f.message.empty())
-      if (auto it = doc.find("message"); doc.is_object() && it != doc.end() && it->is_string()) f.message = it->get<std::string>();
+      if (auto it = doc.find("message"); doc.is_object() && it != doc.end() && it->is_string())
+        f.message = it->get<std::string>();
     result = std::move(f.result_json);
   }
   std::optional<std::string> columns, data_hex;
@@ -239,9 +264,18 @@ std::future<void> PostgresStore::finish_run(const std::string& id, FinishRun f) 
     impl_->transact([&](pqxx::work& tx) {
       const auto& m = summary;
       const auto r = Params()
-                         .add(status).add(finished_at).add(message)
-                         .add(m.distance_m).add(m.time_s).add(m.energy_j).add(m.cot).add(m.mean_power_w)
-                         .add(m.mean_speed_m_s).add(m.energy_balance_residual).add(id).add(impl_->owner_key)
+                         .add(status)
+                         .add(finished_at)
+                         .add(message)
+                         .add(m.distance_m)
+                         .add(m.time_s)
+                         .add(m.energy_j)
+                         .add(m.cot)
+                         .add(m.mean_power_w)
+                         .add(m.mean_speed_m_s)
+                         .add(m.energy_balance_residual)
+                         .add(id)
+                         .add(impl_->owner_key)
                          .exec(tx,
                                "UPDATE runs SET status = $1, finished_at = $2, message = $3, distance_m = $4, "
                                "time_s = $5, energy_j = $6, cot = $7, mean_power_w = $8, mean_speed_m_s = $9, "
@@ -252,9 +286,10 @@ std::future<void> PostgresStore::finish_run(const std::string& id, FinishRun f) 
       Impl::count_in_sweep(tx, id, status, finished_at);
       if (columns)
         Params().add(id).add(columns).add(rows).add(data_hex).exec(
-            tx, "INSERT INTO samples (run_id, columns, row_count, data) VALUES ($1, $2, $3, $4::bytea) "
-                "ON CONFLICT (run_id) DO UPDATE SET columns = EXCLUDED.columns, row_count = EXCLUDED.row_count, "
-                "data = EXCLUDED.data");
+            tx,
+            "INSERT INTO samples (run_id, columns, row_count, data) VALUES ($1, $2, $3, $4::bytea) "
+            "ON CONFLICT (run_id) DO UPDATE SET columns = EXCLUDED.columns, row_count = EXCLUDED.row_count, "
+            "data = EXCLUDED.data");
     });
     impl_->drop_progress(id);
     done.set_value();
@@ -289,11 +324,13 @@ RunRecord PostgresStore::patch_run(const std::string& id, const RunPatch& patch)
     check_no_nul("note", *patch.note);
   }
   RunRecord rec = impl_->transact([&](pqxx::work& tx) {
-    if (Params().add(id).exec(tx, "SELECT 1 FROM runs WHERE id = $1 FOR UPDATE").empty()) throw NotFoundError("run", id);
+    if (Params().add(id).exec(tx, "SELECT 1 FROM runs WHERE id = $1 FOR UPDATE").empty())
+      throw NotFoundError("run", id);
     if (tags) {
       Params().add(json(*tags).dump()).add(id).exec(tx, "UPDATE runs SET tags = $1 WHERE id = $2");
       Params().add(id).exec(tx, "DELETE FROM run_tags WHERE run_id = $1");
-      for (const auto& t : *tags) Params().add(id).add(t).exec(tx, "INSERT INTO run_tags (run_id, tag) VALUES ($1, $2)");
+      for (const auto& t : *tags)
+        Params().add(id).add(t).exec(tx, "INSERT INTO run_tags (run_id, tag) VALUES ($1, $2)");
     }
     if (patch.note) Params().add(*patch.note).add(id).exec(tx, "UPDATE runs SET note = $1 WHERE id = $2");
     return impl_->load(tx, id);
@@ -316,9 +353,9 @@ CancelledCounts PostgresStore::mark_unfinished_as_cancelled(Timestamp now) {
   return impl_->transact([&](pqxx::work& tx) {
     CancelledCounts n;
     std::vector<std::int64_t> dead;
-    for (const auto& row : tx.exec(
-             "SELECT DISTINCT owner_key FROM (SELECT owner_key FROM runs WHERE status IN ('queued', 'running') AND runner = 'server' "
-             "UNION SELECT owner_key FROM sweeps WHERE status IN ('queued', 'running')) o"))
+    for (const auto& row : tx.exec("SELECT DISTINCT owner_key FROM (SELECT owner_key FROM runs WHERE status IN "
+                                   "('queued', 'running') AND runner = 'server' "
+                                   "UNION SELECT owner_key FROM sweeps WHERE status IN ('queued', 'running')) o"))
       if (!row[0].is_null()) {
         const auto key = row[0].as<std::int64_t>();
         if (key == impl_->owner_key) continue;
@@ -326,15 +363,23 @@ CancelledCounts PostgresStore::mark_unfinished_as_cancelled(Timestamp now) {
       }
     for (const auto key : dead) {
       n.runs += static_cast<std::int64_t>(
-          Params().add(at).add("cancelled: the server stopped before the run finished").add(key).exec(
-              tx, "UPDATE runs SET status = 'cancelled', finished_at = $1, "
-                  "message = CASE WHEN message = '' THEN $2 ELSE message END "
-                  "WHERE status IN ('queued', 'running') AND runner = 'server' AND owner_key = $3 RETURNING id").size());
-      n.sweeps += static_cast<std::int64_t>(
-          Params().add(at).add("cancelled: the server stopped before the sweep finished; POST .../resume runs the rest")
+          Params()
+              .add(at)
+              .add("cancelled: the server stopped before the run finished")
               .add(key)
-              .exec(tx, "UPDATE sweeps SET status = 'cancelled', updated_at = $1, message = $2 "
-                        "WHERE status IN ('queued', 'running') AND owner_key = $3 RETURNING id")
+              .exec(tx,
+                    "UPDATE runs SET status = 'cancelled', finished_at = $1, "
+                    "message = CASE WHEN message = '' THEN $2 ELSE message END "
+                    "WHERE status IN ('queued', 'running') AND runner = 'server' AND owner_key = $3 RETURNING id")
+              .size());
+      n.sweeps += static_cast<std::int64_t>(
+          Params()
+              .add(at)
+              .add("cancelled: the server stopped before the sweep finished; POST .../resume runs the rest")
+              .add(key)
+              .exec(tx,
+                    "UPDATE sweeps SET status = 'cancelled', updated_at = $1, message = $2 "
+                    "WHERE status IN ('queued', 'running') AND owner_key = $3 RETURNING id")
               .size());
     }
     return n;
@@ -355,10 +400,16 @@ SweepRecord PostgresStore::create_sweep(NewSweep in) {
   rec.total = in.total;
   impl_->transact([&](pqxx::work& tx) {
     Params()
-        .add(rec.id).add(rec.created_at).add(rec.updated_at).add(to_string(rec.status)).add(rec.spec_json)
-        .add(rec.total).add(impl_->owner_key)
-        .exec(tx, "INSERT INTO sweeps (id, created_at, updated_at, status, spec, total, done, failed, owner_key) "
-                  "VALUES ($1, $2, $3, $4, $5, $6, 0, 0, $7)");
+        .add(rec.id)
+        .add(rec.created_at)
+        .add(rec.updated_at)
+        .add(to_string(rec.status))
+        .add(rec.spec_json)
+        .add(rec.total)
+        .add(impl_->owner_key)
+        .exec(tx,
+              "INSERT INTO sweeps (id, created_at, updated_at, status, spec, total, done, failed, owner_key) "
+              "VALUES ($1, $2, $3, $4, $5, $6, 0, 0, $7)");
   });
   return rec;
 }
@@ -372,8 +423,14 @@ std::future<void> PostgresStore::update_sweep(const std::string& id, SweepUpdate
   try {
     impl_->transact([&](pqxx::work& tx) {
       const auto r = Params()
-                         .add(status).add(u.done).add(u.done_add).add(u.failed).add(u.failed_add).add(u.message)
-                         .add(at).add(id)
+                         .add(status)
+                         .add(u.done)
+                         .add(u.done_add)
+                         .add(u.failed)
+                         .add(u.failed_add)
+                         .add(u.message)
+                         .add(at)
+                         .add(id)
                          .exec(tx,
                                "UPDATE sweeps SET status = coalesce($1, status), done = coalesce($2, done) + $3, "
                                "failed = coalesce($4, failed) + $5, message = coalesce($6, message), updated_at = $7 "
@@ -405,9 +462,12 @@ std::future<void> PostgresStore::put_sweep_report(const std::string& id, std::st
   return as_future<void>([&] {
     impl_->transact([&](pqxx::work& tx) {
       if (Params().add(id).exec(tx, "SELECT 1 FROM sweeps WHERE id = $1").empty()) throw NotFoundError("sweep", id);
-      Params().add(id).add(report_json).exec(
-          tx, "INSERT INTO sweep_reports (sweep_id, report) VALUES ($1, $2) "
-              "ON CONFLICT (sweep_id) DO UPDATE SET report = EXCLUDED.report");
+      Params()
+          .add(id)
+          .add(report_json)
+          .exec(tx,
+                "INSERT INTO sweep_reports (sweep_id, report) VALUES ($1, $2) "
+                "ON CONFLICT (sweep_id) DO UPDATE SET report = EXCLUDED.report");
     });
   });
 }
@@ -416,12 +476,16 @@ std::future<void> PostgresStore::put_sweep_report(const std::string& id, std::st
 std::optional<ClaimedRun> PostgresStore::claim_run() {
   const std::string now = format_utc(std::chrono::system_clock::now());
   return impl_->transact([&](pqxx::work& tx) -> std::optional<ClaimedRun> {
-    const auto rows = Params().add(now).add(impl_->owner_key).exec(
-        tx,
-        "UPDATE runs r SET status = 'running', started_at = $1, owner_key = $2, attempts = r.attempts + 1 "
-        "WHERE r.id = (SELECT q.id FROM runs q WHERE q.status = 'queued' AND q.runner = 'pool' "
-        "ORDER BY q.created_at, q.id FOR UPDATE SKIP LOCKED LIMIT 1) "
-        "RETURNING r.id, r.attempts, (SELECT d.normalized_request FROM run_documents d WHERE d.run_id = r.id)");
+    const auto rows =
+        Params()
+            .add(now)
+            .add(impl_->owner_key)
+            .exec(
+                tx,
+                "UPDATE runs r SET status = 'running', started_at = $1, owner_key = $2, attempts = r.attempts + 1 "
+                "WHERE r.id = (SELECT q.id FROM runs q WHERE q.status = 'queued' AND q.runner = 'pool' "
+                "ORDER BY q.created_at, q.id FOR UPDATE SKIP LOCKED LIMIT 1) "
+                "RETURNING r.id, r.attempts, (SELECT d.normalized_request FROM run_documents d WHERE d.run_id = r.id)");
     if (rows.empty()) return std::nullopt;
     ClaimedRun c;
     c.id = rows[0][0].c_str();
@@ -442,18 +506,27 @@ std::int64_t PostgresStore::requeue_orphans() {
   const std::string now = format_utc(std::chrono::system_clock::now());
   return impl_->transact([&](pqxx::work& tx) {
     std::int64_t n = 0;
-    for (const auto& row : tx.exec("SELECT DISTINCT owner_key FROM runs WHERE status = 'running' AND runner = 'pool'")) {
+    for (const auto& row :
+         tx.exec("SELECT DISTINCT owner_key FROM runs WHERE status = 'running' AND runner = 'pool'")) {
       if (row[0].is_null()) continue;
       const auto key = row[0].as<std::int64_t>();
       if (key == impl_->owner_key) continue;
       if (!tx.exec_params1("SELECT pg_try_advisory_xact_lock($1)", key)[0].as<bool>()) continue;  // alive
       n += static_cast<std::int64_t>(
-          Params().add(key).exec(tx, "UPDATE runs SET status = 'queued', started_at = NULL, owner_key = NULL "
-                                     "WHERE status = 'running' AND runner = 'pool' AND owner_key = $1 AND attempts < 2 "
-                                     "RETURNING id").size());
-      const auto failed = Params().add(now).add("failed: its worker ended while running it, on both attempts").add(key).exec(
-          tx, "UPDATE runs SET status = 'failed', finished_at = $1, message = $2 "
-              "WHERE status = 'running' AND runner = 'pool' AND owner_key = $3 RETURNING id");
+          Params()
+              .add(key)
+              .exec(tx,
+                    "UPDATE runs SET status = 'queued', started_at = NULL, owner_key = NULL "
+                    "WHERE status = 'running' AND runner = 'pool' AND owner_key = $1 AND attempts < 2 "
+                    "RETURNING id")
+              .size());
+      const auto failed = Params()
+                              .add(now)
+                              .add("failed: its worker ended while running it, on both attempts")
+                              .add(key)
+                              .exec(tx,
+                                    "UPDATE runs SET status = 'failed', finished_at = $1, message = $2 "
+                                    "WHERE status = 'running' AND runner = 'pool' AND owner_key = $3 RETURNING id");
       for (const auto& f : failed) Impl::count_in_sweep(tx, f[0].c_str(), "failed", now);
       n += static_cast<std::int64_t>(failed.size());
     }

@@ -14,7 +14,6 @@ namespace eelab::db {
 
 namespace {
 
-using nlohmann::json;
 using detail::pg::kDocColumns;
 using detail::pg::kDocJoin;
 using detail::pg::kRunColumns;
@@ -23,6 +22,7 @@ using detail::pg::numbered;
 using detail::pg::Params;
 using detail::pg::read_run;
 using detail::pg::read_sweep;
+using nlohmann::json;
 
 }  // namespace
 
@@ -54,7 +54,8 @@ RunPage PostgresStore::list_runs(const RunQuery& query) const {
     {
       Params p;
       for (const auto& v : binds) p.add(v);
-      page.total = p.exec(tx, numbered("SELECT count(*) FROM runs r" + detail::where_clause(conditions)))[0][0].as<std::int64_t>();
+      page.total = p.exec(tx, numbered("SELECT count(*) FROM runs r" + detail::where_clause(conditions)))[0][0]
+                       .as<std::int64_t>();
     }
     const std::size_t want = plan.limit + 1;
     for (const auto& phase : detail::page_phases(plan, conditions, true)) {
@@ -63,7 +64,8 @@ RunPage PostgresStore::list_runs(const RunQuery& query) const {
       for (const auto& v : binds) p.add(v);
       for (const auto& v : phase.binds) p.add(v);
       p.add(static_cast<std::int64_t>(want - page.items.size()));
-      for (const auto& row : p.exec(tx, numbered(select + phase.sql))) page.items.push_back(read_run(row, query.include_documents));
+      for (const auto& row : p.exec(tx, numbered(select + phase.sql)))
+        page.items.push_back(read_run(row, query.include_documents));
       if (phase.with_values) value_rows = page.items.size();
     }
   });
@@ -86,9 +88,10 @@ std::optional<SampleTable> PostgresStore::get_samples(const std::string& id) con
     if (cols.is_array())
       for (const auto& c : cols) t.columns.push_back(c.get<std::string>());
     const pqxx::binarystring data(rows[0][2]);
-    if (data.size() % 8 != 0 || (!t.columns.empty() && data.size() / 8 != rows[0][1].as<std::size_t>() * t.columns.size()))
-      throw DatabaseError("PostgreSQL: samples of run " + id + " do not match their row count", "the stored data is damaged",
-                          false);
+    if (data.size() % 8 != 0 ||
+        (!t.columns.empty() && data.size() / 8 != rows[0][1].as<std::size_t>() * t.columns.size()))
+      throw DatabaseError("PostgreSQL: samples of run " + id + " do not match their row count",
+                          "the stored data is damaged", false);
     t.values = detail::unpack_doubles(data.data(), data.size());
     return t;
   });
@@ -109,8 +112,10 @@ std::vector<SweepRecord> PostgresStore::list_sweeps(std::size_t limit) const {
     throw QueryError("limit", std::to_string(limit), "1 <= limit <= " + std::to_string(kMaxListLimit));
   auto out = impl_->read([&](pqxx::work& tx) {
     std::vector<SweepRecord> v;
-    for (const auto& row : Params().add(static_cast<std::int64_t>(limit)).exec(
-             tx, std::string("SELECT ") + kSweepColumns + " FROM sweeps ORDER BY created_at DESC, id DESC LIMIT $1::bigint"))
+    for (const auto& row : Params()
+                               .add(static_cast<std::int64_t>(limit))
+                               .exec(tx, std::string("SELECT ") + kSweepColumns +
+                                             " FROM sweeps ORDER BY created_at DESC, id DESC LIMIT $1::bigint"))
       v.push_back(read_sweep(row));
     return v;
   });
@@ -129,12 +134,14 @@ std::optional<std::string> PostgresStore::get_sweep_report(const std::string& id
 bool PostgresStore::integrity_check(std::vector<std::string>* problems) const {
   std::vector<std::string> found = impl_->read([](pqxx::work& tx) {
     std::vector<std::string> f;
-    for (const auto& row : tx.exec("SELECT run_id FROM run_documents d WHERE NOT EXISTS (SELECT 1 FROM runs r WHERE r.id = d.run_id)"))
+    for (const auto& row :
+         tx.exec("SELECT run_id FROM run_documents d WHERE NOT EXISTS (SELECT 1 FROM runs r WHERE r.id = d.run_id)"))
       f.push_back(std::string("run_documents row without a run: ") + row[0].c_str());
-    for (const auto& row : tx.exec("SELECT id FROM runs r WHERE NOT EXISTS (SELECT 1 FROM run_documents d WHERE d.run_id = r.id)"))
+    for (const auto& row :
+         tx.exec("SELECT id FROM runs r WHERE NOT EXISTS (SELECT 1 FROM run_documents d WHERE d.run_id = r.id)"))
       f.push_back(std::string("run without its documents: ") + row[0].c_str());
-    for (const auto& row : tx.exec(
-             "SELECT run_id FROM samples WHERE length(data) <> 8 * row_count * json_array_length(columns::json)"))
+    for (const auto& row :
+         tx.exec("SELECT run_id FROM samples WHERE length(data) <> 8 * row_count * json_array_length(columns::json)"))
       f.push_back(std::string("samples whose size does not match their row count: run ") + row[0].c_str());
     return f;
   });

@@ -37,8 +37,7 @@ std::string format_utc(Timestamp t) {
 
 std::optional<Timestamp> parse_utc(const std::string& s) {
   int y = 0, mo = 0, d = 0, h = 0, mi = 0, sec = 0;
-  if (!digits(s, 0, 4, y) || s.size() < 10 || s[4] != '-' || !digits(s, 5, 2, mo) || s[7] != '-' ||
-      !digits(s, 8, 2, d))
+  if (!digits(s, 0, 4, y) || s.size() < 10 || s[4] != '-' || !digits(s, 5, 2, mo) || s[7] != '-' || !digits(s, 8, 2, d))
     return std::nullopt;
   const year_month_day ymd{year{y}, month{static_cast<unsigned>(mo)}, day{static_cast<unsigned>(d)}};
   if (!ymd.ok()) return std::nullopt;
@@ -93,8 +92,8 @@ const char* to_string(RunState state) {
 }
 
 std::optional<RunState> parse_run_state(const std::string& text) {
-  for (RunState s : {RunState::queued, RunState::running, RunState::completed, RunState::time_limit,
-                     RunState::diverged, RunState::cancelled, RunState::failed})
+  for (RunState s : {RunState::queued, RunState::running, RunState::completed, RunState::time_limit, RunState::diverged,
+                     RunState::cancelled, RunState::failed})
     if (text == to_string(s)) return s;
   return std::nullopt;
 }
@@ -113,8 +112,8 @@ const char* to_string(SweepState state) {
 }
 
 std::optional<SweepState> parse_sweep_state(const std::string& text) {
-  for (SweepState s : {SweepState::queued, SweepState::running, SweepState::completed, SweepState::cancelled,
-                       SweepState::failed})
+  for (SweepState s :
+       {SweepState::queued, SweepState::running, SweepState::completed, SweepState::cancelled, SweepState::failed})
     if (text == to_string(s)) return s;
   return std::nullopt;
 }

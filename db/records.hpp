@@ -42,8 +42,7 @@ struct RunSummary {
   std::optional<std::string> solver_method;
   std::optional<double> rtol;
   // From the result.
-  std::optional<double> distance_m, time_s, energy_j, cot, mean_power_w, mean_speed_m_s,
-      energy_balance_residual;
+  std::optional<double> distance_m, time_s, energy_j, cot, mean_power_w, mean_speed_m_s, energy_balance_residual;
 };
 
 // Live progress of a running run. Kept in memory only (never written to the database) and
@@ -66,7 +65,7 @@ struct NewRun {
   std::string request_json;             // the request as the client sent it, stored verbatim
   std::string normalized_request_json;  // every default filled in; the summary comes from it
   std::string request_hash;
-  std::string version;                  // the server's version, e.g. "0.1.0+082d825f0011"
+  std::string version;  // the server's version, e.g. "0.1.0+082d825f0011"
   std::optional<std::string> idempotency_key;
   std::optional<std::string> sweep_id;  // must name an existing sweep
   std::vector<std::string> tags;        // <= 32 tags, each 1..64 characters, no control chars

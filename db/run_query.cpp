@@ -69,8 +69,7 @@ RunQuery parse_run_query(const std::vector<std::pair<std::string, std::string>>&
       if (value != "bdf" && value != "adams" && value != "rk45")
         throw QueryError(name, value, "one of \"bdf\" \"adams\" \"rk45\"");
       q.solver_method = value;
-    }
-    else if (name == "sweep_id") q.sweep_id = value;
+    } else if (name == "sweep_id") q.sweep_id = value;
     else if (name == "tag") q.tag = value;
     else if (name == "q") q.text = value;
     else if (name == "created_after") q.created_after = value;

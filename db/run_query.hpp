@@ -24,13 +24,13 @@ struct RangeFilter {
 
 struct RunQuery {
   // Exact matches.
-  std::optional<std::string> robot;          // "snake" | "rov"
-  std::optional<std::string> status;         // a RunState name
+  std::optional<std::string> robot;   // "snake" | "rov"
+  std::optional<std::string> status;  // a RunState name
   std::optional<std::int64_t> links;
   std::optional<std::string> pattern;        // "lateral" | "eel" | "custom"
   std::optional<std::string> solver_method;  // "bdf" | "adams" | "rk45"
   std::optional<std::string> sweep_id;
-  std::optional<std::string> tag;            // runs that carry exactly this tag
+  std::optional<std::string> tag;  // runs that carry exactly this tag
   // Case-insensitive (ASCII) substring of the note or of any tag.
   std::optional<std::string> text;
   std::vector<RangeFilter> ranges;

@@ -36,21 +36,20 @@ namespace eelab::db {
 
 namespace {
 
-using nlohmann::json;
 using detail::check_samples;
 using detail::check_text;
 using detail::checked_tags;
-using detail::parse_document;
 using detail::is_database_error;
+using detail::parse_document;
 using detail::rolled_back;
 using detail::Task;
 using detail::TaskImpl;
 using detail::Unrecorded;
 using detail::UnrecordedSweep;
 using detail::Writer;
+using nlohmann::json;
 
 }  // namespace
-
 
 // -----------------------------------------------------------------------------------------------
 // finish_run's write. The full record goes in a savepoint of its own; when it fails with a
@@ -101,8 +100,8 @@ class SqliteStore::Impl::FinishTask final : public Task {
 
   void deliver(std::exception_ptr batch_error) override {
     // A conflict (already finished, purged) stays a conflict even when its batch failed too.
-    const bool store_error = (batch_error && (!error_ || is_database_error(error_))) ||
-                             (!failure_written_ && is_database_error(error_));
+    const bool store_error =
+        (batch_error && (!error_ || is_database_error(error_))) || (!failure_written_ && is_database_error(error_));
     if (store_error || (error_ && failure_written_)) ++impl_.lost_results;
     if (store_error) {
       const std::exception_ptr cause = batch_error && !error_ ? batch_error : error_ ? error_ : batch_error;
@@ -271,7 +270,6 @@ std::future<RunRecord> SqliteStore::submit_run(NewRun in) {
   });
 }
 
-
 std::future<void> SqliteStore::mark_running(const std::string& id, Timestamp started_at) {
   return impl_->enqueue<void>([id, at = format_utc(started_at)](Writer& w) {
     w.mark_running.bind(1, at).bind(2, id).run();
@@ -281,7 +279,8 @@ std::future<void> SqliteStore::mark_running(const std::string& id, Timestamp sta
 
 std::future<void> SqliteStore::finish_run(const std::string& id, FinishRun f) {
   if (!is_terminal(f.status))
-    throw ValidationError("status", to_string(f.status), "a terminal status (completed, time_limit, diverged, cancelled, failed)");
+    throw ValidationError("status", to_string(f.status),
+                          "a terminal status (completed, time_limit, diverged, cancelled, failed)");
   check_text("message", f.message, 10'000, true);
   RunSummary summary;
   std::optional<std::string> result;
@@ -289,7 +288,8 @@ std::future<void> SqliteStore::finish_run(const std::string& id, FinishRun f) {
     const json doc = parse_document("result", f.result_json);
     summarize_result(doc, summary);
     if (f.message.empty())
-      if (auto it = doc.find("message"); doc.is_object() && it != doc.end() && it->is_string()) f.message = it->get<std::string>();
+      if (auto it = doc.find("message"); doc.is_object() && it != doc.end() && it->is_string())
+        f.message = it->get<std::string>();
     result = std::move(f.result_json);
   }
   std::optional<std::pair<std::string, std::vector<unsigned char>>> samples;  // columns JSON, data
@@ -323,40 +323,48 @@ RunRecord SqliteStore::patch_run(const std::string& id, const RunPatch& patch) {
   std::optional<std::vector<std::string>> tags;
   if (patch.tags) tags = checked_tags(*patch.tags);
   if (patch.note) check_text("note", *patch.note, 10'000, true);
-  return impl_->enqueue<RunRecord>([id, tags, note = patch.note](Writer& w) {
-    if (tags) {
-      w.set_tags.bind(1, json(*tags).dump()).bind(2, id).run();
-      if (w.conn.changes() == 0) throw NotFoundError("run", id);
-      w.delete_tags.bind(1, id).run();
-      w.write_tags(id, *tags);
-    }
-    if (note) {
-      w.set_note.bind(1, *note).bind(2, id).run();
-      if (w.conn.changes() == 0) throw NotFoundError("run", id);
-    }
-    return w.load(id);
-  }).get();
+  return impl_
+      ->enqueue<RunRecord>([id, tags, note = patch.note](Writer& w) {
+        if (tags) {
+          w.set_tags.bind(1, json(*tags).dump()).bind(2, id).run();
+          if (w.conn.changes() == 0) throw NotFoundError("run", id);
+          w.delete_tags.bind(1, id).run();
+          w.write_tags(id, *tags);
+        }
+        if (note) {
+          w.set_note.bind(1, *note).bind(2, id).run();
+          if (w.conn.changes() == 0) throw NotFoundError("run", id);
+        }
+        return w.load(id);
+      })
+      .get();
 }
 
 bool SqliteStore::delete_run(const std::string& id) {
   Impl* impl = impl_.get();
-  return impl_->enqueue<bool>([impl, id](Writer& w) {
-    w.delete_run.bind(1, id).run();
-    const bool deleted = w.conn.changes() > 0;
-    impl->drop_progress(id);
-    return deleted;
-  }).get();
+  return impl_
+      ->enqueue<bool>([impl, id](Writer& w) {
+        w.delete_run.bind(1, id).run();
+        const bool deleted = w.conn.changes() > 0;
+        impl->drop_progress(id);
+        return deleted;
+      })
+      .get();
 }
 
 CancelledCounts SqliteStore::mark_unfinished_as_cancelled(Timestamp now) {
-  return impl_->enqueue<CancelledCounts>([at = format_utc(now)](Writer& w) {
-    CancelledCounts n;
-    w.cancel_runs.bind(1, at).bind(2, "cancelled: the server stopped before the run finished").run();
-    n.runs = w.conn.changes();
-    w.cancel_sweeps.bind(1, at).bind(2, "cancelled: the server stopped before the sweep finished; POST .../resume runs the rest").run();
-    n.sweeps = w.conn.changes();
-    return n;
-  }).get();
+  return impl_
+      ->enqueue<CancelledCounts>([at = format_utc(now)](Writer& w) {
+        CancelledCounts n;
+        w.cancel_runs.bind(1, at).bind(2, "cancelled: the server stopped before the run finished").run();
+        n.runs = w.conn.changes();
+        w.cancel_sweeps.bind(1, at)
+            .bind(2, "cancelled: the server stopped before the sweep finished; POST .../resume runs the rest")
+            .run();
+        n.sweeps = w.conn.changes();
+        return n;
+      })
+      .get();
 }
 
 // --- sweeps ------------------------------------------------------------------------------------
@@ -370,16 +378,18 @@ SweepRecord SqliteStore::create_sweep(NewSweep in) {
   rec.status = in.status;
   rec.spec_json = std::move(in.spec_json);
   rec.total = in.total;
-  return impl_->enqueue<SweepRecord>([rec = std::move(rec)](Writer& w) mutable {
-    w.insert_sweep.bind(1, rec.id)
-        .bind(2, rec.created_at)
-        .bind(3, rec.updated_at)
-        .bind(4, to_string(rec.status))
-        .bind(5, rec.spec_json)
-        .bind(6, rec.total)
-        .run();
-    return std::move(rec);
-  }).get();
+  return impl_
+      ->enqueue<SweepRecord>([rec = std::move(rec)](Writer& w) mutable {
+        w.insert_sweep.bind(1, rec.id)
+            .bind(2, rec.created_at)
+            .bind(3, rec.updated_at)
+            .bind(4, to_string(rec.status))
+            .bind(5, rec.spec_json)
+            .bind(6, rec.total)
+            .run();
+        return std::move(rec);
+      })
+      .get();
 }
 
 std::future<void> SqliteStore::update_sweep(const std::string& id, SweepUpdate u) {
@@ -402,7 +412,8 @@ std::future<void> SqliteStore::update_sweep(const std::string& id, SweepUpdate u
   if (u.status && *u.status != SweepState::queued && *u.status != SweepState::running) {
     // A sweep's final status is not lost with its write: kept, shown by reads, retried.
     Impl* impl = impl_.get();
-    task->on_store_error = [impl, id, at, status = std::string(to_string(*u.status)), message = u.message](std::exception_ptr) {
+    task->on_store_error = [impl, id, at, status = std::string(to_string(*u.status)),
+                            message = u.message](std::exception_ptr) {
       impl->keep_unrecorded_sweep(id, UnrecordedSweep{status, at, message});
     };
   }

@@ -48,16 +48,16 @@ enum class Durability {
 };
 
 struct StoreOptions {
-  bool create = true;                       // create the file if missing
+  bool create = true;  // create the file if missing
   Durability durability = Durability::full;
   std::chrono::milliseconds busy_timeout{5000};
-  std::size_t queue_capacity = 1024;        // queued writes before callers block
-  std::size_t max_batch = 256;              // writes per transaction at most
-  std::size_t max_readers = 4;              // reader connections at most (opened on demand)
-  bool verify_on_open = true;               // PRAGMA quick_check on an existing database
-  bool exclusive = true;                    // flock() "<path>.lock": one process per store
-  std::int64_t max_page_count = 0;          // PRAGMA max_page_count of the writer (0: SQLite's default)
-  int max_value_bytes = 0;                  // SQLITE_LIMIT_LENGTH of the writer (0: SQLite's default)
+  std::size_t queue_capacity = 1024;               // queued writes before callers block
+  std::size_t max_batch = 256;                     // writes per transaction at most
+  std::size_t max_readers = 4;                     // reader connections at most (opened on demand)
+  bool verify_on_open = true;                      // PRAGMA quick_check on an existing database
+  bool exclusive = true;                           // flock() "<path>.lock": one process per store
+  std::int64_t max_page_count = 0;                 // PRAGMA max_page_count of the writer (0: SQLite's default)
+  int max_value_bytes = 0;                         // SQLITE_LIMIT_LENGTH of the writer (0: SQLite's default)
   std::chrono::milliseconds retry_interval{1000};  // retries of unrecorded failures (see above)
 };
 

@@ -16,7 +16,6 @@ namespace eelab::db {
 
 namespace {
 
-using nlohmann::json;
 using detail::index_of;
 using detail::kDocColumns;
 using detail::kDocJoin;
@@ -24,6 +23,7 @@ using detail::kRunColumns;
 using detail::read_run;
 using detail::read_sweep;
 using detail::Writer;
+using nlohmann::json;
 
 }  // namespace
 
@@ -40,7 +40,8 @@ std::optional<RunRecord> SqliteStore::get_run(const std::string& id) const {
 
 RunPage SqliteStore::list_runs(const RunQuery& query) const {
   const detail::ListPlan plan = detail::plan_list(query);
-  const std::string select_columns = std::string("SELECT ") + kRunColumns + (query.include_documents ? kDocColumns : "");
+  const std::string select_columns =
+      std::string("SELECT ") + kRunColumns + (query.include_documents ? kDocColumns : "");
 
   RunPage page;
   const bool resume_in_null_phase = plan.cursor && plan.cursor->null_phase;
@@ -184,6 +185,5 @@ bool SqliteStore::integrity_check(std::vector<std::string>* problems) const {
   if (problems) *problems = found;
   return found.empty();
 }
-
 
 }  // namespace eelab::db

@@ -60,7 +60,9 @@ class Store {
   // At startup: every run and sweep left queued or running (by a crash, a SIGTERM...) becomes
   // cancelled.
   virtual CancelledCounts mark_unfinished_as_cancelled(Timestamp now) = 0;
-  CancelledCounts mark_unfinished_as_cancelled() { return mark_unfinished_as_cancelled(std::chrono::system_clock::now()); }
+  CancelledCounts mark_unfinished_as_cancelled() {
+    return mark_unfinished_as_cancelled(std::chrono::system_clock::now());
+  }
 
   // --- sweeps -----------------------------------------------------------------------------
   virtual SweepRecord create_sweep(NewSweep sweep) = 0;

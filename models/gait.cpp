@@ -47,7 +47,8 @@ void Gait::reference(double t, Eigen::Ref<Eigen::VectorXd> phi, Eigen::Ref<Eigen
   if (blend_ <= 0.0 || t >= t0_ + blend_) {
     // Steady gait: Θ = Θ(end of blend) + ω (t − t_end); with no change at all Θ = ω t.
     const double t_end = t0_ + std::max(blend_, 0.0);
-    const double theta_end = blend_ > 0.0 ? theta0_ + blend_ * (from_.omega_rad_s + 0.5 * (w1 - from_.omega_rad_s)) : theta0_;
+    const double theta_end =
+        blend_ > 0.0 ? theta0_ + blend_ * (from_.omega_rad_s + 0.5 * (w1 - from_.omega_rad_s)) : theta0_;
     const double theta = theta_end + w1 * (t - t_end);
     for (Eigen::Index k = 0; k < amplitude_.size(); ++k) {
       const double arg = theta + k * params_.delta_rad;
@@ -93,7 +94,8 @@ void Gait::change(double t_change, const GaitParams& params, double blend_s) {
     from_c.gamma_rad = from_.gamma_rad + b.s * (params_.gamma_rad - from_.gamma_rad);
   } else {
     const double t_end = t0_ + std::max(T, 0.0);
-    const double theta_end = T > 0 ? theta0_ + T * (from_.omega_rad_s + 0.5 * (params_.omega_rad_s - from_.omega_rad_s)) : theta0_;
+    const double theta_end =
+        T > 0 ? theta0_ + T * (from_.omega_rad_s + 0.5 * (params_.omega_rad_s - from_.omega_rad_s)) : theta0_;
     theta_c = theta_end + params_.omega_rad_s * (t_change - t_end);
   }
   from_ = from_c;

@@ -13,11 +13,11 @@ enum class GaitPattern { lateral, eel, custom };
 
 struct GaitParams {
   GaitPattern pattern = GaitPattern::lateral;
-  double alpha_rad = 0.5235987755982988;   // 30°
-  double omega_rad_s = 2.0943951023931953; // 120°/s
-  double delta_rad = 0.6981317007977318;   // 40°
+  double alpha_rad = 0.5235987755982988;    // 30°
+  double omega_rad_s = 2.0943951023931953;  // 120°/s
+  double delta_rad = 0.6981317007977318;    // 40°
   double gamma_rad = 0.0;
-  std::vector<double> profile;             // g(i,n) for pattern == custom, size n−1
+  std::vector<double> profile;  // g(i,n) for pattern == custom, size n−1
 };
 
 // Amplitude scale g(i,n) of every joint, i = 1..n−1 (index i−1).
@@ -38,13 +38,13 @@ class Gait {
                  Eigen::Ref<Eigen::VectorXd> phi_ddot) const;
   void change(double t_change, const GaitParams& params, double blend_s);
   const GaitParams& params() const { return params_; }  // the target parameters
-  double period_s() const;  // 2π/ω of the target parameters
+  double period_s() const;                              // 2π/ω of the target parameters
   int joints() const { return static_cast<int>(amplitude_.size()); }
 
  private:
   GaitParams params_, from_;
   int links_;
-  Eigen::VectorXd amplitude_, amplitude_from_;  // α g(i,n), target and before the change
+  Eigen::VectorXd amplitude_, amplitude_from_;    // α g(i,n), target and before the change
   double t0_ = 0.0, blend_ = 0.0, theta0_ = 0.0;  // change time, blend duration, Θ(t0)
 };
 

@@ -31,8 +31,7 @@ Vector6d restoring_euler(double W, double B, double phi, double theta, const Eig
   Vector6d g;
   g << (W - B) * sth, -(W - B) * cth * sph, -(W - B) * cth * cph,
       -(yg * W - yb * B) * cth * cph + (zg * W - zb * B) * cth * sph,
-      (zg * W - zb * B) * sth + (xg * W - xb * B) * cth * cph,
-      -(xg * W - xb * B) * cth * sph - (yg * W - yb * B) * sth;
+      (zg * W - zb * B) * sth + (xg * W - xb * B) * cth * cph, -(xg * W - xb * B) * cth * sph - (yg * W - yb * B) * sth;
   return g;
 }
 
@@ -62,9 +61,8 @@ Eigen::Matrix3d rotation_from_quaternion(const Eigen::Vector4d& qin) {
   const Eigen::Vector4d q = qin.normalized();
   const double w = q[0], x = q[1], y = q[2], z = q[3];
   Eigen::Matrix3d R;
-  R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
-       2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
-       2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
+  R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y), 2 * (x * y + w * z), 1 - 2 * (x * x + z * z),
+      2 * (y * z - w * x), 2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
   return R;
 }
 

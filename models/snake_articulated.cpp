@@ -63,9 +63,9 @@ double SnakeArticulated::accelerations_and_fluid_power(const Eigen::Ref<const Ei
   return evaluate(x, u, ws, acc, true);
 }
 
-double SnakeArticulated::evaluate(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,
-                                  SnakeArticulatedWorkspace& ws, Eigen::Ref<Eigen::VectorXd> acc,
-                                  bool with_fluid_power) const {
+double SnakeArticulated::evaluate(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                  const Eigen::Ref<const Eigen::VectorXd>& u, SnakeArticulatedWorkspace& ws,
+                                  Eigen::Ref<Eigen::VectorXd> acc, bool with_fluid_power) const {
   const int n = n_;
   const double l = l_, m = m_, mu = params_.mu_n, jt = rot_inertia_;
   const double l2 = params_.lambda2, l3 = params_.lambda3;

@@ -50,14 +50,14 @@ struct SnakeArticulatedWorkspace {
   explicit SnakeArticulatedWorkspace(int links);
   // One record per link (struct of scalars, so the recursion stays in cache: 200 links ≈ 40 kB).
   struct Link {
-    double s, c, td;             // sin θ, cos θ, θ̇
-    double vx, vy;               // CM velocity [m/s]
-    double fdx, fdy;             // drag [N]
-    double ia[6];                // articulated inertia (00, 01, 02, 11, 12, 22), (θ, x, y) order
-    double pa[3];                // articulated bias force
-    double u[3], d_inv, qbar;    // U = I^A s, 1/d, −u_k − sᵀ p^A (joint into this link)
-    double rx, ry, bx, by;       // ρ and the centripetal b of the joint into this link
-    double acc[3];               // (θ̈, a_x, a_y)
+    double s, c, td;           // sin θ, cos θ, θ̇
+    double vx, vy;             // CM velocity [m/s]
+    double fdx, fdy;           // drag [N]
+    double ia[6];              // articulated inertia (00, 01, 02, 11, 12, 22), (θ, x, y) order
+    double pa[3];              // articulated bias force
+    double u[3], d_inv, qbar;  // U = I^A s, 1/d, −u_k − sᵀ p^A (joint into this link)
+    double rx, ry, bx, by;     // ρ and the centripetal b of the joint into this link
+    double acc[3];             // (θ̈, a_x, a_y)
   };
   std::vector<Link> links;
 };

@@ -54,7 +54,10 @@ inline void apply_K(int n, const double* w, double* y) {
 }
 }  // namespace
 
-void snake_apply_Kt(int n, const double* v, double* y) { apply_Kt(n, [v](int i) { return v[i]; }, y); }
+void snake_apply_Kt(int n, const double* v, double* y) {
+  apply_Kt(
+      n, [v](int i) { return v[i]; }, y);
+}
 void snake_apply_K(int n, const double* w, double* y) { apply_K(n, w, y); }
 
 bool snake_cholesky_solve(int n, double* L, const double* b, double* x) {
@@ -90,13 +93,12 @@ bool snake_cholesky_solve(int n, double* L, const double* b, double* x) {
 }
 
 SnakeWorkspace::SnakeWorkspace(int n)
-    : s(n), c(n), s2(n), c2(n), sc(n), td(n), td2(n), xd(n), yd(n), fdx(n), fdy(n), t1(n), t2(n), t3(n), w(n),
-      a1e(n), a2e(n), kr1(n), kr2(n), kr3(n), kr4(n), g1(n), g2(n), rhs(n), tdd(n), ax(n), ay(n), v1(n), v2(n),
-      mean_s(n), mean_c(n), suf_s(n), suf_c(n), b_s(n), b_c(n), pss(n, n), psc(n, n), mtheta(n, n), llt(n) {}
+    : s(n), c(n), s2(n), c2(n), sc(n), td(n), td2(n), xd(n), yd(n), fdx(n), fdy(n), t1(n), t2(n), t3(n), w(n), a1e(n),
+      a2e(n), kr1(n), kr2(n), kr3(n), kr4(n), g1(n), g2(n), rhs(n), tdd(n), ax(n), ay(n), v1(n), v2(n), mean_s(n),
+      mean_c(n), suf_s(n), suf_c(n), b_s(n), b_c(n), pss(n, n), psc(n, n), mtheta(n, n), llt(n) {}
 
 SnakeModel::SnakeModel(const SnakeParams& params)
-    : params_(params), n_(params.links), l_(params.half_length()), m_(params.link_mass_kg),
-      J_(params.link_inertia()) {
+    : params_(params), n_(params.links), l_(params.half_length()), m_(params.link_mass_kg), J_(params.link_inertia()) {
   if (n_ < 2) throw std::invalid_argument("a snake robot needs at least 2 links");
   A_ = make_A(n_);
   D_ = make_D(n_);
@@ -119,9 +121,11 @@ void SnakeModel::kinematics(const Eigen::Ref<const Eigen::VectorXd>& x, SnakeWor
     ws.td[i] = x[n + 2 + i];
   }
   // Ẋ = l Kᵀ S θ̇ + ṗx, Ẏ = −l Kᵀ C θ̇ + ṗy
-  apply_Kt(n, [&ws](int i) { return ws.s[i] * ws.td[i]; }, ws.xd.data());
+  apply_Kt(
+      n, [&ws](int i) { return ws.s[i] * ws.td[i]; }, ws.xd.data());
   ws.xd = l * ws.xd + x[2 * n + 2];
-  apply_Kt(n, [&ws](int i) { return ws.c[i] * ws.td[i]; }, ws.yd.data());
+  apply_Kt(
+      n, [&ws](int i) { return ws.c[i] * ws.td[i]; }, ws.yd.data());
   ws.yd = -l * ws.yd + x[2 * n + 3];
 }
 
@@ -130,8 +134,8 @@ void SnakeModel::drag(SnakeWorkspace& ws) const {
   const double ct = params_.ct, cn = params_.cn;
   for (int i = 0; i < n_; ++i) {
     const double dx = ws.xd[i] - vx, dy = ws.yd[i] - vy;
-    const double vt = ws.c[i] * dx + ws.s[i] * dy;   // tangential relative velocity
-    const double vn = -ws.s[i] * dx + ws.c[i] * dy;  // normal relative velocity
+    const double vt = ws.c[i] * dx + ws.s[i] * dy;     // tangential relative velocity
+    const double vn = -ws.s[i] * dx + ws.c[i] * dy;    // normal relative velocity
     const double ft = -ct * (vt + vt * std::abs(vt));  // linear (eq. 6) + quadratic (eq. 7)
     const double fn = -cn * (vn + vn * std::abs(vn));
     ws.fdx[i] = ws.c[i] * ft - ws.s[i] * fn;
@@ -191,10 +195,8 @@ void SnakeModel::solve_mass(SnakeWorkspace& ws) const {
       ws.tdd.setConstant(std::numeric_limits<double>::quiet_NaN());
   } else {
     ws.llt.compute(ws.mtheta);  // reads the lower triangle only
-    if (ws.llt.info() != Eigen::Success)
-      ws.tdd.setConstant(std::numeric_limits<double>::quiet_NaN());
-    else
-      ws.tdd.matrix() = ws.llt.solve(ws.rhs.matrix());
+    if (ws.llt.info() != Eigen::Success) ws.tdd.setConstant(std::numeric_limits<double>::quiet_NaN());
+    else ws.tdd.matrix() = ws.llt.solve(ws.rhs.matrix());
   }
 }
 
@@ -276,23 +278,25 @@ double SnakeModel::accelerations_impl(const Eigen::Ref<const Eigen::VectorXd>& x
     ws.v1 = ws.c * ws.td2;  // C θ̇²
     ws.v2 = ws.s * ws.td2;  // S θ̇²
     double* kv = ws.w.data();
-    apply_Kt(n, [&ws](int i) { return ws.v1[i]; }, kv);  // Kᵀ v1
-    apply_K(n, kv, ws.ax.data());                         // V v1
+    apply_Kt(
+        n, [&ws](int i) { return ws.v1[i]; }, kv);  // Kᵀ v1
+    apply_K(n, kv, ws.ax.data());                   // V v1
     ws.t1 = ws.s2 * ws.w;
     apply_K(n, ws.t1.data(), ws.ay.data());  // Pss v1
     ws.t1 = ws.sc * ws.w;
     apply_K(n, ws.t1.data(), ws.tdd.data());  // Psc v1
     const double k1r1 = (ws.kr1 * ws.v1).sum(), k1r2 = (ws.kr2 * ws.v1).sum();
     ws.rhs -= ml2 * ws.s * ws.ax + l2mu * (ws.s * ws.ay + ws.c * ws.tdd + mu * (ws.a1e * k1r1 - ws.a2e * k1r2));
-    apply_Kt(n, [&ws](int i) { return ws.v2[i]; }, kv);  // Kᵀ v2
-    apply_K(n, kv, ws.ax.data());                         // V v2
+    apply_Kt(
+        n, [&ws](int i) { return ws.v2[i]; }, kv);  // Kᵀ v2
+    apply_K(n, kv, ws.ax.data());                   // V v2
     ws.t1 = ws.s2 * ws.w;
     apply_K(n, ws.t1.data(), ws.ay.data());  // Pss v2
     ws.t1 = ws.sc * ws.w;
     apply_K(n, ws.t1.data(), ws.tdd.data());  // Psc v2
     const double k2r3 = (ws.kr3 * ws.v2).sum(), k2r4 = (ws.kr4 * ws.v2).sum();
-    ws.rhs += ml2 * ws.c * ws.ax +
-              l2mu * (ws.s * ws.tdd + ws.c * (ws.ax - ws.ay) - mu * (ws.a1e * k2r3 - ws.a2e * k2r4));
+    ws.rhs +=
+        ml2 * ws.c * ws.ax + l2mu * (ws.s * ws.tdd + ws.c * (ws.ax - ws.ay) - mu * (ws.a1e * k2r3 - ws.a2e * k2r4));
   }
   // V_θ θ̇ (eq. 15) and Λ3|θ̇|θ̇
   ws.rhs -= params_.lambda2 * ws.td + params_.lambda3 * ws.td.abs() * ws.td;
@@ -321,9 +325,11 @@ double SnakeModel::accelerations_impl(const Eigen::Ref<const Eigen::VectorXd>& x
   solve_mass(ws);  // θ̈
 
   // CM acceleration (eq. 10); ax, ay = l Kᵀ(C θ̇² + S θ̈), l Kᵀ(S θ̇² − C θ̈) (link accelerations − p̈).
-  apply_Kt(n, [&ws](int i) { return ws.c[i] * ws.td2[i] + ws.s[i] * ws.tdd[i]; }, ws.ax.data());
+  apply_Kt(
+      n, [&ws](int i) { return ws.c[i] * ws.td2[i] + ws.s[i] * ws.tdd[i]; }, ws.ax.data());
   ws.ax *= l;
-  apply_Kt(n, [&ws](int i) { return ws.s[i] * ws.td2[i] - ws.c[i] * ws.tdd[i]; }, ws.ay.data());
+  apply_Kt(
+      n, [&ws](int i) { return ws.s[i] * ws.td2[i] - ws.c[i] * ws.tdd[i]; }, ws.ay.data());
   ws.ay *= l;
   const double q1 = mu * ((ws.s2 * ws.ax).sum() - (ws.sc * ws.ay).sum());
   const double q2 = mu * (-(ws.sc * ws.ax).sum() + (ws.c2 * ws.ay).sum());
@@ -370,9 +376,11 @@ double SnakeModel::fluid_power(const Eigen::Ref<const Eigen::VectorXd>& x, const
   for (int i = 0; i < n; ++i) ws.tdd[i] = acc[i];
   const double pddx = acc[n], pddy = acc[n + 1];
   // link CM accelerations − p̈: l Kᵀ(C θ̇² + S θ̈), l Kᵀ(S θ̇² − C θ̈)
-  apply_Kt(n, [&ws](int i) { return ws.c[i] * (ws.td[i] * ws.td[i]) + ws.s[i] * ws.tdd[i]; }, ws.ax.data());
+  apply_Kt(
+      n, [&ws](int i) { return ws.c[i] * (ws.td[i] * ws.td[i]) + ws.s[i] * ws.tdd[i]; }, ws.ax.data());
   ws.ax *= l;
-  apply_Kt(n, [&ws](int i) { return ws.s[i] * (ws.td[i] * ws.td[i]) - ws.c[i] * ws.tdd[i]; }, ws.ay.data());
+  apply_Kt(
+      n, [&ws](int i) { return ws.s[i] * (ws.td[i] * ws.td[i]) - ws.c[i] * ws.tdd[i]; }, ws.ay.data());
   ws.ay *= l;
   return fluid_power_of(ws, pddx, pddy);
 }
@@ -392,8 +400,10 @@ void SnakeModel::link_positions(const Eigen::Ref<const Eigen::VectorXd>& x, Eige
                                 Eigen::Ref<Eigen::VectorXd> Y) const {
   // X = −l Kᵀ cos θ + px, Y = −l Kᵀ sin θ + py
   const int n = n_;
-  apply_Kt(n, [&x](int i) { return std::cos(x[i]); }, X.data());
-  apply_Kt(n, [&x](int i) { return std::sin(x[i]); }, Y.data());
+  apply_Kt(
+      n, [&x](int i) { return std::cos(x[i]); }, X.data());
+  apply_Kt(
+      n, [&x](int i) { return std::sin(x[i]); }, Y.data());
   X = -l_ * X;
   X.array() += x[n];
   Y = -l_ * Y;
@@ -404,8 +414,10 @@ void SnakeModel::link_velocities(const Eigen::Ref<const Eigen::VectorXd>& x, Eig
                                  Eigen::Ref<Eigen::VectorXd> Yd) const {
   // Ẋ = l Kᵀ S θ̇ + ṗx, Ẏ = −l Kᵀ C θ̇ + ṗy
   const int n = n_;
-  apply_Kt(n, [&x, n](int i) { return std::sin(x[i]) * x[n + 2 + i]; }, Xd.data());
-  apply_Kt(n, [&x, n](int i) { return std::cos(x[i]) * x[n + 2 + i]; }, Yd.data());
+  apply_Kt(
+      n, [&x, n](int i) { return std::sin(x[i]) * x[n + 2 + i]; }, Xd.data());
+  apply_Kt(
+      n, [&x, n](int i) { return std::cos(x[i]) * x[n + 2 + i]; }, Yd.data());
   Xd = l_ * Xd;
   Xd.array() += x[2 * n + 2];
   Yd = -l_ * Yd;

@@ -34,8 +34,8 @@ namespace eelab {
 struct SnakeWorkspace {
   explicit SnakeWorkspace(int links);
   // per-link arrays
-  Eigen::ArrayXd s, c, s2, c2, sc, td, td2, xd, yd, fdx, fdy, t1, t2, t3, w, a1e, a2e, kr1, kr2, kr3, kr4,
-      g1, g2, rhs, tdd, ax, ay, v1, v2, mean_s, mean_c, suf_s, suf_c, b_s, b_c;
+  Eigen::ArrayXd s, c, s2, c2, sc, td, td2, xd, yd, fdx, fdy, t1, t2, t3, w, a1e, a2e, kr1, kr2, kr3, kr4, g1, g2, rhs,
+      tdd, ax, ay, v1, v2, mean_s, mean_c, suf_s, suf_c, b_s, b_c;
   // n×n: K S² Kᵀ, K SC Kᵀ, M_θ (lower triangle; overwritten by its Cholesky factor)
   Eigen::MatrixXd pss, psc, mtheta;
   Eigen::LLT<Eigen::MatrixXd> llt;  // links > SnakeModel::kSmallCholesky
@@ -107,12 +107,12 @@ class SnakeModel {
                             SnakeWorkspace& ws, Eigen::Ref<Eigen::VectorXd> acc, bool with_fluid_power) const;
   // sin, cos of θ and θ̇ into ws.s, ws.c, ws.td; link CM velocities into ws.xd, ws.yd.
   void kinematics(const Eigen::Ref<const Eigen::VectorXd>& x, SnakeWorkspace& ws) const;
-  void drag(SnakeWorkspace& ws) const;            // fills fdx, fdy from xd, yd, s, c
+  void drag(SnakeWorkspace& ws) const;  // fills fdx, fdy from xd, yd, s, c
   // −(fluid forces · link velocities + fluid torques · θ̇) from ws (s, c, td, tdd, xd, yd, fdx, fdy
   // and the link accelerations − p̈ in ax, ay) and p̈ = (pddx, pddy).
   double fluid_power_of(const SnakeWorkspace& ws, double pddx, double pddy) const;
-  void products(SnakeWorkspace& ws) const;        // ws.pss = K S² Kᵀ, ws.psc = K SC Kᵀ
-  void solve_mass(SnakeWorkspace& ws) const;      // ws.tdd = M_θ⁻¹ ws.rhs (lower triangle of ws.mtheta)
+  void products(SnakeWorkspace& ws) const;    // ws.pss = K S² Kᵀ, ws.psc = K SC Kᵀ
+  void solve_mass(SnakeWorkspace& ws) const;  // ws.tdd = M_θ⁻¹ ws.rhs (lower triangle of ws.mtheta)
 
   SnakeParams params_;
   int n_;

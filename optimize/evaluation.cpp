@@ -11,9 +11,12 @@ json evaluation_json(const Evaluation& e, const std::vector<std::string>& paths,
   json objectives = json::object();
   for (std::size_t i = 0; i < objective_names.size() && i < e.objectives.size(); ++i)
     objectives[objective_names[i]] = e.objectives[i] ? json(*e.objectives[i]) : json(nullptr);
-  json j = {{"index", e.index},       {"x", x},
-            {"status", e.status},     {"objectives", objectives},
-            {"feasible", e.feasible}, {"constraint_violation", e.violation},
+  json j = {{"index", e.index},
+            {"x", x},
+            {"status", e.status},
+            {"objectives", objectives},
+            {"feasible", e.feasible},
+            {"constraint_violation", e.violation},
             {"request_hash", e.request_hash}};
   if (!e.message.empty()) j["message"] = e.message;
   if (with_documents) {

@@ -84,8 +84,10 @@ Evaluation Evaluator::record(const sweep::Row& row, const std::vector<double>& x
       e.violation += 1;
       continue;
     }
-    if (c.min && *v < search_bound(c, true)) e.violation += (search_bound(c, true) - *v) / std::max(std::abs(*c.min), 1e-9);
-    if (c.max && *v > search_bound(c, false)) e.violation += (*v - search_bound(c, false)) / std::max(std::abs(*c.max), 1e-9);
+    if (c.min && *v < search_bound(c, true))
+      e.violation += (search_bound(c, true) - *v) / std::max(std::abs(*c.min), 1e-9);
+    if (c.max && *v > search_bound(c, false))
+      e.violation += (*v - search_bound(c, false)) / std::max(std::abs(*c.max), 1e-9);
   }
   e.feasible = e.status == "completed" && e.violation == 0 &&
                std::all_of(e.objectives.begin(), e.objectives.end(), [](const auto& v) { return v.has_value(); });

@@ -29,7 +29,7 @@ struct Progress {
   std::size_t evaluations = 0;  // simulations run
   std::size_t budget = 0;       // max_evaluations
   std::size_t cache_hits = 0;
-  std::optional<double> best;   // best feasible value of the first objective (as in the result)
+  std::optional<double> best;  // best feasible value of the first objective (as in the result)
   double elapsed_s = 0;
   std::optional<double> eta_s;  // (budget - evaluations) at the rate so far
 };

@@ -57,7 +57,9 @@ json nlopt_search(Evaluator& ev) {
   const std::vector<double> centre(n, 0.5);
   const Evaluation* reference = ev.evaluate({centre})[0];
   const Penalty penalty = make_penalty(ev, reference);
-  report["penalty"] = {{"scale", penalty.scale}, {"weight", penalty.weight}, {"failure_value", penalty.failure()},
+  report["penalty"] = {{"scale", penalty.scale},
+                       {"weight", penalty.weight},
+                       {"failure_value", penalty.failure()},
                        {"reference_index", reference ? json(reference->index) : json(nullptr)}};
 
   // --- global phase -----------------------------------------------------------------------------
@@ -172,10 +174,10 @@ json nlopt_search(Evaluator& ev) {
     opt.set_upper_bounds(std::vector<double>(cont.size(), 1.0));
     Function f = [&](const std::vector<double>& uc) {
       const Evaluation* e = eval(uc);
-      return constrained ? (e->status == "completed" && std::isfinite(ev.signed_objective(*e, 0))
-                                ? ev.signed_objective(*e, 0)
-                                : penalty.failure())
-                         : penalty.score(ev, e);
+      return constrained
+                 ? (e->status == "completed" && std::isfinite(ev.signed_objective(*e, 0)) ? ev.signed_objective(*e, 0)
+                                                                                          : penalty.failure())
+                 : penalty.score(ev, e);
     };
     opt.set_min_objective(trampoline, &f);
     // One NLopt inequality constraint g <= 0 per bound: relative shortfall (a missing value: 1).
@@ -187,8 +189,8 @@ json nlopt_search(Evaluator& ev) {
         for (const bool is_min : {true, false}) {
           const std::optional<double> bound = is_min ? k.min : k.max;
           if (!bound) continue;
-          gs.push_back([&, c, is_min, b = ev.search_bound(k, is_min), sc = std::max(std::abs(*bound), 1e-9)](
-                           const std::vector<double>& uc) {
+          gs.push_back([&, c, is_min, b = ev.search_bound(k, is_min),
+                        sc = std::max(std::abs(*bound), 1e-9)](const std::vector<double>& uc) {
             const Evaluation* e = eval(uc);
             if (e->status != "completed" || !e->constraints[c]) return 1.0;
             const double v = *e->constraints[c];
@@ -258,7 +260,8 @@ json nlopt_search(Evaluator& ev) {
                     {"constraints", constrained ? "NLopt inequality constraints" : "penalised objective"},
                     {"initial_step", step},
                     {"xtol_rel", xtol},
-                    {"multi_start", {{"separation", kSeparation}, {"max_polishes", kMaxPolishes}, {"min_evaluations_left", min_left}}},
+                    {"multi_start",
+                     {{"separation", kSeparation}, {"max_polishes", kMaxPolishes}, {"min_evaluations_left", min_left}}},
                     {"polishes", polishes}};
     for (std::size_t i : cont) local_report["fields"].push_back(p.vary[i].path);
   } else {

@@ -109,7 +109,8 @@ json run_optimization(const Problem& problem, const OptimizationOptions& options
     out["pareto"] = front;
   }
   json evaluations = json::array(), history = json::array();
-  for (const Evaluation* e : ev.evaluations()) evaluations.push_back(evaluation_json(*e, paths, names, options.evaluation_documents));
+  for (const Evaluation* e : ev.evaluations())
+    evaluations.push_back(evaluation_json(*e, paths, names, options.evaluation_documents));
   for (const auto& h : ev.history()) history.push_back(h ? json(*h) : json(nullptr));
   out["evaluations"] = evaluations;
   out["history"] = history;

@@ -20,7 +20,7 @@ struct OptimizationOptions {
   std::function<void(const Progress&)> on_progress;
   std::function<void(const Evaluation&)> on_evaluation;
   bool evaluation_documents = false;  // put every evaluation's request and result in the output
-  sweep::Runner runner;                // how a point runs (default eelab::simulate)
+  sweep::Runner runner;               // how a point runs (default eelab::simulate)
 };
 
 nlohmann::json run_optimization(const Problem& problem, const OptimizationOptions& options);

@@ -24,9 +24,8 @@ std::vector<std::size_t> non_dominated(const std::vector<std::vector<double>>& p
     }
     if (keep) front.push_back(i);
   }
-  std::sort(front.begin(), front.end(), [&](std::size_t a, std::size_t b) {
-    return points[a] != points[b] ? points[a] < points[b] : a < b;
-  });
+  std::sort(front.begin(), front.end(),
+            [&](std::size_t a, std::size_t b) { return points[a] != points[b] ? points[a] < points[b] : a < b; });
   return front;
 }
 

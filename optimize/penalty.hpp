@@ -9,7 +9,7 @@
 namespace eelab::optimize {
 
 struct Penalty {
-  double scale = 1;  // |signed objective| of a reference point (the box centre), or 1
+  double scale = 1;    // |signed objective| of a reference point (the box centre), or 1
   double weight = 10;  // penalty per unit of relative violation, in units of `scale`
   double failure() const { return 1e3 * scale; }
   // For objective k of `e` (nullptr: not evaluated, scored as a failure).

@@ -127,11 +127,13 @@ void read_vary(const json& vary, const json& base, const json& normalized, Probl
       continue;
     }
     for (const auto& [key, value] : v.items())
-      if (key != "path" && key != "min" && key != "max") errors.add(where + "." + key, value, "unknown key (path, min, max)");
+      if (key != "path" && key != "min" && key != "max")
+        errors.add(where + "." + key, value, "unknown key (path, min, max)");
     VaryField f;
     bool ok = true;
     if (!v.contains("path") || !v["path"].is_string() || v["path"].get<std::string>().empty()) {
-      errors.add(where + ".path", v.value("path", json()), "a non-empty string, a request field path such as gait.alpha_deg");
+      errors.add(where + ".path", v.value("path", json()),
+                 "a non-empty string, a request field path such as gait.alpha_deg");
       ok = false;
     } else {
       f.path = v["path"].get<std::string>();
@@ -189,12 +191,16 @@ void read_vary(const json& vary, const json& base, const json& normalized, Probl
 
 Problem parse_problem(const json& j) {
   Errors errors;
-  if (!j.is_object()) throw api::ProblemError(invalid_optimization({{"", j, "an optimization problem is a JSON object {\"base\", \"vary\", \"objective\", ...}"}}));
-  static const std::set<std::string> keys = {"base", "vary", "objective", "objectives", "constraints",
-                                             "max_evaluations", "seed", "evaluation_rtol", "method"};
+  if (!j.is_object())
+    throw api::ProblemError(invalid_optimization(
+        {{"", j, "an optimization problem is a JSON object {\"base\", \"vary\", \"objective\", ...}"}}));
+  static const std::set<std::string> keys = {
+      "base", "vary", "objective", "objectives", "constraints", "max_evaluations", "seed", "evaluation_rtol", "method"};
   for (const auto& [key, value] : j.items())
     if (!keys.count(key))
-      errors.add(key, value, "unknown key (base, vary, objective, objectives, constraints, max_evaluations, seed, evaluation_rtol, method)");
+      errors.add(key, value,
+                 "unknown key (base, vary, objective, objectives, constraints, max_evaluations, seed, evaluation_rtol, "
+                 "method)");
   Problem p;
 
   // The base request must itself be valid: its errors are listed under "base.".
@@ -208,11 +214,13 @@ Problem parse_problem(const json& j) {
     normalized = api::normalized_request(api::parse_run_request(p.base));
     base_ok = true;
   } catch (const api::ProblemError& e) {
-    for (const auto& fe : e.problem().errors) errors.add(fe.field.empty() ? "base" : "base." + fe.field, fe.value, fe.limit);
+    for (const auto& fe : e.problem().errors)
+      errors.add(fe.field.empty() ? "base" : "base." + fe.field, fe.value, fe.limit);
   }
   const bool has_mission = base_ok && normalized.contains("mission");
 
-  if (!j.contains("vary")) errors.add("vary", nullptr, "required: the fields to vary, [{\"path\", \"min\", \"max\"}, ...]");
+  if (!j.contains("vary"))
+    errors.add("vary", nullptr, "required: the fields to vary, [{\"path\", \"min\", \"max\"}, ...]");
   else if (base_ok) read_vary(j["vary"], p.base, normalized, p, errors);
 
   const bool one = j.contains("objective"), many = j.contains("objectives");
@@ -224,7 +232,8 @@ Problem parse_problem(const json& j) {
   } else {
     const json& os = j["objectives"];
     if (!os.is_array() || os.size() < 2 || os.size() > kMaxObjectives) {
-      errors.add("objectives", os, "an array of 2 to " + std::to_string(kMaxObjectives) + " result fields (one: use \"objective\")");
+      errors.add("objectives", os,
+                 "an array of 2 to " + std::to_string(kMaxObjectives) + " result fields (one: use \"objective\")");
     } else {
       std::set<std::string> seen;
       for (std::size_t i = 0; i < os.size(); ++i) {
@@ -240,7 +249,8 @@ Problem parse_problem(const json& j) {
   if (j.contains("constraints")) {
     const json& cs = j["constraints"];
     if (!cs.is_array() || cs.size() > kMaxConstraints) {
-      errors.add("constraints", cs, "an array of at most " + std::to_string(kMaxConstraints) + " {\"field\", \"min\" and/or \"max\"}");
+      errors.add("constraints", cs,
+                 "an array of at most " + std::to_string(kMaxConstraints) + " {\"field\", \"min\" and/or \"max\"}");
     } else {
       for (std::size_t i = 0; i < cs.size(); ++i) {
         const std::string where = "constraints[" + std::to_string(i) + "]";
@@ -250,7 +260,8 @@ Problem parse_problem(const json& j) {
           continue;
         }
         for (const auto& [key, value] : c.items())
-          if (key != "field" && key != "min" && key != "max") errors.add(where + "." + key, value, "unknown key (field, min, max)");
+          if (key != "field" && key != "min" && key != "max")
+            errors.add(where + "." + key, value, "unknown key (field, min, max)");
         Constraint k;
         bool ok = true;
         const json field = c.value("field", json());
@@ -258,7 +269,8 @@ Problem parse_problem(const json& j) {
           errors.add(where + ".field", field, "a result field; one of " + fields_text());
           ok = false;
         } else if (needs_mission(field.get<std::string>()) && !has_mission) {
-          errors.add(where + ".field", field, "an endurance field needs a \"mission\" section in base (docs/mission.md)");
+          errors.add(where + ".field", field,
+                     "an endurance field needs a \"mission\" section in base (docs/mission.md)");
           ok = false;
         } else {
           k.field = field.get<std::string>();
@@ -297,7 +309,10 @@ Problem parse_problem(const json& j) {
           else if (s == "crs2_lm") p.method.global = GlobalMethod::crs2_lm;
           else if (s == "isres") p.method.global = GlobalMethod::isres;
           else if (s == "mlsl_lds") p.method.global = GlobalMethod::mlsl_lds;
-          else errors.add("method.global", value, "one of \"direct_l\", \"crs2_lm\", \"isres\", \"mlsl_lds\" (NLopt's GN_DIRECT_L, GN_CRS2_LM, GN_ISRES, G_MLSL_LDS)");
+          else
+            errors.add("method.global", value,
+                       "one of \"direct_l\", \"crs2_lm\", \"isres\", \"mlsl_lds\" (NLopt's GN_DIRECT_L, GN_CRS2_LM, "
+                       "GN_ISRES, G_MLSL_LDS)");
         } else if (key == "local") {
           const std::string s = value.is_string() ? value.get<std::string>() : "";
           if (s == "auto") p.method.local = LocalMethod::automatic;
@@ -323,7 +338,8 @@ Problem parse_problem(const json& j) {
 
   if (j.contains("max_evaluations")) {
     const json& v = j["max_evaluations"];
-    if (!v.is_number_integer() || v.get<long long>() < 10 || v.get<long long>() > static_cast<long long>(kMaxEvaluations))
+    if (!v.is_number_integer() || v.get<long long>() < 10 ||
+        v.get<long long>() > static_cast<long long>(kMaxEvaluations))
       errors.add("max_evaluations", v, "10 <= max_evaluations <= " + std::to_string(kMaxEvaluations) + ", an integer");
     else p.max_evaluations = v.get<std::size_t>();
   }
@@ -351,7 +367,8 @@ Problem parse_problem_text(const std::string& text) { return parse_problem(api::
 json problem_json(const Problem& p) {
   json vary = json::array();
   for (const auto& v : p.vary)
-    vary.push_back({{"path", v.path}, {"min", v.integer ? json(static_cast<long long>(v.min)) : json(v.min)},
+    vary.push_back({{"path", v.path},
+                    {"min", v.integer ? json(static_cast<long long>(v.min)) : json(v.min)},
                     {"max", v.integer ? json(static_cast<long long>(v.max)) : json(v.max)}});
   json constraints = json::array();
   for (const auto& c : p.constraints) {
@@ -360,10 +377,17 @@ json problem_json(const Problem& p) {
     if (c.max) cj["max"] = *c.max;
     constraints.push_back(cj);
   }
-  json j = {{"base", p.base}, {"vary", vary}, {"constraints", constraints}, {"max_evaluations", p.max_evaluations},
-            {"seed", p.seed}, {"evaluation_rtol", p.evaluation_rtol},
-            {"method", {{"global", to_string(p.method.global)}, {"local", to_string(p.method.local)},
-                        {"global_share", p.method.global_share}, {"population", p.method.population}}}};
+  json j = {{"base", p.base},
+            {"vary", vary},
+            {"constraints", constraints},
+            {"max_evaluations", p.max_evaluations},
+            {"seed", p.seed},
+            {"evaluation_rtol", p.evaluation_rtol},
+            {"method",
+             {{"global", to_string(p.method.global)},
+              {"local", to_string(p.method.local)},
+              {"global_share", p.method.global_share},
+              {"population", p.method.population}}}};
   if (p.objectives.size() == 1) {
     j["objective"] = p.objectives[0].text();
   } else {

@@ -6,12 +6,25 @@
 namespace eelab::optimize {
 
 const std::vector<std::string>& result_fields() {
-  static const std::vector<std::string> fields = {
-      "cot",                    "energy_j",           "energy_abs_j",          "energy_positive_j",
-      "mean_power_w",           "mean_speed_m_s",     "max_speed_m_s",         "max_forward_speed_m_s",
-      "time_s",                 "distance_m",         "cycle_energy_j",        "cycle_power_w",
-      "energy_balance_residual", "endurance.range_m", "endurance.endurance_s", "endurance.propulsion_j_per_m",
-      "endurance.hotel_j_per_m", "endurance.total_j_per_m", "endurance.hotel_share"};
+  static const std::vector<std::string> fields = {"cot",
+                                                  "energy_j",
+                                                  "energy_abs_j",
+                                                  "energy_positive_j",
+                                                  "mean_power_w",
+                                                  "mean_speed_m_s",
+                                                  "max_speed_m_s",
+                                                  "max_forward_speed_m_s",
+                                                  "time_s",
+                                                  "distance_m",
+                                                  "cycle_energy_j",
+                                                  "cycle_power_w",
+                                                  "energy_balance_residual",
+                                                  "endurance.range_m",
+                                                  "endurance.endurance_s",
+                                                  "endurance.propulsion_j_per_m",
+                                                  "endurance.hotel_j_per_m",
+                                                  "endurance.total_j_per_m",
+                                                  "endurance.hotel_share"};
   return fields;
 }
 

@@ -24,7 +24,7 @@ native_pkgs=(
 # Tests and tools beyond the C++ unit tests: Chromium for Playwright, wrk for the load scripts,
 # ca-certificates for npm's HTTPS, e2fsprogs and mount for tests/faults/ (mkfs.ext4, losetup and
 # mount of small file systems), clang-14 with its runtime for scripts/fuzz.sh (libFuzzer) and
-# scripts/tsan.sh, ccache for .ci/run's builds.
+# scripts/tsan.sh, clang-format-14 for scripts/check-format.sh, ccache for .ci/run's builds.
 # The clients (scripts/test-clients.sh, issue 13): Debian's Python with python3-venv (the fresh
 # venv of `pip install clients/python`), python3-matplotlib (the plotting example) and
 # python3-websocket (Client.stream); GNU Octave with curl (the Octave client's transport: Octave
@@ -35,7 +35,7 @@ native_pkgs=(
 # slurmctld slurmd slurm-client munge: the throwaway Slurm cluster of scripts/test-slurm.sh;
 # nginx and openssl: deploy/nginx/ run for real in front of eelab with TLS (tests/deploy/).
 # valgrind: the load-independent instruction counts of scripts/bench.sh --issue14 (callgrind).
-test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev ccache postgresql prometheus
+test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev clang-format-14 ccache postgresql prometheus
   slurmctld slurmd slurm-client munge nginx openssl valgrind
   python3 python3-venv python3-matplotlib python3-websocket
   octave curl gnuplot-nox fonts-freefont-otf)

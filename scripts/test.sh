@@ -7,6 +7,8 @@ scripts/build.sh
 ctest --test-dir "${BUILD_DIR:-build}" --output-on-failure -j2
 # Copy-paste detector over the non-test sources (jscpd; fails above 1 % duplicated lines).
 DUP_REPORT_DIR="${BUILD_DIR:-build}/duplication" scripts/check-duplication.sh
+# The C++ sources as .clang-format writes them.
+scripts/check-format.sh
 # The REST contract and integration tests (Spectral, Prism, fuzzing) against the real server.
 scripts/test-integration.sh
 # Live sessions, the WebSocket stream, sweeps, the hardening cases, real store faults and

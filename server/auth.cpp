@@ -17,7 +17,8 @@ bool constant_time_equal(const std::string& a, const std::string& b) {
 std::optional<HttpResponse> check_auth(const ServerConfig& config, const HttpRequest& req) {
   if (config.auth_token.empty()) return std::nullopt;
   const bool write = req.method == "POST" || req.method == "PATCH" || req.method == "DELETE" || req.method == "PUT";
-  const bool open_path = req.path == "/api/v1/health" || req.path == "/api/v1/version" || req.path == "/api/v1/openapi.json";
+  const bool open_path =
+      req.path == "/api/v1/health" || req.path == "/api/v1/version" || req.path == "/api/v1/openapi.json";
   if (!write && (!config.auth_reads || open_path)) return std::nullopt;
   const std::string h = req.header("authorization");
   // The scheme name is case-insensitive (RFC 9110 §11.1).
@@ -27,9 +28,10 @@ std::optional<HttpResponse> check_auth(const ServerConfig& config, const HttpReq
   if (h.size() > prefix.size() && scheme == "bearer " &&
       constant_time_equal(h.substr(prefix.size()), config.auth_token))
     return std::nullopt;
-  auto r = problem_response(401, "Unauthorized",
-                            h.empty() ? "this request needs Authorization: Bearer <token>" : "the bearer token is not valid",
-                            "/problems/unauthorized");
+  auto r =
+      problem_response(401, "Unauthorized",
+                       h.empty() ? "this request needs Authorization: Bearer <token>" : "the bearer token is not valid",
+                       "/problems/unauthorized");
   r.set_header("WWW-Authenticate", "Bearer realm=\"eelab\"");
   return r;
 }

@@ -49,7 +49,8 @@ HttpResponse problem_response(const api::Problem& problem) {
   return r;
 }
 
-HttpResponse problem_response(int status, const std::string& title, const std::string& detail, const std::string& type) {
+HttpResponse problem_response(int status, const std::string& title, const std::string& detail,
+                              const std::string& type) {
   api::Problem p;
   p.type = type;
   p.title = title;
@@ -119,9 +120,10 @@ bool is_json_body(const HttpRequest& req) {
 
 HttpResponse unsupported_media_type(const HttpRequest& req) {
   const std::string ct = req.header("content-type");
-  return problem_response(415, "Unsupported media type",
-                          "the body must be application/json, got " + (ct.empty() ? std::string("no Content-Type") : "\"" + ct + "\""),
-                          "/problems/unsupported-media-type");
+  return problem_response(
+      415, "Unsupported media type",
+      "the body must be application/json, got " + (ct.empty() ? std::string("no Content-Type") : "\"" + ct + "\""),
+      "/problems/unsupported-media-type");
 }
 
 std::optional<HttpResponse> read_json_body(const HttpRequest& req, nlohmann::json& body) {

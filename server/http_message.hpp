@@ -14,12 +14,12 @@
 namespace eelab::server {
 
 struct HttpRequest {
-  std::string method;  // "GET", "POST", ...
-  std::string path;    // decoded path without the query, e.g. "/api/v1/runs/abc"
+  std::string method;                          // "GET", "POST", ...
+  std::string path;                            // decoded path without the query, e.g. "/api/v1/runs/abc"
   std::map<std::string, std::string> query;    // decoded query parameters (last one wins)
   std::map<std::string, std::string> headers;  // lower-case names
   std::string body;
-  std::map<std::string, std::string> params;   // path parameters filled by the router
+  std::map<std::string, std::string> params;  // path parameters filled by the router
 
   std::string header(const std::string& lower_name) const;
   std::optional<std::string> query_value(const std::string& name) const;

@@ -13,8 +13,9 @@ namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
 HttpServer::HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade, Offload offload)
-    : config_(config), handler_(std::move(handler)), upgrade_(std::move(upgrade)), offload_(std::move(offload)), ioc_(config.io_threads), acceptor_(asio::make_strand(ioc_)),
-      accept_timer_(acceptor_.get_executor()), connections_(std::make_shared<std::atomic<int>>(0)) {}
+    : config_(config), handler_(std::move(handler)), upgrade_(std::move(upgrade)), offload_(std::move(offload)),
+      ioc_(config.io_threads), acceptor_(asio::make_strand(ioc_)), accept_timer_(acceptor_.get_executor()),
+      connections_(std::make_shared<std::atomic<int>>(0)) {}
 
 HttpServer::~HttpServer() {
   stop();

@@ -55,12 +55,14 @@ void HttpSession::on_read_header(beast::error_code ec, std::size_t) {
   if (ec == http::error::end_of_stream || ec == beast::error::timeout || ec == boost::asio::error::eof ||
       ec == boost::asio::error::connection_reset)
     return do_close();
-  if (ec == http::error::header_limit) return send(problem_response(431, "Request header fields too large", "header limit is 16 KiB"), false);
+  if (ec == http::error::header_limit)
+    return send(problem_response(431, "Request header fields too large", "header limit is 16 KiB"), false);
   if (ec == http::error::body_limit)  // a declared Content-Length over the limit
     return send(problem_response(413, "Payload too large",
                                  "the body is over the limit of " + std::to_string(config_.body_limit) + " bytes"),
                 false);
-  if (ec) return send(problem_response(400, "Bad request", std::string("malformed HTTP request: ") + ec.message()), false);
+  if (ec)
+    return send(problem_response(400, "Bad request", std::string("malformed HTTP request: ") + ec.message()), false);
   // A declared body over the limit is refused before it is read.
   if (auto len = parser_->content_length(); len && *len > config_.body_limit)
     return send(problem_response(413, "Payload too large",
@@ -76,10 +78,12 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
     return send(problem_response(413, "Payload too large",
                                  "body is over the limit of " + std::to_string(config_.body_limit) + " bytes"),
                 false);
-  if (ec == beast::error::timeout) return send(problem_response(408, "Request timeout", "the body did not arrive in time"), false);
+  if (ec == beast::error::timeout)
+    return send(problem_response(408, "Request timeout", "the body did not arrive in time"), false);
   if (ec == http::error::end_of_stream || ec == boost::asio::error::eof || ec == boost::asio::error::connection_reset)
     return do_close();
-  if (ec) return send(problem_response(400, "Bad request", std::string("malformed HTTP request: ") + ec.message()), false);
+  if (ec)
+    return send(problem_response(400, "Bad request", std::string("malformed HTTP request: ") + ec.message()), false);
 
   auto& msg = parser_->get();
   const bool keep_alive = msg.keep_alive();
@@ -112,7 +116,8 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
 void HttpSession::on_upgrade_decided(UpgradeDecision d) {
   if (d.refused || !d.accept) {
     upgrade_request_.reset();
-    return send(d.refused ? std::move(*d.refused) : problem_response(404, "Not found", "no WebSocket endpoint here"), false);
+    return send(d.refused ? std::move(*d.refused) : problem_response(404, "Not found", "no WebSocket endpoint here"),
+                false);
   }
   UpgradeRequest req = std::move(*upgrade_request_);
   upgrade_request_.reset();
@@ -232,10 +237,11 @@ void HttpSession::do_close() {
 
 void HttpSession::do_drain() {
   auto buf = std::make_shared<std::array<char, 4096>>();
-  stream_.async_read_some(boost::asio::buffer(*buf), [self = shared_from_this(), buf](beast::error_code e, std::size_t) {
-    if (e) return self->stream_.close();  // EOF, timeout or reset: done
-    self->do_drain();
-  });
+  stream_.async_read_some(boost::asio::buffer(*buf),
+                          [self = shared_from_this(), buf](beast::error_code e, std::size_t) {
+                            if (e) return self->stream_.close();  // EOF, timeout or reset: done
+                            self->do_drain();
+                          });
 }
 
 }  // namespace eelab::server

@@ -88,7 +88,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::optional<UpgradeRequest> upgrade_request_;
   std::optional<boost::beast::http::request_parser<boost::beast::http::string_body>> parser_;
   std::shared_ptr<void> response_;  // keeps the message alive during async_write
-  struct Chunked;                    // the response being sent in pieces
+  struct Chunked;                   // the response being sent in pieces
   std::shared_ptr<Chunked> chunked_;
 };
 

@@ -165,9 +165,9 @@ void LiveSession::finish() {
 void LiveSession::on_sample(const Sample& s, const double* x) {
   const double wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
-  json f = {{"type", "state"},        {"seq", next_seq_++},         {"t", s.t_s}, {"wall_ms", wall_ms},
-            {"distance_m", s.distance_m}, {"speed_m_s", s.speed_m_s}, {"power_w", s.power_w},
-            {"energy_j", s.energy_j}};
+  json f = {{"type", "state"},      {"seq", next_seq_++},         {"t", s.t_s},
+            {"wall_ms", wall_ms},   {"distance_m", s.distance_m}, {"speed_m_s", s.speed_m_s},
+            {"power_w", s.power_w}, {"energy_j", s.energy_j}};
   api::robot(spec_.robot).write_frame(*system_, s, x, f);
   {
     std::lock_guard lock(progress_mutex_);
@@ -197,7 +197,8 @@ void LiveSession::broadcast(const json& frame, FrameKind kind, std::shared_ptr<c
       if (t - sub->last_sent_t < 1.0 / sub->options.rate_hz - 1e-9) continue;  // per-subscriber decimation
       sub->last_sent_t = t;
     }
-    const unsigned key = (kind == FrameKind::state ? sub->options.fields : kAllFields) | (sub->options.msgpack ? 0x100u : 0u);
+    const unsigned key =
+        (kind == FrameKind::state ? sub->options.fields : kAllFields) | (sub->options.msgpack ? 0x100u : 0u);
     std::shared_ptr<const std::string> bytes;
     for (auto& [k, b] : cache)
       if (k == key) bytes = b;
@@ -220,13 +221,16 @@ void LiveSession::send_event(json event) {
 }
 
 json LiveSession::hello() const {
-  json h = {{"type", "hello"},
-            {"run_id", id_},
-            {"robot", to_string(spec_.robot)},
-            {"output_rate_hz", spec_.output.rate_hz},
-            {"realtime_factor", spec_.realtime_factor ? json(rate_ > 0 ? rate_ : *spec_.realtime_factor) : json(nullptr)},
-            {"last_seq", next_seq_ - 1},
-            {"status", ended_ ? "ended" : paused_ ? "paused" : "running"}};
+  json h = {
+      {"type", "hello"},
+      {"run_id", id_},
+      {"robot", to_string(spec_.robot)},
+      {"output_rate_hz", spec_.output.rate_hz},
+      {"realtime_factor", spec_.realtime_factor ? json(rate_ > 0 ? rate_ : *spec_.realtime_factor) : json(nullptr)},
+      {"last_seq", next_seq_ - 1},
+      {"status", ended_    ? "ended"
+                 : paused_ ? "paused"
+                           : "running"}};
   api::robot(spec_.robot).write_hello(spec_, h);
   return h;
 }
@@ -236,7 +240,8 @@ void LiveSession::subscribe(std::shared_ptr<Subscriber> sub) {
     json h = self->hello();
     h["stream_rate_hz"] = sub->options.rate_hz;
     sub->deliver(encode_frame(h, kAllFields, sub->options.msgpack), sub->options.msgpack, FrameKind::hello);
-    for (const auto& e : self->events_) sub->deliver(encode_frame(e, kAllFields, sub->options.msgpack), sub->options.msgpack, FrameKind::event);
+    for (const auto& e : self->events_)
+      sub->deliver(encode_frame(e, kAllFields, sub->options.msgpack), sub->options.msgpack, FrameKind::event);
     if (sub->options.since) {
       // Replay what the ring still holds after `since`; tell the client what it no longer holds.
       const long since = *sub->options.since;
@@ -252,7 +257,8 @@ void LiveSession::subscribe(std::shared_ptr<Subscriber> sub) {
                        sub->options.msgpack, FrameKind::state);
     }
     if (self->summary_) {
-      sub->deliver(encode_frame(*self->summary_, kAllFields, sub->options.msgpack), sub->options.msgpack, FrameKind::summary);
+      sub->deliver(encode_frame(*self->summary_, kAllFields, sub->options.msgpack), sub->options.msgpack,
+                   FrameKind::summary);
       return;
     }
     self->subscribers_.push_back(sub);

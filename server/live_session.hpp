@@ -30,7 +30,15 @@ namespace eelab::server {
 enum class FrameKind { hello, state, event, summary, lag };
 
 // Field groups of a state frame (seq, t and distance_m are always present).
-enum StreamField : unsigned { kPose = 1, kLinks = 2, kJoints = 4, kSpeed = 8, kPower = 16, kEnergy = 32, kAllFields = 63 };
+enum StreamField : unsigned {
+  kPose = 1,
+  kLinks = 2,
+  kJoints = 4,
+  kSpeed = 8,
+  kPower = 16,
+  kEnergy = 32,
+  kAllFields = 63
+};
 
 struct StreamOptions {
   double rate_hz = 30;  // 1..240
@@ -118,9 +126,9 @@ class LiveSession : public std::enable_shared_from_this<LiveSession> {
   std::deque<RingFrame> ring_;
   std::size_t ring_bytes_ = 0;
   long next_seq_ = 0, next_event_seq_ = 0;
-  std::vector<nlohmann::json> events_;          // event frames sent (for late subscribers)
-  std::vector<InputEvent> live_events_;         // input changes made during the session
-  std::size_t next_scheduled_ = 0;              // next of spec_.events (scheduled changes) to apply
+  std::vector<nlohmann::json> events_;   // event frames sent (for late subscribers)
+  std::vector<InputEvent> live_events_;  // input changes made during the session
+  std::size_t next_scheduled_ = 0;       // next of spec_.events (scheduled changes) to apply
   InputEvent drive_;  // the drive now: the request's, changed by each input change (api::initial_drive)
   bool paused_ = false, ended_ = false;
   // Set by a stop request at once (any thread): the slice in progress ends at its next step.

@@ -8,12 +8,17 @@
 namespace eelab::server {
 
 void add_meta_routes(Router& router, std::function<HealthInfo()> health) {
-  router.add("GET", "/api/v1/health", [health](HttpRequest&) {
-    const HealthInfo h = health();
-    return json_response(200, {{"status", "ok"}, {"queued", h.queued}, {"running", h.running}, {"workers", h.workers}});
-  }, Router::Where::io_thread);
-  router.add("GET", "/api/v1/version", [](HttpRequest&) { return json_response(200, api::version_json()); },
-             Router::Where::io_thread);
+  router.add(
+      "GET", "/api/v1/health",
+      [health](HttpRequest&) {
+        const HealthInfo h = health();
+        return json_response(200,
+                             {{"status", "ok"}, {"queued", h.queued}, {"running", h.running}, {"workers", h.workers}});
+      },
+      Router::Where::io_thread);
+  router.add(
+      "GET", "/api/v1/version", [](HttpRequest&) { return json_response(200, api::version_json()); },
+      Router::Where::io_thread);
   router.add("GET", "/api/v1/presets", [](HttpRequest&) {
     static const nlohmann::json presets = api::presets();
     auto r = json_response(200, presets);

@@ -41,7 +41,8 @@ std::string label(const std::string& v) {
 
 }  // namespace
 
-Histogram::Histogram(std::vector<double> upper_bounds) : bounds_(std::move(upper_bounds)), counts_(bounds_.size() + 1) {}
+Histogram::Histogram(std::vector<double> upper_bounds)
+    : bounds_(std::move(upper_bounds)), counts_(bounds_.size() + 1) {}
 
 void Histogram::observe(double v) {
   if (!(v >= 0)) v = 0;  // NaN and negatives count as 0 (durations and times are >= 0)
@@ -92,7 +93,8 @@ std::string metrics_text(const ServerMetrics& m, const MetricsGauges& g) {
   gauge(out, "eelab_sweeps_active", "Sweeps queued or running.", static_cast<double>(g.sweeps.size()));
   header(out, "eelab_sweep_points", "gauge", "Points of each active sweep: done, failed and in all.");
   for (const auto& s : g.sweeps)
-    for (const auto& [state, v] : {std::pair{"done", s.done}, std::pair{"failed", s.failed}, std::pair{"total", s.total}})
+    for (const auto& [state, v] :
+         {std::pair{"done", s.done}, std::pair{"failed", s.failed}, std::pair{"total", s.total}})
       out += "eelab_sweep_points{sweep_id=\"" + label(s.id) + "\",state=\"" + state + "\"} " + std::to_string(v) + "\n";
   m.run_wall_seconds.write(out, "eelab_run_wall_seconds", "Wall time of a run's simulation (s).");
   m.run_simulated_seconds.write(out, "eelab_run_simulated_seconds", "Simulated time of a run (s).");

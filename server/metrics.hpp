@@ -29,12 +29,12 @@ class Histogram {
  private:
   std::vector<double> bounds_;
   std::vector<std::atomic<std::uint64_t>> counts_;  // one per bound, then +Inf
-  std::atomic<std::uint64_t> micro_sum_{0};          // the sum in millionths (values >= 0)
+  std::atomic<std::uint64_t> micro_sum_{0};         // the sum in millionths (values >= 0)
 };
 
 struct ServerMetrics {
   ServerMetrics();
-  std::array<std::atomic<std::uint64_t>, 5> finished{};  // completed, time_limit, diverged, cancelled, failed
+  std::array<std::atomic<std::uint64_t>, 5> finished{};   // completed, time_limit, diverged, cancelled, failed
   std::array<std::atomic<std::uint64_t>, 5> responses{};  // 1xx .. 5xx
   Histogram run_wall_seconds, run_simulated_seconds, store_write_seconds;
 

@@ -76,25 +76,22 @@ void OptimizationService::add_routes(Router& r) {
 
 json OptimizationService::progress_json(const Job& job) const {
   const optimize::Progress& p = job.progress;
-  return {{"evaluations", p.evaluations},
-          {"max_evaluations", job.problem.max_evaluations},
-          {"cache_hits", p.cache_hits},
-          {"best", json_or_null(p.best)},
-          {"elapsed_s", p.elapsed_s},
-          {"eta_s", job.finished ? json(nullptr) : json_or_null(p.eta_s)}};
+  return {{"evaluations", p.evaluations}, {"max_evaluations", job.problem.max_evaluations},
+          {"cache_hits", p.cache_hits},   {"best", json_or_null(p.best)},
+          {"elapsed_s", p.elapsed_s},     {"eta_s", job.finished ? json(nullptr) : json_or_null(p.eta_s)}};
 }
 
 json OptimizationService::document(const Job& job) const {
   std::lock_guard lock(job.mutex);
-  json doc = {{"id", job.id},
-              {"status", job.status},
-              {"created_at", job.created_at},
-              {"problem", optimize::problem_json(job.problem)},
-              {"progress", progress_json(job)},
-              {"runs_tag", "optimization:" + job.id},
-              {"links",
-               {{"self", "/api/v1/optimizations/" + job.id}, {"runs", "/api/v1/runs?tag=optimization:" + job.id}}},
-              {"result", job.result}};
+  json doc = {
+      {"id", job.id},
+      {"status", job.status},
+      {"created_at", job.created_at},
+      {"problem", optimize::problem_json(job.problem)},
+      {"progress", progress_json(job)},
+      {"runs_tag", "optimization:" + job.id},
+      {"links", {{"self", "/api/v1/optimizations/" + job.id}, {"runs", "/api/v1/runs?tag=optimization:" + job.id}}},
+      {"result", job.result}};
   if (!job.message.empty()) doc["message"] = job.message;
   return doc;
 }
@@ -150,13 +147,14 @@ void OptimizationService::run(Job& job) {
 }
 
 void OptimizationService::publish(Job& job) {
-  json frame = job.finished
-                   ? json{{"type", "summary"},
-                          {"id", job.id},
-                          {"status", job.status},
-                          {"progress", progress_json(job)},
-                          {"links", {{"self", "/api/v1/optimizations/" + job.id}}}}
-                   : json{{"type", "progress"}, {"id", job.id}, {"status", job.status}, {"progress", progress_json(job)}};
+  json frame =
+      job.finished
+          ? json{{"type", "summary"},
+                 {"id", job.id},
+                 {"status", job.status},
+                 {"progress", progress_json(job)},
+                 {"links", {{"self", "/api/v1/optimizations/" + job.id}}}}
+          : json{{"type", "progress"}, {"id", job.id}, {"status", job.status}, {"progress", progress_json(job)}};
   const auto bytes = std::make_shared<const std::string>(api::dump_json_text(frame));
   const FrameKind kind = job.finished ? FrameKind::summary : FrameKind::state;
   std::erase_if(job.subscribers, [&](const std::weak_ptr<Subscriber>& w) {
@@ -183,8 +181,8 @@ UpgradeDecision OptimizationService::decide_upgrade(HttpRequest& parsed, WsLimit
   parsed.method = "GET";
   if (auto denied = check_auth(config_, parsed)) return refuse(*denied);
   if (!parsed.query.empty())
-    return refuse(problem_response(api::invalid_fields({{parsed.query.begin()->first, parsed.query.begin()->second,
-                                                         "unknown parameter (this stream takes none)"}})));
+    return refuse(problem_response(api::invalid_fields(
+        {{parsed.query.begin()->first, parsed.query.begin()->second, "unknown parameter (this stream takes none)"}})));
   std::shared_ptr<Job> job;
   {
     std::lock_guard lock(mutex_);
@@ -272,7 +270,9 @@ HttpResponse OptimizationService::cancel(HttpRequest& req) {
     job = it->second;
   }
   if (job->finished)
-    return problem_response(409, "Conflict", "optimization \"" + id + "\" is not running (" + document(*job)["status"].get<std::string>() + ")");
+    return problem_response(
+        409, "Conflict",
+        "optimization \"" + id + "\" is not running (" + document(*job)["status"].get<std::string>() + ")");
   job->cancel = true;
   return json_response(200, document(*job));
 }

@@ -66,7 +66,7 @@ class OptimizationService {
     mutable std::mutex mutex;  // guards the fields below
     std::string status = "running", message;
     optimize::Progress progress;
-    nlohmann::json result;  // null until finished
+    nlohmann::json result;                               // null until finished
     std::vector<std::weak_ptr<Subscriber>> subscribers;  // stream clients
     std::thread thread;
   };

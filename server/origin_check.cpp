@@ -63,9 +63,8 @@ std::optional<HttpResponse> check_origin(const ServerConfig& config, const HttpR
   const std::string host = lower(req.header("host"));
   if (!host.empty() && (origin == "http://" + host || origin == "https://" + host)) return std::nullopt;
   if (listed(config.allowed_origins, origin)) return std::nullopt;
-  return forbidden("Cross-site request refused",
-                   "Origin \"" + it->second + "\" is not this server's origin (http://" + req.header("host") +
-                       ") nor in --allowed-origins");
+  return forbidden("Cross-site request refused", "Origin \"" + it->second + "\" is not this server's origin (http://" +
+                                                     req.header("host") + ") nor in --allowed-origins");
 }
 
 }  // namespace eelab::server

@@ -19,7 +19,8 @@ namespace {
 // Flattens a normalized request into dotted paths ("gait.alpha_deg", "thrust.tau[0]").
 void flatten(const json& j, const std::string& prefix, std::vector<std::pair<std::string, json>>& out) {
   if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) flatten(*it, prefix.empty() ? it.key() : prefix + "." + it.key(), out);
+    for (auto it = j.begin(); it != j.end(); ++it)
+      flatten(*it, prefix.empty() ? it.key() : prefix + "." + it.key(), out);
   } else if (j.is_array()) {
     for (std::size_t i = 0; i < j.size(); ++i) flatten(j[i], prefix + "[" + std::to_string(i) + "]", out);
   } else {

@@ -118,7 +118,8 @@ std::shared_ptr<LiveSession> RunManager::session(const std::string& id) const {
 
 bool RunManager::is_active(const std::string& id) const {
   std::lock_guard lock(mutex_);
-  return active_.count(id) || starting_.count(id) || std::any_of(queue_.begin(), queue_.end(), [&](const Pending& p) { return p.id == id; });
+  return active_.count(id) || starting_.count(id) ||
+         std::any_of(queue_.begin(), queue_.end(), [&](const Pending& p) { return p.id == id; });
 }
 
 std::size_t RunManager::queued() const {

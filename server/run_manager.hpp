@@ -57,7 +57,7 @@ class RunManager {
     std::string id;
     RunSpec spec;
   };
-  void launch(Pending job);   // with mutex_ held by the caller released
+  void launch(Pending job);  // with mutex_ held by the caller released
   void on_session_done(const std::string& id, bool paced);
   void start_eligible();
 

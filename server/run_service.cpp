@@ -72,9 +72,11 @@ db::RunState record_finish(db::Store& store, const std::string& id, db::FinishRu
 
 // 503 when the run queue is full; 429 when too many paced sessions run at once.
 HttpResponse busy(bool paced) {
-  auto r = paced ? problem_response(429, "Too many live sessions",
-                                    "the server runs its maximum of paced sessions; retry later", "/problems/too-many-sessions")
-                 : problem_response(503, "Run queue full", "the run queue is full; retry later", "/problems/queue-full");
+  auto r = paced
+               ? problem_response(429, "Too many live sessions",
+                                  "the server runs its maximum of paced sessions; retry later",
+                                  "/problems/too-many-sessions")
+               : problem_response(503, "Run queue full", "the run queue is full; retry later", "/problems/queue-full");
   r.set_header("Retry-After", "2");
   return r;
 }
@@ -166,8 +168,11 @@ json RunService::run_document(const db::RunRecord& rec) const {
               {"links", {{"self", "/api/v1/runs/" + rec.id}, {"samples", "/api/v1/runs/" + rec.id + "/samples"}}}};
   if (rec.status == db::RunState::running && manager_) {
     if (auto p = manager_->progress(rec.id))
-      doc["progress"] = {{"sim_time_s", p->sim_time_s}, {"distance_m", p->distance_m}, {"energy_j", p->energy_j},
-                         {"behind_s", p->behind_s},     {"paused", p->paused}};
+      doc["progress"] = {{"sim_time_s", p->sim_time_s},
+                         {"distance_m", p->distance_m},
+                         {"energy_j", p->energy_j},
+                         {"behind_s", p->behind_s},
+                         {"paused", p->paused}};
   }
   return doc;
 }
@@ -176,14 +181,14 @@ HttpResponse RunService::create(HttpRequest& req) {
   json body;
   if (auto refused = read_json_body(req, body)) return *refused;
   const RunSpec spec = api::parse_run_request(body);  // ProblemError → 422
-  const bool front_end = config_.workers == 0;          // `eelab worker` processes run the runs
+  const bool front_end = config_.workers == 0;        // `eelab worker` processes run the runs
   if (front_end && spec.realtime_factor)
     return problem_response(409, "No live sessions here",
                             "this server is a front end (--workers 0): its runs go to `eelab worker` processes, and a "
                             "paced live session (realtime_factor) runs on a server with workers",
                             "/problems/no-workers");
   if (!front_end && spec.realtime_factor ? manager_->paced_running() >= static_cast<std::size_t>(config_.max_sessions)
-                           : manager_->queued() >= static_cast<std::size_t>(config_.max_queued))
+                                         : manager_->queued() >= static_cast<std::size_t>(config_.max_queued))
     return busy(spec.realtime_factor.has_value());
   db::NewRun nr;
   nr.request_json = body.dump();
@@ -279,7 +284,8 @@ HttpResponse RunService::export_runs(HttpRequest& req) {
   const std::string format = req.query_value("format").value_or("csv");
   if (format != "csv" && format != "jsonl") return invalid("format", format, "one of \"csv\" \"jsonl\"");
   for (const char* k : {"limit", "cursor", "include"})
-    if (req.query.count(k)) return invalid(k, req.query.at(k), "not accepted by export (it returns every matching run)");
+    if (req.query.count(k))
+      return invalid(k, req.query.at(k), "not accepted by export (it returns every matching run)");
   db::RunQuery q = db::parse_run_query(query_pairs(req, {"format"}));
   q.limit = db::kMaxListLimit;
   q.include_documents = true;
@@ -345,8 +351,9 @@ HttpResponse RunService::remove(HttpRequest& req) {
   if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
   if (!db::is_terminal(rec->status)) {
     if (purge)
-      return problem_response(409, "Run not finished",
-                              "run " + id + " is " + db::to_string(rec->status) + "; cancel it (DELETE without purge) first");
+      return problem_response(
+          409, "Run not finished",
+          "run " + id + " is " + db::to_string(rec->status) + "; cancel it (DELETE without purge) first");
     if (!manager_->cancel(id)) {  // not in this process: a worker's run (or another server's) in a shared store
       db::FinishRun f;
       f.status = db::RunState::cancelled;
@@ -371,7 +378,8 @@ HttpResponse RunService::samples(HttpRequest& req) {
   const auto rec = store_.get_run(id);
   if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
   std::string format = req.query_value("format").value_or("");
-  if (!format.empty() && format != "json" && format != "csv") return invalid("format", format, "one of \"json\" \"csv\"");
+  if (!format.empty() && format != "json" && format != "csv")
+    return invalid("format", format, "one of \"json\" \"csv\"");
   if (format.empty()) format = req.header("accept").find("text/csv") != std::string::npos ? "csv" : "json";
   std::size_t every = 1;
   if (auto e = req.query_value("every")) {
@@ -381,10 +389,11 @@ HttpResponse RunService::samples(HttpRequest& req) {
     every = static_cast<std::size_t>(v);
   }
   if (!db::is_terminal(rec->status))
-    return problem_response(409, "Run not finished", "samples are stored when run " + id + " ends; it is " +
-                                                         db::to_string(rec->status));
+    return problem_response(409, "Run not finished",
+                            "samples are stored when run " + id + " ends; it is " + db::to_string(rec->status));
   auto stored = store_.get_samples(id);
-  auto table = std::make_shared<const db::SampleTable>(stored ? std::move(*stored) : db::SampleTable{api::sample_columns(), {}});
+  auto table =
+      std::make_shared<const db::SampleTable>(stored ? std::move(*stored) : db::SampleTable{api::sample_columns(), {}});
   HttpResponse resp;
   if (format == "csv") {
     resp.content_type = "text/csv; charset=utf-8";
@@ -431,7 +440,9 @@ HttpResponse RunService::control(HttpRequest& req) {
   auto answer = [done](std::string err) { done->set_value(std::move(err)); };
   if (a == "rate") session->set_rate(rate, answer);
   else
-    session->control(a == "pause" ? LiveSession::Action::pause : a == "resume" ? LiveSession::Action::resume : LiveSession::Action::stop,
+    session->control(a == "pause"    ? LiveSession::Action::pause
+                     : a == "resume" ? LiveSession::Action::resume
+                                     : LiveSession::Action::stop,
                      answer);
   if (fut.wait_for(std::chrono::seconds(10)) != std::future_status::ready)
     return problem_response(503, "Session busy", "the session did not answer in time");
@@ -452,7 +463,9 @@ HttpResponse RunService::inputs(HttpRequest& req) {
   if (!session) return problem_response(409, "Run not running", "run " + id + " is " + db::to_string(rec->status));
   auto done = std::make_shared<std::promise<std::pair<json, std::optional<api::Problem>>>>();
   auto fut = done->get_future();
-  session->change_inputs(body, [done](json ev, std::optional<api::Problem> p) { done->set_value({std::move(ev), std::move(p)}); });
+  session->change_inputs(body, [done](json ev, std::optional<api::Problem> p) {
+    done->set_value({std::move(ev), std::move(p)});
+  });
   if (fut.wait_for(std::chrono::seconds(10)) != std::future_status::ready)
     return problem_response(503, "Session busy", "the session did not answer in time");
   auto [event, problem] = fut.get();

@@ -72,9 +72,7 @@ bool parse_bool_option(const std::string& option, const std::string& value) {
   throw std::invalid_argument(option + " = \"" + value + "\": must be one of 1, true, yes, on, 0, false, no, off");
 }
 
-bool is_loopback(const std::string& host) {
-  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
-}
+bool is_loopback(const std::string& host) { return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0; }
 
 ServerConfig parse_server_config(const std::vector<std::string>& args) {
   ServerConfig c;
@@ -84,17 +82,27 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
     bool takes_value;
   };
   const std::vector<Opt> opts = {
-      {"--host", "EELAB_HOST", true},           {"--port", "EELAB_PORT", true},
-      {"--db", "EELAB_DB", true},               {"--web-root", "EELAB_WEB_ROOT", true},
-      {"--workers", "EELAB_WORKERS", true},     {"--io-threads", "EELAB_IO_THREADS", true},
-      {"--max-queued", "EELAB_MAX_QUEUED", true}, {"--max-connections", "EELAB_MAX_CONNECTIONS", true},
-      {"--body-limit", "EELAB_BODY_LIMIT", true}, {"--auth-token-file", "EELAB_AUTH_TOKEN_FILE", true},
-      {"--auth-reads", "EELAB_AUTH_READS", false}, {"--insecure", "EELAB_INSECURE", false},
+      {"--host", "EELAB_HOST", true},
+      {"--port", "EELAB_PORT", true},
+      {"--db", "EELAB_DB", true},
+      {"--web-root", "EELAB_WEB_ROOT", true},
+      {"--workers", "EELAB_WORKERS", true},
+      {"--io-threads", "EELAB_IO_THREADS", true},
+      {"--max-queued", "EELAB_MAX_QUEUED", true},
+      {"--max-connections", "EELAB_MAX_CONNECTIONS", true},
+      {"--body-limit", "EELAB_BODY_LIMIT", true},
+      {"--auth-token-file", "EELAB_AUTH_TOKEN_FILE", true},
+      {"--auth-reads", "EELAB_AUTH_READS", false},
+      {"--insecure", "EELAB_INSECURE", false},
       {"--finish-on-stop", "EELAB_FINISH_ON_STOP", false},
-      {"--max-sessions", "EELAB_MAX_SESSIONS", true},   {"--max-session-s", "EELAB_MAX_SESSION_S", true},
-      {"--max-paused-s", "EELAB_MAX_PAUSED_S", true},    {"--stall-timeout-s", "EELAB_STALL_TIMEOUT_S", true},
-      {"--max-sweeps", "EELAB_MAX_SWEEPS", true},        {"--max-pending-sweeps", "EELAB_MAX_PENDING_SWEEPS", true},
-      {"--blocking-threads", "EELAB_BLOCKING_THREADS", true}, {"--allowed-hosts", "EELAB_ALLOWED_HOSTS", true},
+      {"--max-sessions", "EELAB_MAX_SESSIONS", true},
+      {"--max-session-s", "EELAB_MAX_SESSION_S", true},
+      {"--max-paused-s", "EELAB_MAX_PAUSED_S", true},
+      {"--stall-timeout-s", "EELAB_STALL_TIMEOUT_S", true},
+      {"--max-sweeps", "EELAB_MAX_SWEEPS", true},
+      {"--max-pending-sweeps", "EELAB_MAX_PENDING_SWEEPS", true},
+      {"--blocking-threads", "EELAB_BLOCKING_THREADS", true},
+      {"--allowed-hosts", "EELAB_ALLOWED_HOSTS", true},
       {"--allowed-origins", "EELAB_ALLOWED_ORIGINS", true},
   };
   // `name` is the flag, or the environment variable the value came from.
@@ -139,8 +147,10 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
   }
   if (c.workers < 0) c.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (c.workers == 0 && c.db_path.rfind("postgresql://", 0) != 0 && c.db_path.rfind("postgres://", 0) != 0)
-    throw std::invalid_argument("--workers 0 (a front end: `eelab worker` processes run its runs) needs a shared "
-                                "PostgreSQL store, --db postgresql://…; with --db \"" + c.db_path + "\" no one would run them");
+    throw std::invalid_argument(
+        "--workers 0 (a front end: `eelab worker` processes run its runs) needs a shared "
+        "PostgreSQL store, --db postgresql://…; with --db \"" +
+        c.db_path + "\" no one would run them");
   return c;
 }
 
@@ -152,16 +162,14 @@ void finalize_server_config(ServerConfig& c) {
     s << in.rdbuf();
     std::string t = s.str();
     while (!t.empty() && (t.back() == '\n' || t.back() == '\r' || t.back() == ' ')) t.pop_back();
-    if (t.size() < 16)
-      throw std::invalid_argument("--auth-token-file: the token must have at least 16 characters");
+    if (t.size() < 16) throw std::invalid_argument("--auth-token-file: the token must have at least 16 characters");
     c.auth_token = t;
   }
   if (!is_loopback(c.host) && c.auth_token.empty() && !c.insecure)
     throw std::invalid_argument("--host = \"" + c.host +
                                 "\" is not a loopback address: give --auth-token-file FILE, or --insecure to run "
                                 "without authentication");
-  if (c.auth_reads && c.auth_token.empty())
-    throw std::invalid_argument("--auth-reads needs --auth-token-file");
+  if (c.auth_reads && c.auth_token.empty()) throw std::invalid_argument("--auth-reads needs --auth-token-file");
 }
 
 }  // namespace eelab::server

@@ -18,10 +18,10 @@ struct ServerConfig {
   int workers = -1;      // simulation threads (-1: hardware concurrency); 0: a front end whose runs
                          // `eelab worker` processes claim from the shared PostgreSQL store
   int io_threads = 2;
-  int blocking_threads = 4;  // handlers that may wait (store, sessions, exports): blocking_pool.hpp
-  int max_queued = 256;  // queued runs before 503
-  int max_sessions = 256;  // paced (realtime_factor) sessions at once before 429
-  int max_sweeps = 1;      // sweeps running at once; later ones wait, queued
+  int blocking_threads = 4;     // handlers that may wait (store, sessions, exports): blocking_pool.hpp
+  int max_queued = 256;         // queued runs before 503
+  int max_sessions = 256;       // paced (realtime_factor) sessions at once before 429
+  int max_sweeps = 1;           // sweeps running at once; later ones wait, queued
   int max_pending_sweeps = 32;  // queued + running sweeps before 503
   int max_paced_lifetime_s = 3600, max_paused_s = 600, stall_timeout_s = 10;
   std::string auth_token_file;

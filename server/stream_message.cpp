@@ -22,7 +22,8 @@ void handle_stream_message(const ServerConfig& config, const std::shared_ptr<Liv
   if (msg.is_object() && msg.contains("auth")) {
     HttpRequest probe;
     probe.method = "POST";
-    probe.headers["authorization"] = "Bearer " + (msg["auth"].is_string() ? msg["auth"].get<std::string>() : std::string());
+    probe.headers["authorization"] =
+        "Bearer " + (msg["auth"].is_string() ? msg["auth"].get<std::string>() : std::string());
     client.write_authorised = client.write_authorised || !check_auth(config, probe);
     send(json{{"type", "auth"}, {"ok", client.write_authorised}});
     return;
@@ -30,8 +31,9 @@ void handle_stream_message(const ServerConfig& config, const std::shared_ptr<Liv
   if (!client.write_authorised) {
     send(json{{"type", "error"},
               {"status", 401},
-              {"detail", "control messages need the write token: connect with Authorization: Bearer <token>, "
-                         "or send {\"auth\": \"<token>\"} first"}});
+              {"detail",
+               "control messages need the write token: connect with Authorization: Bearer <token>, "
+               "or send {\"auth\": \"<token>\"} first"}});
     return;
   }
   if (!session) {
@@ -62,9 +64,10 @@ void handle_stream_message(const ServerConfig& config, const std::shared_ptr<Liv
     }
     session->control(action, answer);
   } else if (msg.is_object() && msg.contains("inputs")) {
-    session->change_inputs(msg["inputs"], [reply](json /*event: streamed to every subscriber*/, std::optional<api::Problem> p) {
-      if (p) reply(api::dump_json_text(json{{"type", "error"}, {"problem", p->to_json()}}));
-    });
+    session->change_inputs(msg["inputs"],
+                           [reply](json /*event: streamed to every subscriber*/, std::optional<api::Problem> p) {
+                             if (p) reply(api::dump_json_text(json{{"type", "error"}, {"problem", p->to_json()}}));
+                           });
   } else {
     send(json{{"type", "error"}, {"detail", "expected {\"action\": ...} or {\"inputs\": {...}}"}});
   }

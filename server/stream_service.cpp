@@ -84,7 +84,8 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
       path.compare(path.size() - suffix.size(), suffix.size(), suffix) != 0)
     return refuse(problem_response(404, "Not found", "no WebSocket endpoint at " + path));
   const std::string id = path.substr(prefix.size(), path.size() - prefix.size() - suffix.size());
-  if (id.find('/') != std::string::npos) return refuse(problem_response(404, "Not found", "no WebSocket endpoint at " + path));
+  if (id.find('/') != std::string::npos)
+    return refuse(problem_response(404, "Not found", "no WebSocket endpoint at " + path));
   parsed.method = "GET";
   if (auto denied = check_auth(config_, parsed)) return refuse(*denied);
   HttpRequest as_write = parsed;  // may this connection send control actions?
@@ -97,8 +98,9 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
 
   auto live = manager_.session(id);
   if (!live && !db::is_terminal(rec->status)) {
-    auto r = problem_response(409, "Run not started", "run " + id + " is " + db::to_string(rec->status) +
-                                                          " and not live yet; connect again in a moment");
+    auto r = problem_response(
+        409, "Run not started",
+        "run " + id + " is " + db::to_string(rec->status) + " and not live yet; connect again in a moment");
     r.set_header("Retry-After", "1");
     return refuse(std::move(r));
   }
@@ -106,8 +108,8 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
   const WsLimits limits = limits_;
   if (live) {
     std::weak_ptr<LiveSession> weak = live;
-    d.accept = [this, id, live, weak, opts, limits, write_authorised](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
-                                                                      std::shared_ptr<ConnectionSlot> slot) {
+    d.accept = [this, id, live, weak, opts, limits, write_authorised](
+                   boost::beast::tcp_stream&& stream, UpgradeRequest&& req, std::shared_ptr<ConnectionSlot> slot) {
       auto ws = std::make_shared<WsSession>(std::move(stream), limits, counted(std::move(slot)));
       ws->options = opts;
       ws->client.write_authorised = write_authorised;
@@ -151,8 +153,12 @@ WsSession::Source StreamService::replay_source(db::RunRecord rec, std::shared_pt
   return [rec = std::move(rec), table = std::move(table), mp, fields, next, hello_sent,
           rate = options.rate_hz](WsSession& ws) mutable {
     if (!hello_sent) {
-      json hello = {{"type", "hello"},   {"run_id", rec.id},       {"robot", rec.robot},
-                    {"status", "ended"}, {"last_seq", rec.sample_rows - 1}, {"stream_rate_hz", rate}};
+      json hello = {{"type", "hello"},
+                    {"run_id", rec.id},
+                    {"robot", rec.robot},
+                    {"status", "ended"},
+                    {"last_seq", rec.sample_rows - 1},
+                    {"stream_rate_hz", rate}};
       if (rec.summary.links) hello["links"] = *rec.summary.links;
       ws.push(encode_frame(hello, kAllFields, mp), mp, FrameKind::hello);
       hello_sent = true;
@@ -170,16 +176,17 @@ WsSession::Source StreamService::replay_source(db::RunRecord rec, std::shared_pt
       }
       if (next < nr) return true;
     }
-    const api::JsonText result = rec.result_json && !rec.result_json->empty() ? api::parse_json_text(*rec.result_json)
-                                                                            : api::JsonText{};
-    json summary = {{"type", "summary"}, {"run_id", rec.id}, {"status", db::to_string(rec.status)},
-                    {"result", result.value}};
+    const api::JsonText result =
+        rec.result_json && !rec.result_json->empty() ? api::parse_json_text(*rec.result_json) : api::JsonText{};
+    json summary = {
+        {"type", "summary"}, {"run_id", rec.id}, {"status", db::to_string(rec.status)}, {"result", result.value}};
     ws.push(encode_frame(summary, kAllFields, mp), mp, FrameKind::summary);
     return false;
   };
 }
 
-void StreamService::on_message(const std::string& run_id, const std::shared_ptr<WsSession>& ws, const std::string& text) {
+void StreamService::on_message(const std::string& run_id, const std::shared_ptr<WsSession>& ws,
+                               const std::string& text) {
   handle_stream_message(config_, manager_.session(run_id), ws->client, text,
                         [ws](std::string reply) { ws->send_text(std::move(reply)); });
 }

@@ -14,9 +14,8 @@ using nlohmann::json;
 
 namespace {
 
-constexpr const char* kNumberColumns[] = {"time_s",  "distance_m",     "energy_j",
-                                          "cot",     "mean_power_w",   "mean_speed_m_s",
-                                          "energy_balance_residual"};
+constexpr const char* kNumberColumns[] = {
+    "time_s", "distance_m", "energy_j", "cot", "mean_power_w", "mean_speed_m_s", "energy_balance_residual"};
 
 }  // namespace
 

@@ -67,7 +67,7 @@ std::optional<SweepScheduler::Refusal> SweepScheduler::launch(const db::SweepRec
     return refused;
   }
   if (resumed) store_.update_sweep(id, *requeue).get();  // status queued, counts from the stored runs
-  if (auto it = live_.find(id); it != live_.end()) {  // the thread of its earlier run has ended
+  if (auto it = live_.find(id); it != live_.end()) {     // the thread of its earlier run has ended
     it->second->thread.join();
     live_.erase(it);
   }
@@ -108,8 +108,8 @@ void SweepScheduler::run_queued(const std::string& id, Live& live, const Work& w
       fin.status = work(id, live) ? db::SweepState::cancelled : db::SweepState::completed;
     } catch (const db::DatabaseError& e) {  // the store cannot take the points: the rest can be resumed
       fin.status = db::SweepState::failed;
-      fin.message = "failed: a point could not be stored: " + e.cause() + " (" + e.what() + "); POST /api/v1/sweeps/" + id +
-                    "/resume runs the rest";
+      fin.message = "failed: a point could not be stored: " + e.cause() + " (" + e.what() + "); POST /api/v1/sweeps/" +
+                    id + "/resume runs the rest";
     } catch (const std::exception& e) {  // a store error, a run that threw past the engine
       fin.status = db::SweepState::failed;
       fin.message = std::string("failed: ") + e.what();
@@ -134,7 +134,8 @@ void SweepScheduler::run_queued(const std::string& id, Live& live, const Work& w
 }
 
 std::size_t SweepScheduler::pending() const {
-  return static_cast<std::size_t>(std::count_if(live_.begin(), live_.end(), [](const auto& kv) { return !kv.second->finished; }));
+  return static_cast<std::size_t>(
+      std::count_if(live_.begin(), live_.end(), [](const auto& kv) { return !kv.second->finished; }));
 }
 
 bool SweepScheduler::cancel(const std::string& id) {

@@ -67,8 +67,8 @@ class SweepScheduler {
 
  private:
   void run_queued(const std::string& id, Live& live, const Work& work);
-  std::size_t pending() const;                // queued or running sweeps; call with mutex_ held
-  std::optional<Refusal> too_many() const;    // at --max-pending-sweeps; call with mutex_ held
+  std::size_t pending() const;              // queued or running sweeps; call with mutex_ held
+  std::optional<Refusal> too_many() const;  // at --max-pending-sweeps; call with mutex_ held
 
   db::Store& store_;
   const ServerConfig& config_;
@@ -76,7 +76,7 @@ class SweepScheduler {
   std::map<std::string, std::shared_ptr<Live>> live_;
   std::deque<std::string> waiting_;  // queued sweeps, oldest first
   int running_ = 0;
-  std::condition_variable turn_;     // a slot freed, a sweep was cancelled or the server stops
+  std::condition_variable turn_;  // a slot freed, a sweep was cancelled or the server stops
   bool stopping_ = false;
 };
 

@@ -29,7 +29,9 @@ db::RunState state_of(const std::string& status) {
 
 bool is_paper(const json& spec) { return spec.is_object() && spec.value("study", "") == "paper"; }
 
-HttpResponse no_sweep(const std::string& id) { return problem_response(404, "Not found", "no sweep with id \"" + id + "\""); }
+HttpResponse no_sweep(const std::string& id) {
+  return problem_response(404, "Not found", "no sweep with id \"" + id + "\"");
+}
 
 // The grid a stored spec describes, as the sweep ran it.
 std::vector<sweep::Point> grid_of(const json& spec) {
@@ -166,7 +168,8 @@ HttpResponse SweepService::create(HttpRequest& req) {
   if (!is_json_body(req)) return unsupported_media_type(req);
   const sweep::SweepSpec spec = sweep::parse_sweep_spec_text(req.body);  // ProblemError → 400/422
   if (spec.axes.empty()) {
-    api::Problem p = api::invalid_fields({{"axes", json::array(), "at least one axis (POST /api/v1/runs runs a single request)"}});
+    api::Problem p =
+        api::invalid_fields({{"axes", json::array(), "at least one axis (POST /api/v1/runs runs a single request)"}});
     p.title = "Invalid sweep";
     p.type = "/problems/invalid-sweep";
     return problem_response(p);
@@ -200,7 +203,8 @@ SweepService::Work SweepService::grid_work(std::vector<sweep::Point> points, std
   };
 }
 
-std::optional<HttpResponse> SweepService::load_grid(const db::SweepRecord& rec, std::vector<sweep::Point>& points) const {
+std::optional<HttpResponse> SweepService::load_grid(const db::SweepRecord& rec,
+                                                    std::vector<sweep::Point>& points) const {
   try {
     points = grid_of(json::parse(rec.spec_json));
   } catch (const std::exception& e) {
@@ -217,8 +221,10 @@ HttpResponse SweepService::resume(HttpRequest& req) {
   const auto rec = store_.get_sweep(id);
   if (!rec) return no_sweep(id);
   if (is_paper(json::parse(rec->spec_json)))
-    return problem_response(409, "Not resumable",
-                            "sweep " + id + " is a paper study: its report needs every run of one go; start a new one (POST /api/v1/paper)");
+    return problem_response(
+        409, "Not resumable",
+        "sweep " + id +
+            " is a paper study: its report needs every run of one go; start a new one (POST /api/v1/paper)");
   if (rec->status == db::SweepState::queued || rec->status == db::SweepState::running)
     return problem_response(409, "Sweep not stopped", "sweep " + id + " is " + db::to_string(rec->status));
   if (auto refused = admit()) return *refused;
@@ -359,15 +365,17 @@ HttpResponse SweepService::report(HttpRequest& req) {
   const auto rec = store_.get_sweep(id);
   if (!rec) return no_sweep(id);
   if (!is_paper(json::parse(rec->spec_json)))
-    return problem_response(404, "No report", "sweep " + id + " is not a paper study (POST /api/v1/paper); it has no report");
+    return problem_response(404, "No report",
+                            "sweep " + id + " is not a paper study (POST /api/v1/paper); it has no report");
   if (rec->status == db::SweepState::running || rec->status == db::SweepState::queued)
     return problem_response(409, "Sweep still running",
                             "sweep " + id + " has " + std::to_string(rec->done) + " of " + std::to_string(rec->total) +
                                 " runs done; its report is written when it completes");
   auto text = store_.get_sweep_report(id);
   if (!text)
-    return problem_response(404, "No report", "sweep " + id + " is " + db::to_string(rec->status) +
-                                                  ": a report is written only when every run has finished");
+    return problem_response(
+        404, "No report",
+        "sweep " + id + " is " + db::to_string(rec->status) + ": a report is written only when every run has finished");
   HttpResponse r;
   r.status = 200;
   r.body = std::move(*text);

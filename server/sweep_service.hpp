@@ -67,8 +67,9 @@ class SweepService {
   HttpResponse refusal_response(const SweepScheduler::Refusal& r, const std::string& id) const;
   // Runs the grid's points at the indices `todo`, storing each finished one.
   Work grid_work(std::vector<sweep::Point> points, std::vector<std::size_t> todo);
-  std::optional<HttpResponse> load_grid(const db::SweepRecord& rec, std::vector<sweep::Point>& points) const;  // 409 if unreadable
-  std::vector<db::RunRecord> sweep_runs(const std::string& id) const;  // every run of the sweep
+  std::optional<HttpResponse> load_grid(const db::SweepRecord& rec,
+                                        std::vector<sweep::Point>& points) const;  // 409 if unreadable
+  std::vector<db::RunRecord> sweep_runs(const std::string& id) const;              // every run of the sweep
   void store_row(const std::string& sweep_id, const sweep::Point& point, const sweep::Row& row);
   ProgressHook progress_hook(Live& live);  // runs/s and ETA into `live`
   unsigned jobs() const;                   // threads of one sweep (--workers)
@@ -77,7 +78,7 @@ class SweepService {
 
   db::Store& store_;
   const ServerConfig& config_;
-  std::mutex resume_mutex_;  // resumes one at a time
+  std::mutex resume_mutex_;   // resumes one at a time
   SweepScheduler scheduler_;  // last: its threads (running this service's Work) end first
 };
 

@@ -29,8 +29,8 @@ void WsSession::run(http::request<http::string_body> req, std::function<void(std
   t.keep_alive_pings = false;  // our own pings and stall check (on_tick)
   t.idle_timeout = websocket::stream_base::none();
   ws_.set_option(t);
-  ws_.set_option(websocket::stream_base::decorator(
-      [](websocket::response_type& res) { res.set(http::field::server, "eelab"); }));
+  ws_.set_option(
+      websocket::stream_base::decorator([](websocket::response_type& res) { res.set(http::field::server, "eelab"); }));
   ws_.read_message_max(64 * 1024);
   // A pong answering our ping shows the client reads; its own pings and pongs do not.
   ws_.control_callback([this](websocket::frame_type kind, beast::string_view) {
@@ -75,7 +75,8 @@ void WsSession::on_read(beast::error_code ec, std::size_t) {
       on_message_(shared_from_this(), text);
     } catch (const std::exception& e) {
       std::cerr << "eelab serve: a WebSocket message handler failed: " << e.what() << "\n";
-      send_text(api::dump_json_text(nlohmann::json{{"type", "error"}, {"detail", std::string("the message failed: ") + e.what()}}));
+      send_text(api::dump_json_text(
+          nlohmann::json{{"type", "error"}, {"detail", std::string("the message failed: ") + e.what()}}));
     } catch (...) {
       std::cerr << "eelab serve: a WebSocket message handler failed\n";
       send_text(R"({"type":"error","detail":"the message failed"})");
@@ -99,9 +100,10 @@ bool WsSession::admit_message() {
 }
 
 void WsSession::deliver(std::shared_ptr<const std::string> bytes, bool binary, FrameKind kind) {
-  boost::asio::post(ws_.get_executor(), [self = shared_from_this(), item = Item{std::move(bytes), binary, kind}]() mutable {
-    self->enqueue(std::move(item));
-  });
+  boost::asio::post(ws_.get_executor(),
+                    [self = shared_from_this(), item = Item{std::move(bytes), binary, kind}]() mutable {
+                      self->enqueue(std::move(item));
+                    });
 }
 
 void WsSession::send_text(std::string text) {
@@ -163,7 +165,9 @@ void WsSession::do_write() {
     queued_bytes_ += queue_.front().bytes->size();
   }
   if (queue_.empty()) {
-    if (closing_) ws_.async_close(websocket::close_code::normal, [self = shared_from_this()](beast::error_code) { self->shutdown(); });
+    if (closing_)
+      ws_.async_close(websocket::close_code::normal,
+                      [self = shared_from_this()](beast::error_code) { self->shutdown(); });
     return;
   }
   Item item = std::move(queue_.front());

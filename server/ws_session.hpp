@@ -50,8 +50,8 @@ class WsSession : public Subscriber, public std::enable_shared_from_this<WsSessi
   ~WsSession() override;
 
   // Completes the upgrade; then on_open runs (on the connection's strand).
-  void run(boost::beast::http::request<boost::beast::http::string_body> req, std::function<void(std::shared_ptr<WsSession>)> on_open,
-           MessageFn on_message, CloseFn on_close);
+  void run(boost::beast::http::request<boost::beast::http::string_body> req,
+           std::function<void(std::shared_ptr<WsSession>)> on_open, MessageFn on_message, CloseFn on_close);
   void deliver(std::shared_ptr<const std::string> bytes, bool binary, FrameKind kind) override;
   // Sends a text message outside the stream (e.g. a reply to a control message).
   void send_text(std::string text);

@@ -7,8 +7,7 @@
 namespace eelab {
 
 DenseMaxima::DenseMaxima(std::initializer_list<Metric> metrics, int state_size)
-    : metrics_(metrics), x_(state_size), max_(metrics.size()), slope_prev_(metrics.size()),
-      slope_hi_(metrics.size()) {}
+    : metrics_(metrics), x_(state_size), max_(metrics.size()), slope_prev_(metrics.size()), slope_hi_(metrics.size()) {}
 
 void DenseMaxima::start(const RobotSystem& sys, const double* x0) {
   for (std::size_t i = 0; i < metrics_.size(); ++i) max_[i] = (sys.*metrics_[i])(x0);

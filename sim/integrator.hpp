@@ -17,13 +17,13 @@ struct SolverSettings {
   SolverMethod method = SolverMethod::bdf;
   double rtol = 1e-8;
   double atol = 1e-8;
-  double max_step_s = 0.0;   // 0: no limit
+  double max_step_s = 0.0;  // 0: no limit
   long max_steps = 20'000'000;
 };
 
 struct SolverStats {
   long steps = 0;
-  long rhs_evals = 0;        // includes evaluations for finite-difference Jacobians
+  long rhs_evals = 0;  // includes evaluations for finite-difference Jacobians
   long jacobian_evals = 0;
   long failed_steps = 0;
 };

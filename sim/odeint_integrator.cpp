@@ -16,8 +16,8 @@ using DenseStepper = odeint::dense_output_runge_kutta<odeint::controlled_runge_k
 class OdeintIntegrator final : public Integrator {
  public:
   OdeintIntegrator(OdeSystem& system, const SolverSettings& settings)
-      : sys_(system), settings_(settings), n_(system.state_size()), nq_(system.quadrature_size()),
-        x_(n_ + nq_), tmp_(n_ + nq_),
+      : sys_(system), settings_(settings), n_(system.state_size()), nq_(system.quadrature_size()), x_(n_ + nq_),
+        tmp_(n_ + nq_),
         stepper_(settings.max_step_s > 0
                      ? odeint::make_dense_output(settings.atol, settings.rtol, settings.max_step_s, Dopri())
                      : odeint::make_dense_output(settings.atol, settings.rtol, Dopri())) {}

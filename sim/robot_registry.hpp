@@ -15,7 +15,7 @@ namespace eelab {
 
 struct RobotType {
   RobotKind kind;
-  const char* name;                                                 // "snake", "rov"
+  const char* name;                                                  // "snake", "rov"
   std::unique_ptr<RobotSystem> (*make_system)(const RunSpec& spec);  // from the spec's section of this robot
 };
 

@@ -12,12 +12,12 @@ namespace eelab {
 
 // Quadrature layout shared by every robot (indices into q).
 enum Quadrature : int {
-  kEnergy = 0,      // ∫ P dt, P = actuator power [J]
-  kEnergyAbs = 1,   // ∫ |P| dt
-  kEnergyPos = 2,   // ∫ max(P, 0) dt
-  kFluid = 3,       // robot-specific energy lost to the fluid (see audit())
-  kPath = 4,        // path length of the CM / vehicle origin [m]
-  kBreakdown = 5,   // ∫ P_i dt per joint or DOF
+  kEnergy = 0,     // ∫ P dt, P = actuator power [J]
+  kEnergyAbs = 1,  // ∫ |P| dt
+  kEnergyPos = 2,  // ∫ max(P, 0) dt
+  kFluid = 3,      // robot-specific energy lost to the fluid (see audit())
+  kPath = 4,       // path length of the CM / vehicle origin [m]
+  kBreakdown = 5,  // ∫ P_i dt per joint or DOF
 };
 
 class RobotSystem : public OdeSystem {

@@ -57,7 +57,9 @@ EnergyAudit RovSystem::audit(const double* x0, const double* x1, const double* q
   const double balance = ke_change + r.potential_change_j + r.dissipated_j;
   // Relative to the larger of ∫|P| dt and the energy moved between the terms, so that a run
   // without actuation (τ = 0: the balance is between ΔKE, ΔU and dissipation) is judged too.
-  r.residual = std::abs(r.actuator_work_j - balance) / std::max({q1[kEnergyAbs], std::abs(ke_change) + std::abs(r.potential_change_j) + std::abs(r.dissipated_j), 1e-300});
+  r.residual = std::abs(r.actuator_work_j - balance) /
+               std::max({q1[kEnergyAbs],
+                         std::abs(ke_change) + std::abs(r.potential_change_j) + std::abs(r.dissipated_j), 1e-300});
   return r;
 }
 

@@ -49,8 +49,9 @@ double RunDriver::distance_now() { return covered_distance(stop_.metric, p0_, sy
 
 Sample RunDriver::sample_at(double t) {
   const Eigen::Vector3d p = sys_.position(x_.data()), a = sys_.attitude(x_.data());
-  return {t, p.x(), p.y(), p.z(), a.x(), a.y(), a.z(), sys_.speed(x_.data()), sys_.power(t, x_.data()),
-          q_[kEnergy], distance_now()};
+  return {
+      t,           p.x(),         p.y(), p.z(), a.x(), a.y(), a.z(), sys_.speed(x_.data()), sys_.power(t, x_.data()),
+      q_[kEnergy], distance_now()};
 }
 
 void RunDriver::emit(double t) {
@@ -134,8 +135,8 @@ bool RunDriver::advance(double target) {
       double te = tc;
       if (ga < 0.0) {
         boost::uintmax_t iters = 100;
-        const auto r = boost::math::tools::toms748_solve(g, ta, tc, ga, g_b, boost::math::tools::eps_tolerance<double>(52),
-                                                         iters);
+        const auto r =
+            boost::math::tools::toms748_solve(g, ta, tc, ga, g_b, boost::math::tools::eps_tolerance<double>(52), iters);
         te = 0.5 * (r.first + r.second);
       }
       t_end_ = te;

@@ -38,7 +38,7 @@ struct RunResult {
   SolverSettings solver;
   SolverStats stats;
   Sample final_sample{};
-  std::vector<double> breakdown_energy_j;  // per joint (snake) or per DOF (ROV)
+  std::vector<double> breakdown_energy_j;               // per joint (snake) or per DOF (ROV)
   std::optional<double> cycle_energy_j, cycle_power_w;  // snake: last full gait cycle
   double max_forward_speed_m_s = 0;                     // snake v̄_t, ROV surge u
   double wall_time_s = 0;

@@ -19,7 +19,8 @@ const char* to_string(DistanceMetric metric) {
 }
 
 GaitParams GaitSpec::to_params() const {
-  return {pattern, alpha_deg * kDegToRad, omega_deg_s * kDegToRad, delta_deg * kDegToRad, gamma_deg * kDegToRad, profile};
+  return {pattern, alpha_deg * kDegToRad, omega_deg_s * kDegToRad, delta_deg * kDegToRad, gamma_deg * kDegToRad,
+          profile};
 }
 
 Vector6d RovSpec::pose_si() const {

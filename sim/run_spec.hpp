@@ -47,8 +47,8 @@ struct RovSpec {
   Vector6d tau = (Vector6d() << 2000, 0, 0, 0, 0, 0).finished();  // body-frame thrust [N, N, N, N m, N m, N m]
   Vector6d initial_pose = Vector6d::Zero();                       // η(0): [m, m, m, deg, deg, deg]
   Vector6d initial_velocity = (Vector6d() << 0, 0, -2, 0, 0, 0).finished();  // ν(0): [m/s ×3, deg/s ×3]
-  Vector6d pose_si() const;      // angles in rad
-  Vector6d velocity_si() const;  // rates in rad/s
+  Vector6d pose_si() const;                                                  // angles in rad
+  Vector6d velocity_si() const;                                              // rates in rad/s
 };
 
 // A change of the drive at sim time t_s (a live session's input change, or a scheduled one):
@@ -72,9 +72,9 @@ struct RunSpec {
   StopSpec stop;
   SolverSettings solver;
   OutputSpec output;
-  std::vector<InputEvent> events;          // in increasing t_s
-  std::optional<double> realtime_factor;   // server sessions: sim seconds per wall second
-  std::optional<MissionSpec> mission;      // battery and hotel load: the result gets "endurance"
+  std::vector<InputEvent> events;         // in increasing t_s
+  std::optional<double> realtime_factor;  // server sessions: sim seconds per wall second
+  std::optional<MissionSpec> mission;     // battery and hotel load: the result gets "endurance"
 };
 
 const char* to_string(RobotKind robot);

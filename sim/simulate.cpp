@@ -9,9 +9,7 @@
 
 namespace eelab {
 
-std::unique_ptr<RobotSystem> make_robot_system(const RunSpec& spec) {
-  return robot_type(spec.robot).make_system(spec);
-}
+std::unique_ptr<RobotSystem> make_robot_system(const RunSpec& spec) { return robot_type(spec.robot).make_system(spec); }
 
 double covered_distance(DistanceMetric metric, const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, double path) {
   const Eigen::Vector3d d = p1 - p0;

@@ -14,9 +14,9 @@
 namespace eelab {
 
 struct RunHooks {
-  const std::atomic<bool>* cancel = nullptr;                       // set to stop the run (status cancelled)
+  const std::atomic<bool>* cancel = nullptr;                      // set to stop the run (status cancelled)
   std::function<void(const Sample&, const double* x)> on_sample;  // every output sample, with the state
-  bool keep_samples = true;                                        // store samples in the result
+  bool keep_samples = true;                                       // store samples in the result
 };
 
 std::unique_ptr<RobotSystem> make_robot_system(const RunSpec& spec);

@@ -6,8 +6,8 @@
 namespace eelab {
 
 SnakeSystem::SnakeSystem(const SnakeSpec& spec)
-    : model_(spec.params), gait_(spec.gait.to_params(), spec.params.links), kp_(spec.kp), kd_(spec.kd), ws_(spec.params.links),
-      articulated_(spec.params), aws_(spec.params.links),
+    : model_(spec.params), gait_(spec.gait.to_params(), spec.params.links), kp_(spec.kp), kd_(spec.kd),
+      ws_(spec.params.links), articulated_(spec.params), aws_(spec.params.links),
       use_articulated_(spec.params.links >= SnakeArticulated::kFasterFromLinks) {
   const int j = spec.params.links - 1;
   phi_ref_.resize(j);
@@ -140,7 +140,11 @@ EnergyAudit SnakeSystem::audit(const double* x0, const double* x1, const double*
   const double balance = r.kinetic_rigid_change_j + r.kinetic_added_change_j + r.dissipated_j;
   // Relative to the larger of ∫|P| dt and the energy moved between the terms, so that a run
   // without actuation (τ = 0: the balance is between ΔKE, ΔU and dissipation) is judged too.
-  r.residual = std::abs(r.actuator_work_j - balance) / std::max({q1[kEnergyAbs], std::abs(r.kinetic_rigid_change_j) + std::abs(r.kinetic_added_change_j) + std::abs(r.dissipated_j), 1e-300});
+  r.residual =
+      std::abs(r.actuator_work_j - balance) /
+      std::max({q1[kEnergyAbs],
+                std::abs(r.kinetic_rigid_change_j) + std::abs(r.kinetic_added_change_j) + std::abs(r.dissipated_j),
+                1e-300});
   return r;
 }
 

@@ -76,8 +76,9 @@ double number_token(const std::string& path, const std::string& text, const std:
   double v = 0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
   if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v))
-    sweep_error(path, text, std::string("range ") + what + " \"" + trim(token) +
-                                "\" is not a finite number (expected lo:hi:step or lo:hi#count)");
+    sweep_error(path, text,
+                std::string("range ") + what + " \"" + trim(token) +
+                    "\" is not a finite number (expected lo:hi:step or lo:hi#count)");
   return v;
 }
 
@@ -104,8 +105,9 @@ std::vector<json> stepped_values(const std::string& path, double lo, double hi, 
   std::vector<json> out;
   out.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
-    if (integers) out.emplace_back(static_cast<long long>(std::llround(lo)) +
-                                   static_cast<long long>(i) * static_cast<long long>(std::llround(step)));
+    if (integers)
+      out.emplace_back(static_cast<long long>(std::llround(lo)) +
+                       static_cast<long long>(i) * static_cast<long long>(std::llround(step)));
     else out.emplace_back(tidy(lo + static_cast<double>(i) * step));
   }
   return out;
@@ -147,8 +149,8 @@ std::vector<json> parse_axis_values(const std::string& path, const std::string& 
                         c = text.substr(colons[1] + 1);
       const double lo = number_token(path, text, a, "start"), hi = number_token(path, text, b, "end"),
                    step = number_token(path, text, c, "step");
-      return stepped_values(path, lo, hi, step, integer_token(trim(a)) && integer_token(trim(b)) &&
-                                                    integer_token(trim(c)));
+      return stepped_values(path, lo, hi, step,
+                            integer_token(trim(a)) && integer_token(trim(b)) && integer_token(trim(c)));
     }
     if (colons.size() == 1) {
       const std::string a = text.substr(0, colons[0]), rest = text.substr(colons[0] + 1);
@@ -173,8 +175,10 @@ std::vector<json> parse_axis_values(const std::string& path, const std::string& 
     const std::string item = trim(item_in);
     if (item.empty()) sweep_error(path, text, "empty value in the list (two commas in a row, or a trailing comma?)");
     if (!top_level(item, ':').empty())
-      sweep_error(path, text, "list item \"" + item + "\" looks like a range; a range cannot be part of a list "
-                                                    "(quote a string that contains ':' as JSON, \"a:b\")");
+      sweep_error(path, text,
+                  "list item \"" + item +
+                      "\" looks like a range; a range cannot be part of a list "
+                      "(quote a string that contains ':' as JSON, \"a:b\")");
     out.push_back(api::parse_value(item));
   };
   for (const std::size_t c : commas) {
@@ -242,8 +246,7 @@ Axis axis_from_json(const json& j, const std::string& where) {
     if (key != "from" && key != "to" && key != "step" && key != "count")
       sweep_error(where + ".range." + key, value, "unknown range key (from, to, step, count)");
   for (const char* key : {"from", "to"})
-    if (!r.contains(key) || !r[key].is_number())
-      sweep_error(where + ".range." + key, r.value(key, json()), "a number");
+    if (!r.contains(key) || !r[key].is_number()) sweep_error(where + ".range." + key, r.value(key, json()), "a number");
   const bool has_step = r.contains("step"), has_count = r.contains("count");
   if (has_step == has_count) sweep_error(where + ".range", r, "exactly one of \"step\" and \"count\"");
   const double lo = r["from"].get<double>(), hi = r["to"].get<double>();

@@ -35,8 +35,7 @@ Axis parse_axis(const std::string& text);
 std::vector<nlohmann::json> parse_axis_values(const std::string& path, const std::string& text);
 
 // Evenly stepped values lo, lo+step, ... (not beyond hi); `integers` makes them JSON integers.
-std::vector<nlohmann::json> stepped_values(const std::string& path, double lo, double hi, double step,
-                                           bool integers);
+std::vector<nlohmann::json> stepped_values(const std::string& path, double lo, double hi, double step, bool integers);
 // `count` evenly spaced values from lo to hi, both included.
 std::vector<nlohmann::json> spaced_values(const std::string& path, double lo, double hi, long long count,
                                           bool integers);

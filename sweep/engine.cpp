@@ -9,9 +9,7 @@
 
 namespace eelab::sweep {
 
-bool row_failed(const std::string& status) {
-  return status == "diverged" || status == "invalid" || status == "error";
-}
+bool row_failed(const std::string& status) { return status == "diverged" || status == "invalid" || status == "error"; }
 
 Row run_point(const Point& point, const Runner& runner, const std::atomic<bool>* cancel) {
   Row row;

@@ -40,9 +40,9 @@ struct Progress {
   std::size_t failed = 0;   // of which diverged, invalid or error
   std::size_t running = 0;  // runs in flight
   double elapsed_s = 0;
-  double runs_per_s = 0;            // done / elapsed
-  std::optional<double> eta_s;      // remaining / rate, once a run has finished
-  bool finished = false;            // the last report of the sweep
+  double runs_per_s = 0;        // done / elapsed
+  std::optional<double> eta_s;  // remaining / rate, once a run has finished
+  bool finished = false;        // the last report of the sweep
 };
 
 using Runner = std::function<RunResult(const RunSpec&, const RunHooks&)>;

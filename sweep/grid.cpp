@@ -23,14 +23,17 @@ std::string fnv1a_hex(const std::string& text) {
   return buf;
 }
 
-std::string cell_text(const json& value) { return value.is_string() ? value.get<std::string>() : api::dump_json_text(value); }
+std::string cell_text(const json& value) {
+  return value.is_string() ? value.get<std::string>() : api::dump_json_text(value);
+}
 
 void check_axes(const std::vector<Axis>& axes) {
   std::map<std::string, std::string> seen;  // JSON pointer → path as written
   for (const Axis& a : axes) {
     const std::string ptr = api::field_pointer(a.path).to_string();
     const auto [it, fresh] = seen.emplace(ptr, a.path);
-    if (!fresh) sweep_error(a.path, a.path, "two axes set the same field (\"" + it->second + "\" and \"" + a.path + "\")");
+    if (!fresh)
+      sweep_error(a.path, a.path, "two axes set the same field (\"" + it->second + "\" and \"" + a.path + "\")");
     if (a.values.empty()) sweep_error(a.path, json::array(), "an axis needs at least one value");
   }
 }
@@ -133,7 +136,8 @@ std::vector<Point> expand(const SweepSpec& spec) {
   for (std::size_t index = 0; index < total; ++index) {
     Columns columns;
     columns.reserve(spec.axes.size());
-    for (std::size_t k = 0; k < spec.axes.size(); ++k) columns.emplace_back(spec.axes[k].path, spec.axes[k].values[digit[k]]);
+    for (std::size_t k = 0; k < spec.axes.size(); ++k)
+      columns.emplace_back(spec.axes[k].path, spec.axes[k].values[digit[k]]);
     points.push_back(point_with(index, spec.base, std::move(columns), defaults));
     // Odometer: the last axis varies fastest.
     for (std::size_t k = spec.axes.size(); k-- > 0;) {

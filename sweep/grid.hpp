@@ -42,12 +42,12 @@ void check_axes(const std::vector<Axis>& axes);
 using Columns = std::vector<std::pair<std::string, nlohmann::json>>;
 
 struct Point {
-  std::size_t index = 0;    // position in the grid
-  Columns columns;          // labels (axis values)
-  std::optional<RunSpec> spec;            // absent when the request is invalid
-  std::optional<api::Problem> problem;    // why it is invalid
-  nlohmann::json invalid_request;         // the request as built, kept only when invalid
-  std::string hash;  // api::request_hash of the spec; for an invalid request, FNV-1a of its text
+  std::size_t index = 0;                // position in the grid
+  Columns columns;                      // labels (axis values)
+  std::optional<RunSpec> spec;          // absent when the request is invalid
+  std::optional<api::Problem> problem;  // why it is invalid
+  nlohmann::json invalid_request;       // the request as built, kept only when invalid
+  std::string hash;                     // api::request_hash of the spec; for an invalid request, FNV-1a of its text
 };
 
 // Parse `request` into a point (never throws for an invalid request: it records the problem).

@@ -199,7 +199,8 @@ std::vector<Axis> subfigure_axes(const Subfigure& sf, bool quick, int count) {
       std::vector<json> v;
       const std::size_t m = axis.values.size();
       for (int i = 0; i < count; ++i)
-        v.push_back(axis.values[count == 1 ? 0 : (m - 1) * static_cast<std::size_t>(i) / static_cast<std::size_t>(count - 1)]);
+        v.push_back(
+            axis.values[count == 1 ? 0 : (m - 1) * static_cast<std::size_t>(i) / static_cast<std::size_t>(count - 1)]);
       axis.values = v;
     }
     axes.push_back(std::move(axis));
@@ -235,8 +236,8 @@ Plan build_plan(const Grids& g, bool quick) {
   const json rov_base = with_solver(g.rov_base, solver);
   const json rov_defaults = api::default_request_for(rov_base);
   for (const Study study : {Study::rov_paper_grid, Study::rov_fine_grid}) {
-    const json& range = study == Study::rov_paper_grid ? g.rov_paper_range
-                                                       : (quick ? g.quick_rov_fine_range : g.rov_fine_range);
+    const json& range =
+        study == Study::rov_paper_grid ? g.rov_paper_range : (quick ? g.quick_rov_fine_range : g.rov_fine_range);
     const Axis axis = axis_from_json({{"path", g.rov_axis}, {"range", range}}, "rov");
     for (const json& v : axis.values) {
       json request = rov_base;
@@ -263,10 +264,12 @@ Plan build_plan(const Grids& g, bool quick) {
           api::set_field(request, "snake.links", n, snake_defaults);
           api::set_field(request, "gait.pattern", pattern, snake_defaults);
           for (const auto& [path, v] : sf.fixed.items()) {
-            if (v.is_object()) api::set_field(request, path, tidy(360.0 * v["body_waves"].get<double>() / (n - 1)), snake_defaults);
+            if (v.is_object())
+              api::set_field(request, path, tidy(360.0 * v["body_waves"].get<double>() / (n - 1)), snake_defaults);
             else api::set_field(request, path, v, snake_defaults);
           }
-          for (std::size_t k = 0; k < axes.size(); ++k) api::set_field(request, axes[k].path, axes[k].values[digit[k]], snake_defaults);
+          for (std::size_t k = 0; k < axes.size(); ++k)
+            api::set_field(request, axes[k].path, axes[k].values[digit[k]], snake_defaults);
           PointInfo info;
           info.study = Study::snake;
           info.links = n;
@@ -355,7 +358,8 @@ std::vector<std::string> write_outputs(const Outcome& o, const std::string& dir)
   };
   put(study_file(Study::rov_paper_grid), study_csv(o, Study::rov_paper_grid));
   put(study_file(Study::rov_fine_grid), study_csv(o, Study::rov_fine_grid));
-  for (const std::string& pattern : o.grids.patterns) put(study_file(Study::snake, pattern), study_csv(o, Study::snake, pattern));
+  for (const std::string& pattern : o.grids.patterns)
+    put(study_file(Study::snake, pattern), study_csv(o, Study::snake, pattern));
   if (!o.summary.cancelled) {
     put("report.md", report_markdown(o));
     put("report.json", report_json(o).dump(2) + "\n");

@@ -21,10 +21,10 @@ struct TableEntry {
 };
 
 struct Subfigure {
-  std::string id;                                  // "a", "b", "c"
+  std::string id;  // "a", "b", "c"
   std::string note;
   nlohmann::json fixed = nlohmann::json::object();  // path → value, or {"body_waves": k}: δ = 360° k/(n−1)
-  std::vector<nlohmann::json> axes;                // sweep-file axes (grid.hpp)
+  std::vector<nlohmann::json> axes;                 // sweep-file axes (grid.hpp)
 };
 
 struct Grids {

@@ -26,9 +26,11 @@ std::string report_markdown(const Outcome& o) {
   const Data d(o);
   const Grids& g = o.grids;
   const double wall = o.summary.wall_time_s;
-  md << "# eelab paper — Kelasidi, Pettersen & Gravdahl, \"Energy efficiency of underwater robots\" (IFAC MCMC 2015)\n\n";
+  md << "# eelab paper — Kelasidi, Pettersen & Gravdahl, \"Energy efficiency of underwater robots\" (IFAC MCMC "
+        "2015)\n\n";
   if (o.quick)
-    md << "> **Quick mode**: coarse grids (a smoke test). The numbers below are not the reproduction; run `eelab paper` "
+    md << "> **Quick mode**: coarse grids (a smoke test). The numbers below are not the reproduction; run `eelab "
+          "paper` "
           "without `--quick` for that.\n\n";
   md << "## Run\n\n| | |\n|---|---|\n";
   md << "| eelab version | " << api::version_string() << " |\n";
@@ -36,8 +38,8 @@ std::string report_markdown(const Outcome& o) {
   md << "| generated | " << utc_now() << " |\n";
   md << "| grids and published values | " << g.origin << " |\n";
   md << "| solver | " << solver_text(o) << " (the paper: MATLAB ode23tb, rtol = atol = 1e-4) |\n";
-  md << "| runs | " << o.plan.points.size() << " (ROV " << d.rov_paper.size() << " on the paper's grid + " << d.rov_fine.size()
-     << " on the fine grid; snake " << d.snake.size() + d.not_completed_snake << ") |\n";
+  md << "| runs | " << o.plan.points.size() << " (ROV " << d.rov_paper.size() << " on the paper's grid + "
+     << d.rov_fine.size() << " on the fine grid; snake " << d.snake.size() + d.not_completed_snake << ") |\n";
   md << "| statuses | ";
   bool first = true;
   for (const auto& [s, c] : d.status_count) {
@@ -46,8 +48,8 @@ std::string report_markdown(const Outcome& o) {
   }
   md << " |\n";
   md << "| threads | " << o.summary.jobs << " |\n";
-  md << "| wall time | " << fixed(wall, 2) << " s (" << fixed(wall > 0 ? static_cast<double>(o.summary.done) / wall : 0.0, 1)
-     << " runs/s) |\n\n";
+  md << "| wall time | " << fixed(wall, 2) << " s ("
+     << fixed(wall > 0 ? static_cast<double>(o.summary.done) / wall : 0.0, 1) << " runs/s) |\n\n";
 
   const RovFindings rf = rov_findings(d);
   rov_section(md, d, rf);
@@ -58,13 +60,15 @@ std::string report_markdown(const Outcome& o) {
 
   md << "## Summary of verdicts\n\n| claim | verdict |\n|---|---|\n";
   for (const ClaimLine& c : kClaimLines)
-    md << "| " << c.text << (c.against ? std::string(" — ") + c.against + " ROV values" : "") << " | " << verdict(cv.v[c.key])
-       << " |\n";
+    md << "| " << c.text << (c.against ? std::string(" — ") + c.against + " ROV values" : "") << " | "
+       << verdict(cv.v[c.key]) << " |\n";
   md << "\n";
 
   md << "## Files\n\n";
-  md << "- `" << study_file(Study::rov_paper_grid) << "`, `" << study_file(Study::rov_fine_grid) << "`: one row per ROV run\n";
-  for (const std::string& p : g.patterns) md << "- `" << study_file(Study::snake, p) << "`: one row per snake run (" << p << ")\n";
+  md << "- `" << study_file(Study::rov_paper_grid) << "`, `" << study_file(Study::rov_fine_grid)
+     << "`: one row per ROV run\n";
+  for (const std::string& p : g.patterns)
+    md << "- `" << study_file(Study::snake, p) << "`: one row per snake run (" << p << ")\n";
   md << "\nColumns as for `eelab sweep` (docs/sweeps.md); max_forward_speed_m_s is the ROV's surge velocity u and the "
         "snake's forward velocity v̄ₜ. Each row's request_hash identifies its complete run request.\n";
   return md.str();
@@ -180,7 +184,8 @@ nlohmann::json report_json(const Outcome& o) {
           {"rov", rov},
           {"tables", tables},
           {"table_agreement",
-           {{"entries", ts.abs_rel.size()}, {"median_abs_rel", ts.abs_rel.empty() ? json(nullptr) : json(median(ts.abs_rel))}}},
+           {{"entries", ts.abs_rel.size()},
+            {"median_abs_rel", ts.abs_rel.empty() ? json(nullptr) : json(median(ts.abs_rel))}}},
           {"snake_runs", snake_runs},
           {"claims", claim_list},
           {"markdown", report_markdown(o)}};

@@ -15,7 +15,6 @@
 namespace eelab::sweep::paper::report {
 // ---------------------------------------------------------------- claims
 
-
 void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdicts& cv) {
   const Grids& g = d.o.grids;
   md << "## The paper's claims, checked on this run\n\n";
@@ -31,11 +30,13 @@ void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdict
           "undulation at more than half for every n < 10.\n\n";
     md << "| n | eel-like lower (all) |";
     for (const Subfigure& sf : g.subfigures) md << " (" << sf.id << ") |";
-    md << " median COT_eel / COT_lateral | table-style, eelab: eel lower | table-style, paper: eel lower |\n|---:|---:|";
+    md << " median COT_eel / COT_lateral | table-style, eelab: eel lower | table-style, paper: eel lower "
+          "|\n|---:|---:|";
     for (std::size_t k = 0; k < g.subfigures.size(); ++k) md << "---:|";
     md << "---:|---:|---:|\n";
     bool pass = true, judged = false, table_pass = true, paper_table_pass = true;
-    const bool both = std::count(g.patterns.begin(), g.patterns.end(), "eel") && std::count(g.patterns.begin(), g.patterns.end(), "lateral");
+    const bool both = std::count(g.patterns.begin(), g.patterns.end(), "eel") &&
+                      std::count(g.patterns.begin(), g.patterns.end(), "lateral");
     for (int n : g.links) {
       std::size_t wins = 0, total = 0;
       std::vector<double> ratios;
@@ -108,7 +109,8 @@ void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdict
     for (std::size_t i = 0; i < g.links.size(); ++i) md << (i ? ", " : "") << g.links[i];
     md << ". (Sub-figure (a) has δ = 360°/(n−1), so there the gait changes with n as the paper's does.) PASS when "
           "both hold at every point.\n\n";
-    md << "| pattern | fig. | Es grows | COT grows | paper's Tables: max/min Es grow | max/min COT grow |\n|---|---|---:|---:|---|---|\n";
+    md << "| pattern | fig. | Es grows | COT grows | paper's Tables: max/min Es grow | max/min COT grow "
+          "|\n|---|---|---:|---:|---|---|\n";
     std::size_t e_ok = 0, c_ok = 0, total = 0;
     std::vector<std::string> energy_breaks;
     std::vector<int> links = g.links;
@@ -140,12 +142,14 @@ void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdict
         auto grows = [&](auto field) {
           bool ok = true;
           for (std::size_t k = 1; k < links.size(); ++k)
-            ok = ok && field(g.tables.at(pattern).at(links[k]).at(sf.id)) > field(g.tables.at(pattern).at(links[k - 1]).at(sf.id));
+            ok = ok && field(g.tables.at(pattern).at(links[k]).at(sf.id)) >
+                           field(g.tables.at(pattern).at(links[k - 1]).at(sf.id));
           return ok ? "yes" : "no";
         };
         md << "| " << pattern << " | (" << sf.id << ") | " << eo << "/" << t << " | " << co << "/" << t << " | "
-           << grows([](const TableEntry& e) { return e.max_es_j; }) << " / " << grows([](const TableEntry& e) { return e.min_es_j; })
-           << " | " << grows([](const TableEntry& e) { return e.max_cot; }) << " / "
+           << grows([](const TableEntry& e) { return e.max_es_j; }) << " / "
+           << grows([](const TableEntry& e) { return e.min_es_j; }) << " | "
+           << grows([](const TableEntry& e) { return e.max_cot; }) << " / "
            << grows([](const TableEntry& e) { return e.min_cot; }) << " |\n";
       }
     }
@@ -166,11 +170,13 @@ void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdict
   }
 
   // Snake extremes for (3) and (5).
-  const Run* cot_max = arg_best(d.snake, [](const Run& r) { return r.cot(); }, true);
-  const Run* e_max = arg_best(d.snake, [](const Run& r) { return r.e(); }, true);
+  const Run* cot_max = arg_best(
+      d.snake, [](const Run& r) { return r.cot(); }, true);
+  const Run* e_max = arg_best(
+      d.snake, [](const Run& r) { return r.e(); }, true);
   auto where = [](const Run* r) {
-    return r ? std::string(r->info->pattern) + ", n = " + std::to_string(r->info->links) + ", (" + r->info->subfigure + "), " +
-                   gait_text(*r)
+    return r ? std::string(r->info->pattern) + ", n = " + std::to_string(r->info->links) + ", (" + r->info->subfigure +
+                   "), " + gait_text(*r)
              : std::string("—");
   };
 
@@ -211,8 +217,8 @@ void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdict
         md << "Against the printed value the verdict rests on " << over.size() << (over.size() == 1 ? " run" : " runs")
            << " of " << d.snake.size() << ": ";
         for (std::size_t i = 0; i < over.size() && i < 5; ++i)
-          md << (i ? "; " : "") << where(over[i]) << " — COT " << num(over[i]->cot(), 4) << ", " << fixed(over[i]->time(), 1)
-             << " s to 4 m at " << num(over[i]->speed(), 3) << " m/s";
+          md << (i ? "; " : "") << where(over[i]) << " — COT " << num(over[i]->cot(), 4) << ", "
+             << fixed(over[i]->time(), 1) << " s to 4 m at " << num(over[i]->speed(), 3) << " m/s";
         if (over.size() > 5) md << "; ...";
         md << ". Every other snake run has a COT below " << num(rest, 4) << ".\n\n";
       }
@@ -242,13 +248,15 @@ void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdict
       for (int n : g.links)
         for (const Subfigure& sf : g.subfigures) {
           auto grp = d.group(pattern, n, sf.id);
-          if (grp.size() >= 2) groups.push_back({pattern + ", n = " + std::to_string(n) + ", (" + sf.id + ")", grp, false});
+          if (grp.size() >= 2)
+            groups.push_back({pattern + ", n = " + std::to_string(n) + ", (" + sf.id + ")", grp, false});
         }
     bool rov_pass = true, snake_pass = true, any_rov = false, any_snake = false;
     std::vector<std::string> failures;
     double rho_min_snake = 1, rho_min_rov = 1;
     std::size_t snake_groups = 0, snake_ok = 0, rov_groups = 0, rov_ok = 0;
-    md << "| group | runs | ρ(speed, COT) | lowest COT at the slowest run | COT monotonic in speed |\n|---|---:|---:|---|---|\n";
+    md << "| group | runs | ρ(speed, COT) | lowest COT at the slowest run | COT monotonic in speed "
+          "|\n|---|---:|---:|---|---|\n";
     for (const G& grp : groups) {
       std::vector<double> speed, cot;
       for (const Run& r : grp.runs) {
@@ -279,14 +287,16 @@ void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdict
         rho_min_snake = std::min(rho_min_snake, std::isfinite(rho) ? rho : -1.0);
       }
       if (!ok) failures.push_back(grp.name);
-      md << "| " << grp.name << " | " << grp.runs.size() << " | " << fixed(rho, 3) << " | " << (at_slowest ? "yes" : "no")
-         << " | " << (breaks ? "no (" + std::to_string(breaks) + " falls)" : std::string("yes")) << " |\n";
+      md << "| " << grp.name << " | " << grp.runs.size() << " | " << fixed(rho, 3) << " | "
+         << (at_slowest ? "yes" : "no") << " | "
+         << (breaks ? "no (" + std::to_string(breaks) + " falls)" : std::string("yes")) << " |\n";
     }
     rov_pass = rov_pass && any_rov;
     snake_pass = snake_pass && any_snake;
     md << "\nROV: " << rov_ok << "/" << rov_groups << " groups pass, lowest ρ " << fixed(rho_min_rov, 3) << " — "
        << verdict(rov_pass) << ". Snake: " << snake_ok << "/" << snake_groups << " groups pass, lowest ρ "
-       << fixed(rho_min_snake, 3) << " — " << verdict(snake_pass) << ". Verdict: " << verdict(rov_pass && snake_pass) << ".";
+       << fixed(rho_min_snake, 3) << " — " << verdict(snake_pass) << ". Verdict: " << verdict(rov_pass && snake_pass)
+       << ".";
     if (!failures.empty()) {
       md << " Failing groups: ";
       for (std::size_t i = 0; i < failures.size(); ++i) md << (i ? "; " : "") << failures[i];
@@ -316,21 +326,20 @@ void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdict
   md << "### What changes with the ROV's reading\n\n";
   for (const char* c : {"3", "5"}) {
     const bool a = cv.v[std::string(c) + " printed"], b = cv.v[std::string(c) + " physical"];
-    md << "- Claim (" << c << "): " << (a ? "PASS" : "FAIL") << " against the printed ROV values, " << (b ? "PASS" : "FAIL")
-       << " against the physical ones — ";
+    md << "- Claim (" << c << "): " << (a ? "PASS" : "FAIL") << " against the printed ROV values, "
+       << (b ? "PASS" : "FAIL") << " against the physical ones — ";
     if (a != b)
       md << "**the verdict changes.** The paper's conclusion rests on ROV energies about " << fixed(rf.factor_lo, 0)
-         << " times the physical integral; with the physical values the claim "
-         << (b ? "holds" : "does not hold") << ".\n";
-    else
-      md << "the verdict does not change";
+         << " times the physical integral; with the physical values the claim " << (b ? "holds" : "does not hold")
+         << ".\n";
+    else md << "the verdict does not change";
     if (a == b && std::string(c) == "3" && !a && cv.printed_outliers["3"] > 0 && cv.rest_max_cot < g.rov_cot_min &&
         cv.rest_max_cot >= rf.min_cot_physical) {
       md << " on this grid, but only because of the " << cv.printed_outliers["3"]
-         << (cv.printed_outliers["3"] == 1 ? " run" : " runs")
-         << " listed under (3). Without " << (cv.printed_outliers["3"] == 1 ? "it" : "them")
-         << " the highest snake COT is " << num(cv.rest_max_cot, 4) << ": below the printed ROV minimum "
-         << num(g.rov_cot_min, 5) << " (PASS) and above the physical one, " << num(rf.min_cot_physical, 4)
+         << (cv.printed_outliers["3"] == 1 ? " run" : " runs") << " listed under (3). Without "
+         << (cv.printed_outliers["3"] == 1 ? "it" : "them") << " the highest snake COT is " << num(cv.rest_max_cot, 4)
+         << ": below the printed ROV minimum " << num(g.rov_cot_min, 5) << " (PASS) and above the physical one, "
+         << num(rf.min_cot_physical, 4)
          << " (FAIL). For every other gait, **the verdict changes from PASS to FAIL** once the ROV's energy is the "
             "physical integral: the paper's conclusion that the snake robots have the lower COT rests on ROV "
             "energies about "

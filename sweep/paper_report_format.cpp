@@ -13,7 +13,6 @@
 
 namespace eelab::sweep::paper::report {
 
-
 // Significant-digit format without the "e+05" noise: 2.2574e5, 0.0451, 5634.9.
 std::string num(double v, int sig) {
   if (!std::isfinite(v)) return "—";
@@ -52,12 +51,9 @@ std::string fixed(double v, int decimals) {
 std::string verdict(bool pass) { return pass ? "**PASS**" : "**FAIL**"; }
 double rel(double ours, double paper) { return paper != 0 ? (ours - paper) / paper : kNaN; }
 
-
-
-
-
 std::string gait_text(const Run& r) {
-  return "α " + num(r.info->alpha_deg, 4) + "°, ω " + num(r.info->omega_deg_s, 4) + "°/s, δ " + num(r.info->delta_deg, 4) + "°";
+  return "α " + num(r.info->alpha_deg, 4) + "°, ω " + num(r.info->omega_deg_s, 4) + "°/s, δ " +
+         num(r.info->delta_deg, 4) + "°";
 }
 
 std::string range_text(const nlohmann::json& range) {

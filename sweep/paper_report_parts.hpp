@@ -74,7 +74,8 @@ struct Data {
   std::size_t cells(const std::string& sub) const {
     std::size_t m = 0;
     for (std::size_t i = 0; i < o.plan.info.size(); ++i)
-      if (o.plan.info[i].study == Study::snake && o.plan.info[i].subfigure == sub) m = std::max(m, o.plan.info[i].cell + 1);
+      if (o.plan.info[i].study == Study::snake && o.plan.info[i].subfigure == sub)
+        m = std::max(m, o.plan.info[i].cell + 1);
     return m;
   }
 };
@@ -116,7 +117,7 @@ void snake_tables(std::ostream& md, const Data& d, TableStats& ts);
 
 // Claims (paper_report_claims.cpp)
 struct ClaimVerdicts {
-  std::map<std::string, bool> v;  // "3 printed", "3 physical", ...
+  std::map<std::string, bool> v;                        // "3 printed", "3 physical", ...
   std::map<std::string, std::size_t> printed_outliers;  // runs that fail a claim against the printed ROV value
   double rest_max_cot = kNaN;                           // the highest snake COT without them
 };

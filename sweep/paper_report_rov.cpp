@@ -15,7 +15,6 @@
 namespace eelab::sweep::paper::report {
 // ---------------------------------------------------------------- ROV
 
-
 RovFindings rov_findings(const Data& d) {
   RovFindings f;
   const Grids& g = d.o.grids;
@@ -48,7 +47,8 @@ void rov_section(std::ostream& md, const Data& d, const RovFindings& f) {
         "m = 3184 kg, g = 9.81, d = 4 m. eelab reports the physical energy integral.\n\n";
   md << "### The paper's grid: τx = " << range_text(g.rov_paper_range) << " N (inferred)\n\n";
   if (!g.rov_paper_note.empty()) md << "*" << g.rov_paper_note << "*\n\n";
-  md << "| τx [N] | time to the 4 m rise [s] | max surge velocity [m/s] | energy [J] | COT |\n|---:|---:|---:|---:|---:|\n";
+  md << "| τx [N] | time to the 4 m rise [s] | max surge velocity [m/s] | energy [J] | COT "
+        "|\n|---:|---:|---:|---:|---:|\n";
   for (const Run& r : d.rov_paper)
     md << "| " << num(r.info->tau_x_n, 6) << " | " << fixed(r.time(), 3) << " | " << fixed(r.surge(), 4) << " | "
        << num(r.e(), 6) << " | " << num(r.cot(), 5) << " |\n";
@@ -59,14 +59,17 @@ void rov_section(std::ostream& md, const Data& d, const RovFindings& f) {
   }
   md << "### Against the paper's printed values\n\n";
   md << "| quantity | paper (printed) | eelab (physical) | paper / eelab |\n|---|---:|---:|---:|\n";
-  md << "| min energy [J] | " << num(g.rov_energy_min_j) << " | " << num(f.emin->e(), 6) << " (τx = " << num(f.emin->info->tau_x_n, 6)
-     << " N) | " << fixed(g.rov_energy_min_j / f.emin->e(), 2) << " |\n";
-  md << "| max energy [J] | " << num(g.rov_energy_max_j) << " | " << num(f.emax->e(), 6) << " (τx = " << num(f.emax->info->tau_x_n, 6)
-     << " N) | " << fixed(g.rov_energy_max_j / f.emax->e(), 2) << " |\n";
-  md << "| min COT | " << num(g.rov_cot_min) << " | " << num(f.emin->cot(), 5) << " | " << fixed(g.rov_cot_min / f.emin->cot(), 2) << " |\n";
-  md << "| max COT | " << num(g.rov_cot_max) << " | " << num(f.emax->cot(), 5) << " | " << fixed(g.rov_cot_max / f.emax->cot(), 2) << " |\n";
-  md << "| E(" << num(f.hi->info->tau_x_n, 6) << " N) / E(" << num(f.lo->info->tau_x_n, 6) << " N) | " << fixed(f.ratio_paper, 4)
-     << " (max/min) | " << fixed(f.ratio_ours, 4) << " | " << fixed(f.ratio_paper / f.ratio_ours, 4) << " |\n\n";
+  md << "| min energy [J] | " << num(g.rov_energy_min_j) << " | " << num(f.emin->e(), 6)
+     << " (τx = " << num(f.emin->info->tau_x_n, 6) << " N) | " << fixed(g.rov_energy_min_j / f.emin->e(), 2) << " |\n";
+  md << "| max energy [J] | " << num(g.rov_energy_max_j) << " | " << num(f.emax->e(), 6)
+     << " (τx = " << num(f.emax->info->tau_x_n, 6) << " N) | " << fixed(g.rov_energy_max_j / f.emax->e(), 2) << " |\n";
+  md << "| min COT | " << num(g.rov_cot_min) << " | " << num(f.emin->cot(), 5) << " | "
+     << fixed(g.rov_cot_min / f.emin->cot(), 2) << " |\n";
+  md << "| max COT | " << num(g.rov_cot_max) << " | " << num(f.emax->cot(), 5) << " | "
+     << fixed(g.rov_cot_max / f.emax->cot(), 2) << " |\n";
+  md << "| E(" << num(f.hi->info->tau_x_n, 6) << " N) / E(" << num(f.lo->info->tau_x_n, 6) << " N) | "
+     << fixed(f.ratio_paper, 4) << " (max/min) | " << fixed(f.ratio_ours, 4) << " | "
+     << fixed(f.ratio_paper / f.ratio_ours, 4) << " |\n\n";
   md << "**The paper/physical factor** is " << fixed(f.factor_lo, 3) << " at τx = " << num(f.lo->info->tau_x_n, 6)
      << " N and " << fixed(f.factor_hi, 3) << " at τx = " << num(f.hi->info->tau_x_n, 6)
      << " N (the paper's printed minimum and maximum divided by eelab's energy at the ends of the range). "
@@ -80,8 +83,7 @@ void rov_section(std::ostream& md, const Data& d, const RovFindings& f) {
     md << ", so the shape is reproduced while the paper's absolute values are a constant factor of "
        << fixed(0.5 * (f.factor_lo + f.factor_hi), 2)
        << " larger — consistent with power samples at 40 Hz summed without Δt (model-notes §2).";
-  else
-    md << "; the factors at the two ends differ by more than 1 %, so no single scale explains the difference.";
+  else md << "; the factors at the two ends differ by more than 1 %, so no single scale explains the difference.";
   md << " eelab does not apply any factor; the claims below are judged against both the printed and the physical "
         "values.\n\n";
   if (g.rov_source.size()) md << "Printed values: " << g.rov_source << ".\n\n";
@@ -91,10 +93,10 @@ void rov_section(std::ostream& md, const Data& d, const RovFindings& f) {
     md << "No completed ROV run on the fine grid.\n\n";
     return;
   }
-  md << "- minimum energy " << num(f.fine_emin->e(), 6) << " J (COT " << num(f.fine_emin->cot(), 4) << ") at τx = "
-     << num(f.fine_emin->info->tau_x_n, 6) << " N\n";
-  md << "- maximum energy " << num(f.fine_emax->e(), 6) << " J (COT " << num(f.fine_emax->cot(), 4) << ") at τx = "
-     << num(f.fine_emax->info->tau_x_n, 6) << " N\n";
+  md << "- minimum energy " << num(f.fine_emin->e(), 6) << " J (COT " << num(f.fine_emin->cot(), 4)
+     << ") at τx = " << num(f.fine_emin->info->tau_x_n, 6) << " N\n";
+  md << "- maximum energy " << num(f.fine_emax->e(), 6) << " J (COT " << num(f.fine_emax->cot(), 4)
+     << ") at τx = " << num(f.fine_emax->info->tau_x_n, 6) << " N\n";
   std::vector<std::string> drops;
   double worst = 0;
   std::string worst_text;
@@ -105,7 +107,8 @@ void rov_section(std::ostream& md, const Data& d, const RovFindings& f) {
       if (a.e() - b.e() > worst) {
         worst = a.e() - b.e();
         worst_text = num(a.e(), 5) + " J at " + num(a.info->tau_x_n, 6) + " N to " + num(b.e(), 5) + " J at " +
-                     num(b.info->tau_x_n, 6) + " N (time to the rise " + fixed(a.time(), 2) + " s → " + fixed(b.time(), 2) + " s)";
+                     num(b.info->tau_x_n, 6) + " N (time to the rise " + fixed(a.time(), 2) + " s → " +
+                     fixed(b.time(), 2) + " s)";
       }
     }
   }
@@ -142,7 +145,8 @@ void rov_section(std::ostream& md, const Data& d, const RovFindings& f) {
   if (inconsistent.empty()) md << "none";
   md << " N.\n\n";
   md << "<details><summary>All fine-grid runs</summary>\n\n";
-  md << "| τx [N] | time to the 4 m rise [s] | max surge velocity [m/s] | energy [J] | COT |\n|---:|---:|---:|---:|---:|\n";
+  md << "| τx [N] | time to the 4 m rise [s] | max surge velocity [m/s] | energy [J] | COT "
+        "|\n|---:|---:|---:|---:|---:|\n";
   for (const Run& r : d.rov_fine)
     md << "| " << num(r.info->tau_x_n, 6) << " | " << fixed(r.time(), 3) << " | " << fixed(r.surge(), 4) << " | "
        << num(r.e(), 6) << " | " << num(r.cot(), 5) << " |\n";

@@ -15,7 +15,6 @@
 namespace eelab::sweep::paper::report {
 // ---------------------------------------------------------------- snake tables
 
-
 void snake_tables(std::ostream& md, const Data& d, TableStats& ts) {
   const Grids& g = d.o.grids;
   md << "## Snake robot (Figs. 3-6, Tables 2-3)\n\n";
@@ -44,8 +43,10 @@ void snake_tables(std::ostream& md, const Data& d, TableStats& ts) {
         const PointInfo& info = d.o.plan.info[i];
         if (info.study != Study::snake || info.subfigure != sf.id) continue;
         const std::string path = a["path"].get<std::string>();
-        const double v = path == "gait.alpha_deg" ? info.alpha_deg : path == "gait.omega_deg_s" ? info.omega_deg_s
-                         : path == "gait.delta_deg" ? info.delta_deg : kNaN;
+        const double v = path == "gait.alpha_deg"     ? info.alpha_deg
+                         : path == "gait.omega_deg_s" ? info.omega_deg_s
+                         : path == "gait.delta_deg"   ? info.delta_deg
+                                                      : kNaN;
         if (std::isfinite(v) && seen.insert(v).second) vals.push_back(v);
       }
       std::sort(vals.begin(), vals.end());
@@ -62,23 +63,29 @@ void snake_tables(std::ostream& md, const Data& d, TableStats& ts) {
     md << "### Table " << (pattern == "lateral" ? 2 : (pattern == "eel" ? 3 : table_no)) << " — "
        << (pattern == "lateral" ? "lateral undulation" : "eel-like motion") << "\n\n";
     ++table_no;
-    md << "| n | fig. | max Es paper | max Es eelab | Δ | min Es paper | min Es eelab | Δ | max COT paper | max COT eelab | Δ | "
-          "min COT paper | min COT eelab | Δ |\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    md << "| n | fig. | max Es paper | max Es eelab | Δ | min Es paper | min Es eelab | Δ | max COT paper | max COT "
+          "eelab | Δ | "
+          "min COT paper | min COT eelab | Δ "
+          "|\n|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
     for (int n : g.links) {
       for (const Subfigure& sf : g.subfigures) {
         const auto grp = d.group(pattern, n, sf.id);
         const TableEntry& p = g.tables.at(pattern).at(n).at(sf.id);
-        md << "| " << n << " | " << (pattern == "lateral" ? "3" : "5") << sf.id << "/" << (pattern == "lateral" ? "4" : "6")
-           << sf.id << " |";
+        md << "| " << n << " | " << (pattern == "lateral" ? "3" : "5") << sf.id << "/"
+           << (pattern == "lateral" ? "4" : "6") << sf.id << " |";
         if (grp.empty()) {
-          md << " " << num(p.max_es_j) << " | — | — | " << num(p.min_es_j) << " | — | — | " << num(p.max_cot) << " | — | — | "
-             << num(p.min_cot) << " | — | — |\n";
+          md << " " << num(p.max_es_j) << " | — | — | " << num(p.min_es_j) << " | — | — | " << num(p.max_cot)
+             << " | — | — | " << num(p.min_cot) << " | — | — |\n";
           continue;
         }
-        const Run* ext[4] = {arg_best(grp, [](const Run& r) { return r.e(); }, true),
-                             arg_best(grp, [](const Run& r) { return r.e(); }, false),
-                             arg_best(grp, [](const Run& r) { return r.cot(); }, true),
-                             arg_best(grp, [](const Run& r) { return r.cot(); }, false)};
+        const Run* ext[4] = {arg_best(
+                                 grp, [](const Run& r) { return r.e(); }, true),
+                             arg_best(
+                                 grp, [](const Run& r) { return r.e(); }, false),
+                             arg_best(
+                                 grp, [](const Run& r) { return r.cot(); }, true),
+                             arg_best(
+                                 grp, [](const Run& r) { return r.cot(); }, false)};
         const double vals[4] = {ext[0]->e(), ext[1]->e(), ext[2]->cot(), ext[3]->cot()};
         const double paper[4] = {p.max_es_j, p.min_es_j, p.max_cot, p.min_cot};
         const char* names[4] = {"max Es", "min Es", "max COT", "min COT"};

@@ -31,9 +31,9 @@ std::string progress_bar(const Progress& p, int width) {
   bar.append(static_cast<std::size_t>(width - filled), '.');
   bar.push_back(']');
   char buf[160];
-  std::snprintf(buf, sizeof buf, " %zu/%zu  %.1f runs/s  %s %s", p.done, n, p.runs_per_s,
-                p.finished ? "took" : "ETA",
-                p.finished ? format_duration(p.elapsed_s).c_str() : (p.eta_s ? format_duration(*p.eta_s).c_str() : "?"));
+  std::snprintf(
+      buf, sizeof buf, " %zu/%zu  %.1f runs/s  %s %s", p.done, n, p.runs_per_s, p.finished ? "took" : "ETA",
+      p.finished ? format_duration(p.elapsed_s).c_str() : (p.eta_s ? format_duration(*p.eta_s).c_str() : "?"));
   bar += buf;
   if (p.failed) bar += "  (" + std::to_string(p.failed) + " failed)";
   return bar;
@@ -42,8 +42,9 @@ std::string progress_bar(const Progress& p, int width) {
 std::string progress_line(const Progress& p, const std::string& prefix) {
   char buf[256];
   std::snprintf(buf, sizeof buf, "%s: %zu/%zu runs done (skipped %zu, failed %zu), %.1f runs/s, elapsed %s%s%s",
-                prefix.c_str(), p.done, todo(p), p.skipped, p.failed, p.runs_per_s, format_duration(p.elapsed_s).c_str(),
-                p.finished ? "" : ", ETA ", p.finished ? "" : (p.eta_s ? format_duration(*p.eta_s).c_str() : "?"));
+                prefix.c_str(), p.done, todo(p), p.skipped, p.failed, p.runs_per_s,
+                format_duration(p.elapsed_s).c_str(), p.finished ? "" : ", ETA ",
+                p.finished ? "" : (p.eta_s ? format_duration(*p.eta_s).c_str() : "?"));
   return buf;
 }
 

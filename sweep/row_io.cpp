@@ -26,11 +26,15 @@ OutputFormat format_for_path(const std::string& path) {
 }
 
 const std::vector<std::string>& result_columns() {
-  static const std::vector<std::string> cols = {
-      "status",         "message",          "time_s",        "distance_m",     "energy_j",
-      "cot",            "mean_power_w",     "mean_speed_m_s", "max_speed_m_s", "max_forward_speed_m_s",
-      "cycle_power_w",  "energy_balance_residual",         "steps",         "rhs_evals",
-      "jacobian_evals", "failed_steps",     "wall_time_s",   "request_hash"};
+  static const std::vector<std::string> cols = {"status",         "message",
+                                                "time_s",         "distance_m",
+                                                "energy_j",       "cot",
+                                                "mean_power_w",   "mean_speed_m_s",
+                                                "max_speed_m_s",  "max_forward_speed_m_s",
+                                                "cycle_power_w",  "energy_balance_residual",
+                                                "steps",          "rhs_evals",
+                                                "jacobian_evals", "failed_steps",
+                                                "wall_time_s",    "request_hash"};
   return cols;
 }
 
@@ -65,10 +69,19 @@ std::vector<json> result_values(const Row& row) {
   auto opt = [&](const std::optional<double>& v) { return v ? num(*v) : json(nullptr); };
   if (!row.result) return std::vector<json>(14, json(nullptr));
   const RunResult& r = *row.result;
-  std::vector<json> v = {num(r.time_s),         num(r.distance_m),     num(r.energy_j),
-                         opt(r.cot),            num(r.mean_power_w),   num(r.mean_speed_m_s),
-                         num(r.max_speed_m_s),  num(r.max_forward_speed_m_s), opt(r.cycle_power_w),
-                         num(r.audit.residual), json(r.stats.steps),   json(r.stats.rhs_evals), json(r.stats.jacobian_evals),
+  std::vector<json> v = {num(r.time_s),
+                         num(r.distance_m),
+                         num(r.energy_j),
+                         opt(r.cot),
+                         num(r.mean_power_w),
+                         num(r.mean_speed_m_s),
+                         num(r.max_speed_m_s),
+                         num(r.max_forward_speed_m_s),
+                         opt(r.cycle_power_w),
+                         num(r.audit.residual),
+                         json(r.stats.steps),
+                         json(r.stats.rhs_evals),
+                         json(r.stats.jacobian_evals),
                          json(r.stats.failed_steps)};
   return v;
 }
@@ -211,14 +224,15 @@ ExistingRows read_existing_rows(const std::string& path, OutputFormat format) {
       if (ex.header[i] == "status") status_col = i;
     }
     if (hash_col == ex.header.size() || status_col == ex.header.size())
-      sweep_error("out", path, "the existing file has no request_hash/status columns: not a sweep output "
-                               "(use another --out, or --overwrite)");
+      sweep_error("out", path,
+                  "the existing file has no request_hash/status columns: not a sweep output "
+                  "(use another --out, or --overwrite)");
     for (std::size_t r = 1; r < records.size(); ++r) {
       const auto& rec = records[r];
       if (rec.size() != ex.header.size())
-        sweep_error("out", path, "line " + std::to_string(r + 1) + " has " + std::to_string(rec.size()) +
-                                     " cells, the header " + std::to_string(ex.header.size()) +
-                                     " (use another --out, or --overwrite)");
+        sweep_error("out", path,
+                    "line " + std::to_string(r + 1) + " has " + std::to_string(rec.size()) + " cells, the header " +
+                        std::to_string(ex.header.size()) + " (use another --out, or --overwrite)");
       ++ex.rows;
       if (rec[status_col] != "cancelled") ex.done.insert(rec[hash_col]);
     }

@@ -52,11 +52,11 @@ std::unique_ptr<RowWriter> make_row_writer(std::ostream& out, OutputFormat forma
 // What an existing output file already holds.
 struct ExistingRows {
   bool exists = false;
-  std::vector<std::string> header;          // CSV only; empty for an empty file
-  std::unordered_set<std::string> done;     // request hashes of finished rows (not "cancelled")
-  std::size_t rows = 0;                     // complete rows read
-  std::uintmax_t complete_bytes = 0;        // length up to the last complete line
-  bool torn_tail = false;                   // the file ends in a partial line (cut off when resuming)
+  std::vector<std::string> header;       // CSV only; empty for an empty file
+  std::unordered_set<std::string> done;  // request hashes of finished rows (not "cancelled")
+  std::size_t rows = 0;                  // complete rows read
+  std::uintmax_t complete_bytes = 0;     // length up to the last complete line
+  bool torn_tail = false;                // the file ends in a partial line (cut off when resuming)
 };
 // Throws ProblemError when the file cannot be read as a sweep output of this format
 // (no request_hash column, a malformed line that is not the last one, ...).

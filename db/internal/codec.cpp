@@ -75,8 +75,7 @@ IdGenerator::IdGenerator() {
 }
 
 std::string IdGenerator::next(std::chrono::system_clock::time_point now) {
-  const auto ms_signed =
-      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count();
+  const auto ms_signed = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count();
   std::uint64_t ms = ms_signed < 0 ? 0 : static_cast<std::uint64_t>(ms_signed) & ((1ull << 48) - 1);
   std::lock_guard lock(mutex_);
   if (ms > last_ms_) {
@@ -110,7 +109,8 @@ std::vector<double> unpack_doubles(const unsigned char* data, std::size_t size) 
   std::vector<double> out(size / 8);
   for (std::size_t i = 0; i < out.size(); ++i) {
     std::uint64_t bits = 0;
-    for (int b = 0; b < 8; ++b) bits |= static_cast<std::uint64_t>(data[i * 8 + static_cast<std::size_t>(b)]) << (8 * b);
+    for (int b = 0; b < 8; ++b)
+      bits |= static_cast<std::uint64_t>(data[i * 8 + static_cast<std::size_t>(b)]) << (8 * b);
     out[i] = std::bit_cast<double>(bits);
   }
   return out;

@@ -12,7 +12,7 @@
 
 namespace eelab::db::detail {
 
-std::string base64url_encode(std::string_view bytes);  // no padding
+std::string base64url_encode(std::string_view bytes);                // no padding
 std::optional<std::string> base64url_decode(std::string_view text);  // nullopt if malformed
 
 // 26 characters of Crockford base32: 48 bits of Unix milliseconds, then 80 random bits.

@@ -20,7 +20,8 @@ namespace eelab::db::detail::pg {
       throw DatabaseError(what, "the write conflicted with another transaction or waited too long", true);
     if (state == "53100") throw DatabaseError(what, "the disk or the store's size limit is full", false);
     if (state == "25006") throw DatabaseError(what, "the database is read-only", false);
-    if (state == "54000" || state == "54001") throw DatabaseError(what, "a value is larger than the store's limit", false);
+    if (state == "54000" || state == "54001")
+      throw DatabaseError(what, "a value is larger than the store's limit", false);
     if (state.rfind("08", 0) == 0 || state.rfind("57P", 0) == 0 || state == "53300")
       throw DatabaseError(what, "the database server cannot be reached or refuses connections", true);
     if (state.rfind("23", 0) == 0) throw DatabaseError(what, "the write conflicts with the stored data", false);
@@ -32,7 +33,8 @@ namespace eelab::db::detail::pg {
   }
 }
 
-void ConnectionPool::configure(std::string url, std::size_t max_connections, std::chrono::milliseconds acquire_timeout) {
+void ConnectionPool::configure(std::string url, std::size_t max_connections,
+                               std::chrono::milliseconds acquire_timeout) {
   url_ = std::move(url);
   max_connections_ = max_connections;
   acquire_timeout_ = acquire_timeout;

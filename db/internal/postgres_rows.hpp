@@ -16,7 +16,6 @@
 
 namespace eelab::db::detail::pg {
 
-
 inline constexpr const char* kRunColumns =
     "r.id, r.robot, r.status, r.created_at, r.started_at, r.finished_at, r.version, r.request_hash, "
     "r.idempotency_key, r.sweep_id, r.tags, r.note, r.message, "

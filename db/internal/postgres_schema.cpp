@@ -149,8 +149,9 @@ int postgres_migrate(pqxx::connection& c) {
       version = tx.exec("SELECT version FROM eelab_schema")[0][0].as<int>();
     }
     if (version > latest)
-      throw OpenError(OpenError::Reason::schema_too_new, c.dbname(),
-                      "schema version " + std::to_string(version) + " is newer than this eelab's " + std::to_string(latest));
+      throw OpenError(
+          OpenError::Reason::schema_too_new, c.dbname(),
+          "schema version " + std::to_string(version) + " is newer than this eelab's " + std::to_string(latest));
     if (version == latest) {
       tx.commit();
       return version;

@@ -114,10 +114,11 @@ struct PostgresStore::Impl {
   // transaction that ends it (so exactly once); the sweep completes with its last point.
   static void count_in_sweep(pqxx::work& tx, const std::string& id, const std::string& status, const std::string& at) {
     detail::pg::Params().add(status).add(at).add(id).exec(
-        tx, "UPDATE sweeps s SET done = s.done + 1, failed = s.failed + CASE WHEN $1 IN ('diverged', 'failed') "
-            "THEN 1 ELSE 0 END, updated_at = $2, status = CASE WHEN s.done + 1 >= s.total THEN 'completed' "
-            "ELSE 'running' END FROM runs r WHERE r.id = $3 AND r.runner = 'pool' AND s.id = r.sweep_id "
-            "AND s.status IN ('queued', 'running')");
+        tx,
+        "UPDATE sweeps s SET done = s.done + 1, failed = s.failed + CASE WHEN $1 IN ('diverged', 'failed') "
+        "THEN 1 ELSE 0 END, updated_at = $2, status = CASE WHEN s.done + 1 >= s.total THEN 'completed' "
+        "ELSE 'running' END FROM runs r WHERE r.id = $3 AND r.runner = 'pool' AND s.id = r.sweep_id "
+        "AND s.status IN ('queued', 'running')");
   }
 
   static void write_failure(pqxx::work& tx, const std::string& id, const std::string& finished_at,
@@ -167,9 +168,14 @@ struct PostgresStore::Impl {
         const detail::pg::UnrecordedSweep& u = entry.second;
         try {
           transact([&](pqxx::work& tx) {
-            detail::pg::Params().add(u.status).add(u.message).add(u.updated_at).add(id).exec(
-                tx, "UPDATE sweeps SET status = $1, message = coalesce($2, message), updated_at = $3 "
-                    "WHERE id = $4 AND status IN ('queued', 'running')");
+            detail::pg::Params()
+                .add(u.status)
+                .add(u.message)
+                .add(u.updated_at)
+                .add(id)
+                .exec(tx,
+                      "UPDATE sweeps SET status = $1, message = coalesce($2, message), updated_at = $3 "
+                      "WHERE id = $4 AND status IN ('queued', 'running')");
           });
           done_sweeps.push_back(id);
         } catch (const std::exception&) {
@@ -182,8 +188,9 @@ struct PostgresStore::Impl {
   }
 
   RunRecord load(pqxx::work& tx, const std::string& id) {
-    const auto rows = detail::pg::Params().add(id).exec(
-        tx, std::string("SELECT ") + detail::pg::kRunColumns + detail::pg::kDocColumns + " FROM runs r" + detail::pg::kDocJoin + " WHERE r.id = $1");
+    const auto rows = detail::pg::Params().add(id).exec(tx, std::string("SELECT ") + detail::pg::kRunColumns +
+                                                                detail::pg::kDocColumns + " FROM runs r" +
+                                                                detail::pg::kDocJoin + " WHERE r.id = $1");
     if (rows.empty()) throw NotFoundError("run", id);
     return detail::pg::read_run(rows[0], true);
   }

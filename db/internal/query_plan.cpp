@@ -76,8 +76,8 @@ Cursor decode_cursor(const std::string& text, const FieldInfo& sort, bool desc) 
   const auto bytes = base64url_decode(text);
   if (!bytes) throw QueryError("cursor", text, rule + " (not base64url)");
   const auto j = nlohmann::json::parse(*bytes, nullptr, false);
-  if (!j.is_array() || j.size() != 5 || !j[0].is_string() || !j[1].is_number_integer() ||
-      !j[2].is_number_integer() || !j[4].is_string())
+  if (!j.is_array() || j.size() != 5 || !j[0].is_string() || !j[1].is_number_integer() || !j[2].is_number_integer() ||
+      !j[4].is_string())
     throw QueryError("cursor", text, rule + " (malformed)");
   Cursor c;
   c.field = j[0].get<std::string>();
@@ -86,8 +86,8 @@ Cursor decode_cursor(const std::string& text, const FieldInfo& sort, bool desc) 
   c.id = j[4].get<std::string>();
   if (c.field != sort.name || c.desc != desc)
     throw QueryError("cursor", text,
-                     rule + " (it was issued for sort=" + (c.desc ? "-" : "") + c.field + ", not sort=" +
-                         (desc ? "-" : "") + std::string(sort.name) + ")");
+                     rule + " (it was issued for sort=" + (c.desc ? "-" : "") + c.field +
+                         ", not sort=" + (desc ? "-" : "") + std::string(sort.name) + ")");
   const auto& v = j[3];
   if (c.null_phase) {
     if (!v.is_null() || !sort.nullable) throw QueryError("cursor", text, rule + " (malformed)");
@@ -133,7 +133,8 @@ ListPlan plan_list(const RunQuery& q, TextSearch text_search) {
   }
   if (q.status) {
     if (!parse_run_state(*q.status))
-      throw QueryError("status", *q.status, "one of queued, running, completed, time_limit, diverged, cancelled, failed");
+      throw QueryError("status", *q.status,
+                       "one of queued, running, completed, time_limit, diverged, cancelled, failed");
     add("r.status = ?", *q.status);
   }
   if (q.links) add("r.links = ?", *q.links);
@@ -155,7 +156,8 @@ ListPlan plan_list(const RunQuery& q, TextSearch text_search) {
     for (char ch : *q.text) chars += (static_cast<unsigned char>(ch) & 0xc0) != 0x80;
     if (text_search == TextSearch::ilike) {
       p.conditions.push_back(
-          "(r.note ILIKE ? ESCAPE '\\' OR EXISTS (SELECT 1 FROM run_tags t WHERE t.run_id = r.id AND t.tag ILIKE ? ESCAPE '\\'))");
+          "(r.note ILIKE ? ESCAPE '\\' OR EXISTS (SELECT 1 FROM run_tags t WHERE t.run_id = r.id AND t.tag ILIKE ? "
+          "ESCAPE '\\'))");
       p.binds.push_back(like_substring(*q.text));
       p.binds.push_back(like_substring(*q.text));
     } else if (chars >= 3) {
@@ -170,7 +172,8 @@ ListPlan plan_list(const RunQuery& q, TextSearch text_search) {
   for (const auto& r : q.ranges) {
     const FieldInfo* f = find_field(r.field);
     if (!f || !f->range)
-      throw QueryError("range", r.field, "a numeric summary field: " + join_names([](const FieldInfo& x) { return x.range; }));
+      throw QueryError("range", r.field,
+                       "a numeric summary field: " + join_names([](const FieldInfo& x) { return x.range; }));
     const std::string name(f->name);
     if (r.min && !std::isfinite(*r.min)) throw QueryError(name + "_min", format_number(*r.min), "a finite number");
     if (r.max && !std::isfinite(*r.max)) throw QueryError(name + "_max", format_number(*r.max), "a finite number");
@@ -205,7 +208,7 @@ std::vector<PagePhase> page_phases(const ListPlan& plan, const std::vector<std::
   const std::string col = "r." + std::string(plan.sort->name);
   const char* dir = plan.desc ? " DESC" : " ASC";
   const std::string after = plan.desc ? " < " : " > ";
-  const char* value_cast = !typed ? ""
+  const char* value_cast = !typed                                  ? ""
                            : plan.sort->type == FieldType::text    ? "::text"
                            : plan.sort->type == FieldType::integer ? "::bigint"
                                                                    : "::double precision";

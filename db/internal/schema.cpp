@@ -173,16 +173,16 @@ int inspect_database(sql::Connection& conn, const std::string& path, bool verify
       case SQLITE_NOTADB:
         throw OpenError(R::not_a_database, path, "the file is not an SQLite database; it was left untouched");
       case SQLITE_CORRUPT:
-        throw OpenError(R::corrupt, path, std::string("the database is corrupt (") + e.what() +
-                                              "); it was left untouched: restore a backup");
-      default:
-        throw OpenError(R::io, path, e.what());
+        throw OpenError(
+            R::corrupt, path,
+            std::string("the database is corrupt (") + e.what() + "); it was left untouched: restore a backup");
+      default: throw OpenError(R::io, path, e.what());
     }
   }
   if (app_id != 0 && app_id != kApplicationId)
     throw OpenError(R::foreign_database, path,
-                    "the file is an SQLite database of another application (application_id " +
-                        std::to_string(app_id) + "); it was left untouched");
+                    "the file is an SQLite database of another application (application_id " + std::to_string(app_id) +
+                        "); it was left untouched");
   if (app_id == 0 && tables > 0)
     throw OpenError(R::foreign_database, path,
                     "the file is an SQLite database with tables that is not an eelab run store; it was left untouched");

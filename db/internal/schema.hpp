@@ -12,9 +12,9 @@ namespace eelab::db::detail {
 constexpr int kApplicationId = 0x45454C42;  // "EELB" in PRAGMA application_id
 
 struct Migration {
-  int version;              // user_version once applied (1, 2, ... in order)
+  int version;  // user_version once applied (1, 2, ... in order)
   const char* description;
-  const char* sql;          // never edited once released: add a new step instead
+  const char* sql;  // never edited once released: add a new step instead
 };
 const std::vector<Migration>& migrations();
 int latest_schema_version();

@@ -66,8 +66,8 @@ class Statement {
     return v ? bind(i, *v) : bind_null(i);
   }
 
-  bool step();  // true: a row is ready; false: done. Throws on error.
-  void run();   // step() to completion (no rows expected), then reset()
+  bool step();            // true: a row is ready; false: done. Throws on error.
+  void run();             // step() to completion (no rows expected), then reset()
   void reset() noexcept;  // ends the statement (and its read) and clears the bindings
 
   // Columns count from 0.

@@ -21,11 +21,8 @@ bool is_database_error(std::exception_ptr e) {
 
 // --- the statements ----------------------------------------------------------------------------
 Writer::Writer(sql::Connection& c)
-    : conn(c),
-      get_run(c, get_run_sql()),
-      status_of(c, "SELECT status FROM runs WHERE id = ?"),
-      by_key(c, "SELECT id FROM runs WHERE idempotency_key = ?"),
-      sweep_exists(c, "SELECT 1 FROM sweeps WHERE id = ?"),
+    : conn(c), get_run(c, get_run_sql()), status_of(c, "SELECT status FROM runs WHERE id = ?"),
+      by_key(c, "SELECT id FROM runs WHERE idempotency_key = ?"), sweep_exists(c, "SELECT 1 FROM sweeps WHERE id = ?"),
       insert_run(c,
                  "INSERT INTO runs (id, robot, status, created_at, version, request_hash, idempotency_key, "
                  "sweep_id, tags, note, links, pattern, alpha_deg, omega_deg_s, delta_deg, gamma_deg, tau_x_n, "
@@ -33,8 +30,7 @@ Writer::Writer(sql::Connection& c)
                  "(SELECT coalesce(max(seq), 0) + 1 FROM runs))"),
       insert_doc(c, "INSERT INTO run_documents (run_id, request, normalized_request) VALUES (?, ?, ?)"),
       insert_tag(c, "INSERT INTO run_tags (run_id, tag) VALUES (?, ?)"),
-      delete_tags(c, "DELETE FROM run_tags WHERE run_id = ?"),
-      set_tags(c, "UPDATE runs SET tags = ? WHERE id = ?"),
+      delete_tags(c, "DELETE FROM run_tags WHERE run_id = ?"), set_tags(c, "UPDATE runs SET tags = ? WHERE id = ?"),
       set_note(c, "UPDATE runs SET note = ? WHERE id = ?"),
       mark_running(c, "UPDATE runs SET status = 'running', started_at = ? WHERE id = ? AND status = 'queued'"),
       finish(c,
@@ -117,8 +113,7 @@ void WriteQueue::writer_loop() {
       std::unique_lock lock(queue_mutex_);
       if (unrecorded_count_ > 0)  // wake for the next retry even without work
         work_ready_.wait_until(lock, next_retry_, [&] { return stopping_ || !queue_.empty(); });
-      else
-        work_ready_.wait(lock, [&] { return stopping_ || !queue_.empty() || unrecorded_count_ > 0; });
+      else work_ready_.wait(lock, [&] { return stopping_ || !queue_.empty() || unrecorded_count_ > 0; });
       if (queue_.empty() && stopping_) {  // everything is written; one last try for the kept failures
         lock.unlock();
         if (unrecorded_count_ > 0) retry_unrecorded();

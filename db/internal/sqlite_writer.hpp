@@ -38,9 +38,9 @@ bool is_database_error(std::exception_ptr e);
 // The write connection's prepared statements: only the writer thread touches them.
 struct Writer {
   sql::Connection& conn;
-  sql::Statement get_run, status_of, by_key, sweep_exists, insert_run, insert_doc, insert_tag, delete_tags,
-      set_tags, set_note, mark_running, finish, finish_doc, put_samples, delete_run, cancel_runs, cancel_sweeps,
-      insert_sweep, update_sweep, get_sweep, put_report, final_sweep;
+  sql::Statement get_run, status_of, by_key, sweep_exists, insert_run, insert_doc, insert_tag, delete_tags, set_tags,
+      set_note, mark_running, finish, finish_doc, put_samples, delete_run, cancel_runs, cancel_sweeps, insert_sweep,
+      update_sweep, get_sweep, put_report, final_sweep;
 
   explicit Writer(sql::Connection& c);  // throws DatabaseError
 
@@ -84,7 +84,8 @@ class TaskImpl final : public Task {
   std::function<void(std::exception_ptr)> on_store_error;
 
   void deliver(std::exception_ptr batch_error) override {
-    if (on_store_error && (batch_error || is_database_error(error_))) on_store_error(batch_error ? batch_error : error_);
+    if (on_store_error && (batch_error || is_database_error(error_)))
+      on_store_error(batch_error ? batch_error : error_);
     if (error_) promise_.set_exception(error_);
     else if (batch_error) promise_.set_exception(batch_error);
     else if constexpr (std::is_void_v<R>) promise_.set_value();
@@ -161,7 +162,7 @@ class WriteQueue {
   std::condition_variable work_ready_, space_ready_;
   std::deque<std::unique_ptr<Task>> queue_;
   bool stopping_ = false;
-  WriterStats stats_;                    // guarded by queue_mutex_
+  WriterStats stats_;                      // guarded by queue_mutex_
   std::size_t writes_since_optimize_ = 0;  // writer thread only
 
   mutable std::mutex unrecorded_mutex_;

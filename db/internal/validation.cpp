@@ -18,7 +18,6 @@ std::vector<std::string> parse_tags(const std::string& text) {
   return tags;
 }
 
-
 bool valid_utf8(std::string_view s) {
   std::size_t i = 0;
   while (i < s.size()) {
@@ -34,7 +33,8 @@ bool valid_utf8(std::string_view s) {
 
 void check_text(const std::string& field, const std::string& value, std::size_t max, bool allow_empty) {
   if (!allow_empty && value.empty()) throw ValidationError(field, value, "not empty");
-  if (value.size() > max) throw ValidationError(field, value.substr(0, 80), "at most " + std::to_string(max) + " bytes");
+  if (value.size() > max)
+    throw ValidationError(field, value.substr(0, 80), "at most " + std::to_string(max) + " bytes");
   if (!valid_utf8(value)) throw ValidationError(field, "", "valid UTF-8");
 }
 
@@ -62,7 +62,8 @@ json parse_document(const std::string& field, const std::string& text) {
 void check_samples(const SampleTable& t) {
   if (t.columns.empty() && !t.values.empty())
     throw ValidationError("samples.columns", "[]", "at least one column when there are values");
-  if (t.columns.size() > 1000) throw ValidationError("samples.columns", std::to_string(t.columns.size()), "<= 1000 columns");
+  if (t.columns.size() > 1000)
+    throw ValidationError("samples.columns", std::to_string(t.columns.size()), "<= 1000 columns");
   for (std::size_t i = 0; i < t.columns.size(); ++i)
     check_text("samples.columns[" + std::to_string(i) + "]", t.columns[i], 64, false);
   if (!t.columns.empty() && t.values.size() % t.columns.size() != 0)

@@ -69,15 +69,32 @@ struct Generator {
 
   json request() {
     const char* methods[] = {"bdf", "adams", "rk45"};
-    json solver = {{"method", methods[pick(3)]}, {"rtol", pick(2) ? 1e-6 : 1e-8}, {"atol", 1e-8},
-                   {"max_step_s", 0.0}, {"max_steps", 20000000}};
+    json solver = {{"method", methods[pick(3)]},
+                   {"rtol", pick(2) ? 1e-6 : 1e-8},
+                   {"atol", 1e-8},
+                   {"max_step_s", 0.0},
+                   {"max_steps", 20000000}};
     if (pick(10) < 7) {
       return {{"robot", "snake"},
-              {"snake", {{"links", 3 + pick(15)}, {"link_length_m", 0.28}, {"link_mass_kg", 0.6597}, {"ct", 0.2639},
-                         {"cn", 8.4}, {"mu_n", 0.3958}, {"lambda1", 2.2988e-07}, {"lambda2", 0.00043103},
-                         {"lambda3", 2.2629e-05}, {"kp", 200.0}, {"kd", 5.0}, {"current_m_s", {0.0, 0.0}}}},
-              {"gait", {{"pattern", pick(2) ? "lateral" : "eel"}, {"alpha_deg", 10 + pick(50)},
-                        {"omega_deg_s", std::round(uni(30, 240))}, {"delta_deg", 10 + 5 * pick(10)}, {"gamma_deg", 0.0}}},
+              {"snake",
+               {{"links", 3 + pick(15)},
+                {"link_length_m", 0.28},
+                {"link_mass_kg", 0.6597},
+                {"ct", 0.2639},
+                {"cn", 8.4},
+                {"mu_n", 0.3958},
+                {"lambda1", 2.2988e-07},
+                {"lambda2", 0.00043103},
+                {"lambda3", 2.2629e-05},
+                {"kp", 200.0},
+                {"kd", 5.0},
+                {"current_m_s", {0.0, 0.0}}}},
+              {"gait",
+               {{"pattern", pick(2) ? "lateral" : "eel"},
+                {"alpha_deg", 10 + pick(50)},
+                {"omega_deg_s", std::round(uni(30, 240))},
+                {"delta_deg", 10 + 5 * pick(10)},
+                {"gamma_deg", 0.0}}},
               {"solver", solver},
               {"stop", {{"distance_m", 4.0}, {"metric", "euclidean"}, {"max_time_s", 1000.0}}},
               {"output", {{"rate_hz", 50.0}}}};
@@ -114,10 +131,12 @@ struct Generator {
 
 SampleTable samples_2000() {
   SampleTable t;
-  t.columns = {"t_s", "x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad", "speed_m_s", "power_w", "energy_j", "distance_m"};
+  t.columns = {"t_s",     "x_m",       "y_m",     "z_m",      "roll_rad",  "pitch_rad",
+               "yaw_rad", "speed_m_s", "power_w", "energy_j", "distance_m"};
   for (int i = 0; i < 2000; ++i) {
     const double ts = i * 0.02;
-    for (std::size_t c = 0; c < t.columns.size(); ++c) t.values.push_back(std::sin(ts * static_cast<double>(c + 1)) * 3.7 + ts);
+    for (std::size_t c = 0; c < t.columns.size(); ++c)
+      t.values.push_back(std::sin(ts * static_cast<double>(c + 1)) * 3.7 + ts);
   }
   return t;
 }
@@ -136,7 +155,9 @@ void samples_layout(const std::string& dir, int runs, int repeat) {
     sql::Connection c(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     c.exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;");
     if (layout == 0)
-      c.exec("CREATE TABLE samples (run_id TEXT PRIMARY KEY, columns TEXT NOT NULL, row_count INTEGER NOT NULL, data BLOB NOT NULL)");
+      c.exec(
+          "CREATE TABLE samples (run_id TEXT PRIMARY KEY, columns TEXT NOT NULL, row_count INTEGER NOT NULL, data BLOB "
+          "NOT NULL)");
     else
       c.exec(
           "CREATE TABLE samples (run_id TEXT NOT NULL, i INTEGER NOT NULL, t_s REAL, x_m REAL, y_m REAL, z_m REAL, "
@@ -188,7 +209,8 @@ void samples_layout(const std::string& dir, int runs, int repeat) {
     c.exec("PRAGMA wal_checkpoint(TRUNCATE)");
     const auto pages = std::get<std::int64_t>(sql::query_value(c, "PRAGMA page_count"));
     const auto page_size = std::get<std::int64_t>(sql::query_value(c, "PRAGMA page_size"));
-    std::printf("| %s | %.2f | %.3f | %.0f |\n", layout == 0 ? "one row per run, BLOB of packed doubles" : "one row per sample (11 REAL columns)",
+    std::printf("| %s | %.2f | %.3f | %.0f |\n",
+                layout == 0 ? "one row per run, BLOB of packed doubles" : "one row per sample (11 REAL columns)",
                 summarize(write_ms).median, read.median, static_cast<double>(pages * page_size) / runs);
     c.close();
     remove_db(path);
@@ -274,7 +296,7 @@ int main(int argc, char** argv) {
     store.optimize();
     std::printf("\nreusing %s (%d runs); ANALYZE: %.0f ms\n", db.c_str(), runs, ms_since(t1));
   } else {
-  remove_db(db);
+    remove_db(db);
     auto store = SqliteStore::open(db, options);
     Generator g;
     NewSweep sw;
@@ -324,7 +346,8 @@ int main(int argc, char** argv) {
     store.flush();
     const double seed_ms = ms_since(t0);
     const auto st = store.writer_stats();
-    std::printf("\n## Seeding %d runs (%s)\n\n", runs, durability == Durability::full ? "synchronous=FULL" : "synchronous=NORMAL");
+    std::printf("\n## Seeding %d runs (%s)\n\n", runs,
+                durability == Durability::full ? "synchronous=FULL" : "synchronous=NORMAL");
     std::printf("%.1f s, %.0f runs/s (create + mark_running + finish_run each); %llu writes in %llu transactions\n",
                 seed_ms / 1000, runs / (seed_ms / 1000), static_cast<unsigned long long>(st.writes),
                 static_cast<unsigned long long>(st.batches));
@@ -352,7 +375,8 @@ int main(int argc, char** argv) {
       {"robot=snake, sort=cot", q({{"robot", "snake"}, {"sort", "cot"}})},
       {"status=completed, sort=-mean_speed_m_s", q({{"status", "completed"}, {"sort", "-mean_speed_m_s"}})},
       {"cot_max=0.2, sort=cot", q({{"cot_max", "0.2"}, {"sort", "cot"}})},
-      {"energy_j 100..500, sort=-energy_j", q({{"energy_j_min", "100"}, {"energy_j_max", "500"}, {"sort", "-energy_j"}})},
+      {"energy_j 100..500, sort=-energy_j",
+       q({{"energy_j_min", "100"}, {"energy_j_max", "500"}, {"sort", "-energy_j"}})},
       {"mean_speed_m_s 0.04..0.05 (default sort)", q({{"mean_speed_m_s_min", "0.04"}, {"mean_speed_m_s_max", "0.05"}})},
       {"time_s 10..20, sort=time_s", q({{"time_s_min", "10"}, {"time_s_max", "20"}, {"sort", "time_s"}})},
       {"links=10, pattern=eel, sort=cot", q({{"links", "10"}, {"pattern", "eel"}, {"sort", "cot"}})},
@@ -361,15 +385,19 @@ int main(int argc, char** argv) {
       {"tag=paper, sort=cot", q({{"tag", "paper"}, {"sort", "cot"}})},
       {"q=keyword42 (free text)", q({{"q", "keyword42"}})},
       {"sweep_id=..., sort=-cot", q({{"sweep_id", sweep_id}, {"sort", "-cot"}})},
-      {"created_after/before (one day)", q({{"created_after", day + "T00:00:00Z"}, {"created_before", day + "T23:59:59Z"}})},
+      {"created_after/before (one day)",
+       q({{"created_after", day + "T00:00:00Z"}, {"created_before", day + "T23:59:59Z"}})},
       {"status=queued", q({{"status", "queued"}})},
-      {"status=completed, robot=snake, links=10, sort=-cot", q({{"status", "completed"}, {"robot", "snake"}, {"links", "10"}, {"sort", "-cot"}})},
-      {"tag=paper, status=completed, sort=-mean_speed_m_s", q({{"tag", "paper"}, {"status", "completed"}, {"sort", "-mean_speed_m_s"}})},
+      {"status=completed, robot=snake, links=10, sort=-cot",
+       q({{"status", "completed"}, {"robot", "snake"}, {"links", "10"}, {"sort", "-cot"}})},
+      {"tag=paper, status=completed, sort=-mean_speed_m_s",
+       q({{"tag", "paper"}, {"status", "completed"}, {"sort", "-mean_speed_m_s"}})},
       {"q=paper (free text, frequent)", q({{"q", "paper"}})},
       {"q=ke (free text, 2 characters: scan)", q({{"q", "ke"}})},
       {"sort=-id, limit 500", q({{"sort", "-id"}, {"limit", "500"}})},
   };
-  std::printf("\n## list_runs over %d runs (limit 50 unless said; total count included; median of %d)\n\n", runs, repeat);
+  std::printf("\n## list_runs over %d runs (limit 50 unless said; total count included; median of %d)\n\n", runs,
+              repeat);
   std::printf("| query | total | ms (median) | ms (p90) |\n|---|---|---|---|\n");
   for (const auto& c : cases) {
     std::int64_t total = 0;

@@ -10,7 +10,9 @@
 using namespace eelab::api;
 
 namespace {
-std::string nested(int depth) { return std::string(static_cast<std::size_t>(depth), '[') + std::string(static_cast<std::size_t>(depth), ']'); }
+std::string nested(int depth) {
+  return std::string(static_cast<std::size_t>(depth), '[') + std::string(static_cast<std::size_t>(depth), ']');
+}
 }  // namespace
 
 TEST(JsonText, DepthUpToTheLimitParsesBeyondItIsAnError) {
@@ -43,29 +45,35 @@ TEST(JsonText, OutOfRangeNumbersAndSyntaxErrorsAreErrorsNotExceptions) {
 }
 
 TEST(JsonText, DumpWritesInvalidUtf8AsReplacementCharacter) {
-  const nlohmann::json j = {{"id", std::string("a\xFF" "b")}};
+  const nlohmann::json j = {{"id", std::string("a\xFF"
+                                               "b")}};
   EXPECT_THROW((void)j.dump(), nlohmann::json::type_error);  // what the default does
-  EXPECT_EQ(dump_json_text(j), "{\"id\":\"a\xEF\xBF\xBD" "b\"}");
+  EXPECT_EQ(dump_json_text(j),
+            "{\"id\":\"a\xEF\xBF\xBD"
+            "b\"}");
 }
 
 TEST(JsonText, Utf8Check) {
   EXPECT_TRUE(is_valid_utf8(""));
   EXPECT_TRUE(is_valid_utf8("plain ascii"));
-  EXPECT_TRUE(is_valid_utf8("\xC3\xA9"));              // é
-  EXPECT_TRUE(is_valid_utf8("\xE2\x82\xAC"));          // €
-  EXPECT_TRUE(is_valid_utf8("\xF0\x9F\x90\x8D"));      // 🐍, 4 bytes
-  EXPECT_TRUE(is_valid_utf8("\xF4\x8F\xBF\xBF"));      // U+10FFFF
+  EXPECT_TRUE(is_valid_utf8("\xC3\xA9"));          // é
+  EXPECT_TRUE(is_valid_utf8("\xE2\x82\xAC"));      // €
+  EXPECT_TRUE(is_valid_utf8("\xF0\x9F\x90\x8D"));  // 🐍, 4 bytes
+  EXPECT_TRUE(is_valid_utf8("\xF4\x8F\xBF\xBF"));  // U+10FFFF
   EXPECT_FALSE(is_valid_utf8("\xFF"));
-  EXPECT_FALSE(is_valid_utf8("\xC3\x28"));             // bad continuation
-  EXPECT_FALSE(is_valid_utf8("\xC0\xAF"));             // overlong '/'
-  EXPECT_FALSE(is_valid_utf8("\xE0\x80\xAF"));         // overlong, 3 bytes
-  EXPECT_FALSE(is_valid_utf8("\xED\xA0\x80"));         // surrogate U+D800
-  EXPECT_FALSE(is_valid_utf8("\xF4\x90\x80\x80"));     // above U+10FFFF
-  EXPECT_FALSE(is_valid_utf8("\xE2\x82"));             // truncated
+  EXPECT_FALSE(is_valid_utf8("\xC3\x28"));          // bad continuation
+  EXPECT_FALSE(is_valid_utf8("\xC0\xAF"));          // overlong '/'
+  EXPECT_FALSE(is_valid_utf8("\xE0\x80\xAF"));      // overlong, 3 bytes
+  EXPECT_FALSE(is_valid_utf8("\xED\xA0\x80"));      // surrogate U+D800
+  EXPECT_FALSE(is_valid_utf8("\xF4\x90\x80\x80"));  // above U+10FFFF
+  EXPECT_FALSE(is_valid_utf8("\xE2\x82"));          // truncated
 }
 
 TEST(JsonText, InvalidBytesBecomeReplacementCharactersAndParseErrorsAreUtf8) {
-  EXPECT_EQ(to_valid_utf8("a\xFF" "b"), "a\xEF\xBF\xBD" "b");
+  EXPECT_EQ(to_valid_utf8("a\xFF"
+                          "b"),
+            "a\xEF\xBF\xBD"
+            "b");
   EXPECT_EQ(to_valid_utf8("\xC3\xA9"), "\xC3\xA9");
   EXPECT_EQ(to_valid_utf8("\xE2\x82"), "\xEF\xBF\xBD\xEF\xBF\xBD");  // truncated: each byte replaced
   // nlohmann quotes the offending input in its message; the error must still be UTF-8, so any

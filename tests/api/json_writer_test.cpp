@@ -18,14 +18,36 @@ namespace {
 // Doubles that exercise every branch of nlohmann's number format: integers ("59.0"), small and
 // large exponents ("1e-06", "1e+300"), negative zero, subnormals, NaN and the infinities (null).
 std::vector<double> awkward_doubles() {
-  return {0.0, -0.0, 59.0, 1e-6, 1e-5, 0.1, 1.0 / 3, 123456789012345.0, 1e15, 1e16, 1e17, 1e300, -2.5e-308,
-          std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(),
-          std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+  return {0.0,
+          -0.0,
+          59.0,
+          1e-6,
+          1e-5,
+          0.1,
+          1.0 / 3,
+          123456789012345.0,
+          1e15,
+          1e16,
+          1e17,
+          1e300,
+          -2.5e-308,
+          std::numeric_limits<double>::denorm_min(),
+          std::numeric_limits<double>::max(),
+          std::numeric_limits<double>::quiet_NaN(),
+          std::numeric_limits<double>::infinity(),
           -std::numeric_limits<double>::infinity()};
 }
 std::vector<std::string> awkward_strings() {
-  return {"", "plain", "with \"quotes\" and \\ back", "tab\tnew\nline\r", std::string("nul\0byte", 8), "\x01\x1f\x7f",
-          "é ü 雪 🐍", "bad \xff utf8 \xc3", "/slash/", "\xed\xa0\x80 surrogate"};
+  return {"",
+          "plain",
+          "with \"quotes\" and \\ back",
+          "tab\tnew\nline\r",
+          std::string("nul\0byte", 8),
+          "\x01\x1f\x7f",
+          "é ü 雪 🐍",
+          "bad \xff utf8 \xc3",
+          "/slash/",
+          "\xed\xa0\x80 surrogate"};
 }
 }  // namespace
 

@@ -6,7 +6,8 @@
 using namespace eelab::api;
 
 TEST(Problem, InvalidFieldsDocument) {
-  const Problem p = invalid_fields({{"gait.alpha_deg", 500, "-180 <= alpha_deg <= 180"}, {"snake.links", 1, "2 <= links <= 200"}});
+  const Problem p =
+      invalid_fields({{"gait.alpha_deg", 500, "-180 <= alpha_deg <= 180"}, {"snake.links", 1, "2 <= links <= 200"}});
   const auto j = p.to_json();
   EXPECT_EQ(j["status"], 422);
   EXPECT_EQ(j["type"], "/problems/invalid-fields");

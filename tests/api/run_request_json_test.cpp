@@ -58,13 +58,15 @@ TEST(RunRequest, RovDefaultsAreThePapersSetUp) {
 }
 
 TEST(RunRequest, NormalizedRequestRoundTrips) {
-  for (const json& req : {json{{"robot", "snake"}, {"gait", {{"pattern", "eel"}, {"alpha_deg", 33.3}}}},
-                          json{{"robot", "rov"}, {"thrust", {{"tau", {5000, 0, 0, 0, 0, 1}}}}},
-                          json{{"snake", {{"links", 4}}}, {"gait", {{"pattern", "custom"}, {"profile", {1, 0.5, 0.25}}}}}}) {
+  for (const json& req :
+       {json{{"robot", "snake"}, {"gait", {{"pattern", "eel"}, {"alpha_deg", 33.3}}}},
+        json{{"robot", "rov"}, {"thrust", {{"tau", {5000, 0, 0, 0, 0, 1}}}}},
+        json{{"snake", {{"links", 4}}}, {"gait", {{"pattern", "custom"}, {"profile", {1, 0.5, 0.25}}}}}}) {
     const json norm = normalized_request(parse_run_request(req));
     EXPECT_EQ(normalized_request(parse_run_request(norm)), norm);
     // Values given are kept exactly (no degree/radian round trip).
-    if (req.contains("gait") && req["gait"].contains("alpha_deg")) EXPECT_EQ(norm["gait"]["alpha_deg"], req["gait"]["alpha_deg"]);
+    if (req.contains("gait") && req["gait"].contains("alpha_deg"))
+      EXPECT_EQ(norm["gait"]["alpha_deg"], req["gait"]["alpha_deg"]);
   }
 }
 
@@ -139,7 +141,8 @@ TEST(RunRequest, UnknownFieldsAreErrorsNotIgnored) {
 }
 
 TEST(RunRequest, EveryBadFieldIsListed) {
-  const Problem p = problem_for({{"snake", {{"links", 0}, {"kp", -1}}}, {"gait", {{"alpha_deg", 999}}}, {"stop", {{"distance_m", -4}}}});
+  const Problem p = problem_for(
+      {{"snake", {{"links", 0}, {"kp", -1}}}, {"gait", {{"alpha_deg", 999}}}, {"stop", {{"distance_m", -4}}}});
   EXPECT_EQ(p.errors.size(), 4u) << p.to_json().dump();
   const json doc = p.to_json();
   EXPECT_EQ(doc["status"], 422);
@@ -149,10 +152,12 @@ TEST(RunRequest, EveryBadFieldIsListed) {
 
 TEST(RunRequest, CustomProfileNeedsOneValuePerJoint) {
   EXPECT_NE(error_for(problem_for({{"gait", {{"pattern", "custom"}}}}), "gait.profile"), nullptr);
-  EXPECT_NE(error_for(problem_for({{"snake", {{"links", 5}}}, {"gait", {{"pattern", "custom"}, {"profile", {1, 1}}}}}), "gait.profile"),
+  EXPECT_NE(error_for(problem_for({{"snake", {{"links", 5}}}, {"gait", {{"pattern", "custom"}, {"profile", {1, 1}}}}}),
+                      "gait.profile"),
             nullptr);
   EXPECT_NE(error_for(problem_for({{"gait", {{"pattern", "lateral"}, {"profile", {1}}}}}), "gait.profile"), nullptr);
-  const RunSpec s = parse_run_request({{"snake", {{"links", 3}}}, {"gait", {{"pattern", "custom"}, {"profile", {0.5, 1}}}}});
+  const RunSpec s =
+      parse_run_request({{"snake", {{"links", 3}}}, {"gait", {{"pattern", "custom"}, {"profile", {0.5, 1}}}}});
   EXPECT_EQ(s.snake.gait.profile, (std::vector<double>{0.5, 1}));
 }
 
@@ -184,8 +189,12 @@ TEST(RunRequest, MalformedJsonIs400) {
 
 TEST(RunRequest, MissionSectionIsValidatedAndNormalized) {
   // Every bad mission field is named with its value and limit.
-  const Problem p = problem_for({{"mission", {{"battery_wh", 0}, {"hotel_w", -1}, {"propulsion_efficiency", 1.5},
-                                              {"regeneration", "yes"}, {"voltage", 12}}}});
+  const Problem p = problem_for({{"mission",
+                                  {{"battery_wh", 0},
+                                   {"hotel_w", -1},
+                                   {"propulsion_efficiency", 1.5},
+                                   {"regeneration", "yes"},
+                                   {"voltage", 12}}}});
   EXPECT_EQ(p.status, 422);
   ASSERT_EQ(p.errors.size(), 5u) << p.to_json().dump();
   EXPECT_EQ(error_for(p, "mission.battery_wh")->value, 0);
@@ -196,15 +205,16 @@ TEST(RunRequest, MissionSectionIsValidatedAndNormalized) {
   EXPECT_EQ(error_for(p, "mission.regeneration")->limit, "must be true or false");
   EXPECT_EQ(error_for(p, "mission.voltage")->limit, "unknown field");
   EXPECT_NE(error_for(problem_for({{"mission", 3}}), "mission"), nullptr);
-  EXPECT_NE(error_for(problem_for({{"mission", {{"propulsion_efficiency", 0}}}}), "mission.propulsion_efficiency"), nullptr);
+  EXPECT_NE(error_for(problem_for({{"mission", {{"propulsion_efficiency", 0}}}}), "mission.propulsion_efficiency"),
+            nullptr);
 
   // Absent: no mission in the normalized request (hashes of existing runs are unchanged).
   EXPECT_FALSE(normalized_request(parse_run_request(json::object())).contains("mission"));
   // Present: every field written back, defaults filled in, and the hash differs.
   const RunSpec spec = parse_run_request({{"mission", {{"hotel_w", 12}}}});
   const json n = normalized_request(spec);
-  EXPECT_EQ(n["mission"], (json{{"battery_wh", 100.0}, {"hotel_w", 12.0}, {"propulsion_efficiency", 0.5},
-                                {"regeneration", false}}));
+  EXPECT_EQ(n["mission"],
+            (json{{"battery_wh", 100.0}, {"hotel_w", 12.0}, {"propulsion_efficiency", 0.5}, {"regeneration", false}}));
   EXPECT_EQ(normalized_request(parse_run_request(n)), n);
   EXPECT_NE(request_hash(spec), request_hash(parse_run_request(json::object())));
 }

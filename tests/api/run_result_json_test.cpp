@@ -13,13 +13,30 @@ using namespace eelab::api;
 using nlohmann::json;
 
 TEST(RunResultJson, SnakeDocumentHasEveryField) {
-  RunSpec spec = parse_run_request({{"snake", {{"links", 3}}}, {"stop", {{"distance_m", 0.2}}}, {"solver", {{"rtol", 1e-6}}}});
+  RunSpec spec =
+      parse_run_request({{"snake", {{"links", 3}}}, {"stop", {{"distance_m", 0.2}}}, {"solver", {{"rtol", 1e-6}}}});
   const RunResult r = simulate(spec);
   const auto j = result_json(spec, r);
-  for (const char* k : {"status", "reached", "message", "time_s", "distance_m", "energy_j", "energy_abs_j",
-                        "energy_positive_j", "cot", "mean_power_w", "mean_speed_m_s", "max_speed_m_s",
-                        "energy_balance_residual", "solver", "final", "version", "cycle_energy_j", "cycle_power_w",
-                        "per_joint_energy_j", "request_hash"})
+  for (const char* k : {"status",
+                        "reached",
+                        "message",
+                        "time_s",
+                        "distance_m",
+                        "energy_j",
+                        "energy_abs_j",
+                        "energy_positive_j",
+                        "cot",
+                        "mean_power_w",
+                        "mean_speed_m_s",
+                        "max_speed_m_s",
+                        "energy_balance_residual",
+                        "solver",
+                        "final",
+                        "version",
+                        "cycle_energy_j",
+                        "cycle_power_w",
+                        "per_joint_energy_j",
+                        "request_hash"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["status"], "completed");
   EXPECT_EQ(j["per_joint_energy_j"].size(), 2u);
@@ -39,7 +56,8 @@ TEST(RunResultJson, RovDocumentAndCsv) {
   std::ostringstream csv;
   write_samples_csv(csv, r.samples);
   const std::string text = csv.str();
-  EXPECT_EQ(text.substr(0, text.find('\n')), "t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,speed_m_s,power_w,energy_j,distance_m");
+  EXPECT_EQ(text.substr(0, text.find('\n')),
+            "t_s,x_m,y_m,z_m,roll_deg,pitch_deg,yaw_deg,speed_m_s,power_w,energy_j,distance_m");
   EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), r.samples.size() + 1);
 }
 
@@ -48,9 +66,12 @@ TEST(RunResultJson, EnduranceFollowsTheIssueFormulaFromTheDocumentsOwnFields) {
   // e_h = hotel_w / mean_speed_m_s, range = battery_wh * 3600 / (e_p + e_h), endurance = range / v.
   // Computed here from the result document's own numbers, not from sim/mission.
   for (const bool regen : {false, true}) {
-    const json mission = {{"battery_wh", 80}, {"hotel_w", 3.5}, {"propulsion_efficiency", 0.4}, {"regeneration", regen}};
-    const RunSpec spec = parse_run_request({{"snake", {{"links", 4}}}, {"stop", {{"distance_m", 0.3}}},
-                                            {"solver", {{"rtol", 1e-6}}}, {"output", {{"rate_hz", 0}}},
+    const json mission = {
+        {"battery_wh", 80}, {"hotel_w", 3.5}, {"propulsion_efficiency", 0.4}, {"regeneration", regen}};
+    const RunSpec spec = parse_run_request({{"snake", {{"links", 4}}},
+                                            {"stop", {{"distance_m", 0.3}}},
+                                            {"solver", {{"rtol", 1e-6}}},
+                                            {"output", {{"rate_hz", 0}}},
                                             {"mission", mission}});
     const json j = result_json(spec, simulate(spec));
     ASSERT_EQ(j["status"], "completed");
@@ -68,6 +89,7 @@ TEST(RunResultJson, EnduranceFollowsTheIssueFormulaFromTheDocumentsOwnFields) {
     EXPECT_NEAR(e["hotel_share"].get<double>(), eh / (ep + eh), 1e-12);
   }
   // Without a mission there is no endurance.
-  const RunSpec plain = parse_run_request({{"snake", {{"links", 3}}}, {"stop", {{"distance_m", 0.2}}}, {"solver", {{"rtol", 1e-6}}}});
+  const RunSpec plain =
+      parse_run_request({{"snake", {{"links", 3}}}, {"stop", {{"distance_m", 0.2}}}, {"solver", {{"rtol", 1e-6}}}});
   EXPECT_FALSE(result_json(plain, simulate(plain)).contains("endurance"));
 }

@@ -64,7 +64,8 @@ TEST(CliSimulate, RunsFromStdinAndPrintsOneResult) {
 
 TEST(CliSimulate, SetOverridesAndSamplesCsv) {
   const fs::path csv = fs::temp_directory_path() / ("eelab-cli-samples-" + std::to_string(::getpid()) + ".csv");
-  const auto o = run("simulate --preset rov --set thrust.tau[0]=4000 --set stop.distance_m=0.5 --samples " + csv.string());
+  const auto o =
+      run("simulate --preset rov --set thrust.tau[0]=4000 --set stop.distance_m=0.5 --samples " + csv.string());
   ASSERT_EQ(o.code, 0) << o.err;
   const json r = json::parse(o.out);
   EXPECT_GT(r["per_dof_energy_j"][0].get<double>(), 0.0);
@@ -83,11 +84,11 @@ TEST(CliSimulate, PrintRequestShowsDefaults) {
 }
 
 TEST(CliSimulate, EachClassOfBadInputExitsTwoWithAProblem) {
-  expect_problem(run("simulate -", "{\"robot\": "), 400);                                   // malformed JSON
+  expect_problem(run("simulate -", "{\"robot\": "), 400);                                       // malformed JSON
   expect_problem(run("simulate -", R"({"gait": {"alpha_deg": 500}})"), 422, "gait.alpha_deg");  // range
-  expect_problem(run("simulate -", R"({"snake": {"links": "ten"}})"), 422, "snake.links");     // type
+  expect_problem(run("simulate -", R"({"snake": {"links": "ten"}})"), 422, "snake.links");      // type
   expect_problem(run("simulate -", R"({"gait": {"alpah_deg": 30}})"), 422, "gait.alpah_deg");   // unknown field
-  expect_problem(run("simulate -", R"({"robot": "rov", "gait": {}})"), 422, "gait");           // other robot's section
+  expect_problem(run("simulate -", R"({"robot": "rov", "gait": {}})"), 422, "gait");            // other robot's section
   expect_problem(run("simulate -", R"({"solver": {"rtol": 0}})"), 422, "solver.rtol");
   expect_problem(run("simulate -", R"({"stop": {"distance_m": -1}})"), 422, "stop.distance_m");
   expect_problem(run("simulate --preset snake --set gait.omega_deg_s=0"), 422, "gait.omega_deg_s");
@@ -100,11 +101,11 @@ TEST(CliSimulate, EachClassOfBadInputExitsTwoWithAProblem) {
 
 // Issue 11: input that used to throw past the CLI (std::terminate, exit by SIGABRT) is a problem.
 TEST(CliSimulate, HostileInputIsAProblemNotAnAbort) {
-  expect_problem(run("simulate -", "{\"tags\": [\"\xC3\x28\"]}"), 400);                         // invalid UTF-8
-  expect_problem(run("simulate -", std::string(200000, '[') + std::string(200000, ']')), 400);  // depth
-  expect_problem(run("simulate -", R"({"snake": {"kp": 1e400}})"), 400);                        // out of range
+  expect_problem(run("simulate -", "{\"tags\": [\"\xC3\x28\"]}"), 400);                           // invalid UTF-8
+  expect_problem(run("simulate -", std::string(200000, '[') + std::string(200000, ']')), 400);    // depth
+  expect_problem(run("simulate -", R"({"snake": {"kp": 1e400}})"), 400);                          // out of range
   expect_problem(run("simulate --preset snake --set 'gait.pattern=\xFF'"), 422, "gait.pattern");  // echoed bytes
-  expect_problem(run("simulate --preset rov --set 'thrust.tau[200000000]=1'"), 400);           // index bound
+  expect_problem(run("simulate --preset rov --set 'thrust.tau[200000000]=1'"), 400);              // index bound
 }
 
 TEST(CliSimulate, VersionAndHelp) {

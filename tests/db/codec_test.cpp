@@ -50,7 +50,8 @@ TEST(PackedDoubles, LittleEndianAndBitExact) {
   EXPECT_EQ(bytes[0], 0x00);
   const auto back = unpack_doubles(bytes.data(), bytes.size());
   ASSERT_EQ(back.size(), v.size());
-  for (std::size_t i = 0; i < v.size(); ++i) EXPECT_EQ(std::bit_cast<std::uint64_t>(back[i]), std::bit_cast<std::uint64_t>(v[i]));
+  for (std::size_t i = 0; i < v.size(); ++i)
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(back[i]), std::bit_cast<std::uint64_t>(v[i]));
 }
 
 TEST(Cursor, RoundTripsAndChecksTheSort) {
@@ -88,7 +89,8 @@ TEST(QueryPlan, OnlyWhitelistedTextReachesSql) {
     EXPECT_EQ(cond.find("50"), std::string::npos) << cond;
   }
   std::size_t placeholders = 0;
-  for (const auto& cond : plan.conditions) placeholders += static_cast<std::size_t>(std::count(cond.begin(), cond.end(), '?'));
+  for (const auto& cond : plan.conditions)
+    placeholders += static_cast<std::size_t>(std::count(cond.begin(), cond.end(), '?'));
   EXPECT_EQ(placeholders, plan.binds.size());
   EXPECT_EQ(like_substring("50%_\\"), "%50\\%\\_\\\\%");
 }

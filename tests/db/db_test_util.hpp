@@ -45,13 +45,17 @@ inline void write_bytes(const std::string& path, const std::string& bytes) {
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
-inline nlohmann::json snake_request(std::int64_t links = 10, const std::string& pattern = "lateral",
-                                    double alpha = 30, double omega = 120, double delta = 40, double gamma = 0,
+inline nlohmann::json snake_request(std::int64_t links = 10, const std::string& pattern = "lateral", double alpha = 30,
+                                    double omega = 120, double delta = 40, double gamma = 0,
                                     const std::string& method = "bdf", double rtol = 1e-8) {
   return {{"robot", "snake"},
           {"snake", {{"links", links}, {"link_length_m", 0.28}, {"kp", 200.0}}},
           {"gait",
-           {{"pattern", pattern}, {"alpha_deg", alpha}, {"omega_deg_s", omega}, {"delta_deg", delta}, {"gamma_deg", gamma}}},
+           {{"pattern", pattern},
+            {"alpha_deg", alpha},
+            {"omega_deg_s", omega},
+            {"delta_deg", delta},
+            {"gamma_deg", gamma}}},
           {"solver", {{"method", method}, {"rtol", rtol}, {"atol", 1e-8}}},
           {"stop", {{"distance_m", 4.0}, {"metric", "euclidean"}, {"max_time_s", 1000.0}}},
           {"output", {{"rate_hz", 50.0}}}};
@@ -64,8 +68,8 @@ inline nlohmann::json rov_request(double tau_x = 2000, const std::string& method
           {"stop", {{"distance_m", 4.0}, {"metric", "rise"}, {"max_time_s", 600.0}}}};
 }
 
-inline nlohmann::json result_doc(double distance, double time, double energy, std::optional<double> cot,
-                                 double power, double speed, double residual, const std::string& status = "completed") {
+inline nlohmann::json result_doc(double distance, double time, double energy, std::optional<double> cot, double power,
+                                 double speed, double residual, const std::string& status = "completed") {
   nlohmann::json j = {{"status", status},
                       {"distance_m", distance},
                       {"time_s", time},

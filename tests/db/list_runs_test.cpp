@@ -75,7 +75,8 @@ class ListRuns : public ::testing::Test {
         const double alpha = 20 + 5 * pick(5), omega = std::round(uni(60, 180) * 10) / 10, delta = 40 + pick(3) * 10,
                      gamma = pick(4) == 0 ? 5.0 : 0.0;
         req = snake_request(*r.links, *r.pattern, alpha, omega, delta, gamma, method, rtol);
-        r.num["alpha_deg"] = alpha, r.num["omega_deg_s"] = omega, r.num["delta_deg"] = delta, r.num["gamma_deg"] = gamma;
+        r.num["alpha_deg"] = alpha, r.num["omega_deg_s"] = omega, r.num["delta_deg"] = delta,
+        r.num["gamma_deg"] = gamma;
         r.num["tau_x_n"] = std::nullopt;
       } else {
         const double tau = 1000.0 * (1 + pick(3));
@@ -96,20 +97,22 @@ class ListRuns : public ::testing::Test {
       else if (s < 3) r.sweep_id = sweep_b_;
       // Every tenth run shares the previous run's millisecond: ties in created_at.
       times[static_cast<std::size_t>(i)] =
-          (i % 10 == 5) ? times[static_cast<std::size_t>(i - 1)] : base + std::chrono::seconds(60 * i) + std::chrono::milliseconds(pick(1000));
+          (i % 10 == 5) ? times[static_cast<std::size_t>(i - 1)]
+                        : base + std::chrono::seconds(60 * i) + std::chrono::milliseconds(pick(1000));
       NewRun in = new_run(req, r.tags, r.note);
       in.sweep_id = r.sweep_id;
       in.created_at = times[static_cast<std::size_t>(i)];
       r.created_at = format_utc(*in.created_at);
       created.push_back(store_->submit_run(std::move(in)));
     }
-    for (int i = 0; i < kRuns; ++i) refs[static_cast<std::size_t>(i)].id = created[static_cast<std::size_t>(i)].get().id;
+    for (int i = 0; i < kRuns; ++i)
+      refs[static_cast<std::size_t>(i)].id = created[static_cast<std::size_t>(i)].get().id;
 
     std::vector<std::future<void>> writes;
     for (int i = 0; i < kRuns; ++i) {
       Ref& r = refs[static_cast<std::size_t>(i)];
-      for (const char* f : {"distance_m", "time_s", "energy_j", "cot", "mean_power_w", "mean_speed_m_s",
-                            "energy_balance_residual"})
+      for (const char* f :
+           {"distance_m", "time_s", "energy_j", "cot", "mean_power_w", "mean_speed_m_s", "energy_balance_residual"})
         r.num[f] = std::nullopt;
       const int s = pick(20);
       if (s < 2) {
@@ -124,14 +127,18 @@ class ListRuns : public ::testing::Test {
         continue;
       }
       FinishRun fin;
-      fin.status = s < 15 ? RunState::completed : s < 17 ? RunState::time_limit : s < 19 ? RunState::diverged : RunState::failed;
+      fin.status = s < 15   ? RunState::completed
+                   : s < 17 ? RunState::time_limit
+                   : s < 19 ? RunState::diverged
+                            : RunState::failed;
       r.status = to_string(fin.status);
       const double t = std::round(uni(2, 60) * 1000) / 1000;
       fin.finished_at = started + std::chrono::milliseconds(static_cast<long>(t * 1000));
       r.finished_at = format_utc(*fin.finished_at);
       if (fin.status != RunState::failed) {
         const double distance = fin.status == RunState::completed ? 4.0 : uni(0, 4);
-        const std::optional<double> cot = pick(20) == 0 ? std::nullopt : std::optional<double>(std::round(uni(0, 1) * 200) / 200);
+        const std::optional<double> cot =
+            pick(20) == 0 ? std::nullopt : std::optional<double>(std::round(uni(0, 1) * 200) / 200);
         const double energy = uni(1, 10000), power = energy / t, speed = std::round(uni(0.05, 1.5) * 100) / 100,
                      residual = uni(0, 1e-6);
         fin.result_json = result_doc(distance, t, energy, cot, power, speed, residual, r.status).dump();
@@ -306,7 +313,13 @@ void ListRuns::TagAndFreeText() {
   t.text = "50%_";  // % and _ are literal, not wildcards
   check(t, [&](const Ref& r) { return has(r, "50%_"); });
   EXPECT_GT(store_->list_runs(t).total, 0);
-  EXPECT_LT(store_->list_runs(t).total, store_->list_runs([] { RunQuery x; x.text = "50"; return x; }()).total);
+  EXPECT_LT(store_->list_runs(t).total, store_
+                                            ->list_runs([] {
+                                              RunQuery x;
+                                              x.text = "50";
+                                              return x;
+                                            }())
+                                            .total);
 }
 
 void ListRuns::CreatedWindowAndSweep() {

@@ -78,7 +78,8 @@ TEST_F(SqliteStoreTest, CreateGetFinishRoundTripKeepsDocumentsByteIdentical) {
   EXPECT_EQ(store->get_run(made.id)->started_at, "2024-05-01T10:00:02.125Z");
 
   // Pretty-printed with a trailing newline: stored as given, not re-serialized.
-  const std::string result = result_doc(4.0, 7.5885, 20.8373, 0.0804946865668708, 2.7459, 0.52711, 3.37e-08).dump(3) + "\n";
+  const std::string result =
+      result_doc(4.0, 7.5885, 20.8373, 0.0804946865668708, 2.7459, 0.52711, 3.37e-08).dump(3) + "\n";
   FinishRun fin;
   fin.status = RunState::completed;
   fin.result_json = result;
@@ -119,14 +120,18 @@ TEST_F(SqliteStoreTest, RovSummaryAndIdsAreTimeOrdered) {
 TEST_F(SqliteStoreTest, SamplesRoundTripBitExact) {
   const auto run = store->create_run(new_run(snake_request()));
   SampleTable t;
-  t.columns = {"t_s", "x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad", "speed_m_s", "power_w", "energy_j", "distance_m"};
+  t.columns = {"t_s",     "x_m",       "y_m",     "z_m",      "roll_rad",  "pitch_rad",
+               "yaw_rad", "speed_m_s", "power_w", "energy_j", "distance_m"};
   std::uint64_t x = 0x9E3779B97F4A7C15ull;
   for (int i = 0; i < 2000 * 11; ++i) {
     x ^= x << 13, x ^= x >> 7, x ^= x << 17;
     t.values.push_back(std::bit_cast<double>((x & 0x800FFFFFFFFFFFFFull) | (0x3F0ull << 52)));  // varied doubles
   }
-  const double specials[] = {-0.0, std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(),
-                             std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+  const double specials[] = {-0.0,
+                             std::numeric_limits<double>::denorm_min(),
+                             std::numeric_limits<double>::max(),
+                             std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity(),
                              std::bit_cast<double>(0x7FF8000000ABCDEFull)};  // a NaN with a payload
   for (std::size_t i = 0; i < std::size(specials); ++i) t.values[i * 13] = specials[i];
   FinishRun fin;
@@ -219,7 +224,8 @@ TEST_F(SqliteStoreTest, DeleteCascadesToDocumentsTagsAndSamples) {
   store->flush();
   for (const char* table : {"run_documents", "run_tags", "samples"}) {
     EXPECT_EQ(raw_count(std::string("SELECT count(*) FROM ") + table + " WHERE run_id = '" + run.id + "'"), 0) << table;
-    EXPECT_GE(raw_count(std::string("SELECT count(*) FROM ") + table + " WHERE run_id = '" + keep.id + "'"), 1) << table;
+    EXPECT_GE(raw_count(std::string("SELECT count(*) FROM ") + table + " WHERE run_id = '" + keep.id + "'"), 1)
+        << table;
   }
   EXPECT_TRUE(store->get_samples(keep.id));
 }

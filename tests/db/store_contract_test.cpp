@@ -240,7 +240,8 @@ TEST_P(StoreContract, CreateGetRunningFinishRoundTrip) {
   EXPECT_EQ(got->status, RunState::running);
   EXPECT_EQ(got->started_at, "2024-05-01T10:00:02.125Z");
 
-  const std::string result = result_doc(4.0, 7.5885, 20.8373, 0.0804946865668708, 2.7459, 0.52711, 3.37e-08).dump(3) + "\n";
+  const std::string result =
+      result_doc(4.0, 7.5885, 20.8373, 0.0804946865668708, 2.7459, 0.52711, 3.37e-08).dump(3) + "\n";
   FinishRun fin;
   fin.status = RunState::completed;
   fin.result_json = result;
@@ -340,7 +341,8 @@ TEST_P(StoreContract, ResultAndRequestDocumentsAreByteIdentical) {
 TEST_P(StoreContract, SamplesRoundTripBitExact) {
   const auto run = make(snake_request());
   SampleTable t;
-  t.columns = {"t_s", "x_m", "y_m", "z_m", "roll_rad", "pitch_rad", "yaw_rad", "speed_m_s", "power_w", "energy_j", "distance_m"};
+  t.columns = {"t_s",     "x_m",       "y_m",     "z_m",      "roll_rad",  "pitch_rad",
+               "yaw_rad", "speed_m_s", "power_w", "energy_j", "distance_m"};
   std::uint64_t x = 0x9E3779B97F4A7C15ull;  // xorshift64: every bit pattern class, deterministic
   for (int i = 0; i < 1500 * 11; ++i) {
     x ^= x << 13, x ^= x >> 7, x ^= x << 17;
@@ -705,7 +707,7 @@ TEST_P(StoreContract, ProgressIsShownWhileRunningAndDropped) {
   EXPECT_EQ(r->progress->distance_m, 0.75);
   EXPECT_EQ(r->progress->energy_j, 6.25);
   EXPECT_EQ(r->progress->fraction, 0.25);
-  EXPECT_FALSE(store->get_run(other.id)->progress);  // never reported
+  EXPECT_FALSE(store->get_run(other.id)->progress);                 // never reported
   store->update_progress(run.id, RunProgress{3.0, 1.0, 7.0, 0.5});  // replaces
   EXPECT_EQ(store->get_run(run.id)->progress->fraction, 0.5);
   RunQuery q;
@@ -868,8 +870,8 @@ TEST_P(StoreContract, SweepCountsAddAtomicallyFromSeveralThreads) {
   EXPECT_EQ(errors.load(), 0);
   const auto got = store->get_sweep(sw.id);
   ASSERT_TRUE(got);
-  EXPECT_EQ(got->done, kThreads * kPerThread);         // 200 adds of 1
-  EXPECT_EQ(got->failed, kThreads * (kPerThread / 5)); // i = 0, 5, ..., 45: 10 per thread
+  EXPECT_EQ(got->done, kThreads * kPerThread);          // 200 adds of 1
+  EXPECT_EQ(got->failed, kThreads * (kPerThread / 5));  // i = 0, 5, ..., 45: 10 per thread
   EXPECT_EQ(got->status, SweepState::running);
   EXPECT_EQ(got->total, 1000);
 }
@@ -904,12 +906,12 @@ struct Ref {
 // The sortable and range fields as db/store.hpp's users know them (written out here, not read
 // from the store; the test checks the store's whitelist against them).
 const std::vector<std::string> kSortFields = {
-    "id", "created_at", "started_at", "finished_at", "links", "alpha_deg", "omega_deg_s", "delta_deg", "gamma_deg",
-    "tau_x_n", "rtol", "distance_m", "time_s", "energy_j", "cot", "mean_power_w", "mean_speed_m_s",
-    "energy_balance_residual"};
+    "id",          "created_at", "started_at", "finished_at",  "links",          "alpha_deg",
+    "omega_deg_s", "delta_deg",  "gamma_deg",  "tau_x_n",      "rtol",           "distance_m",
+    "time_s",      "energy_j",   "cot",        "mean_power_w", "mean_speed_m_s", "energy_balance_residual"};
 const std::vector<std::string> kRangeFields(kSortFields.begin() + 4, kSortFields.end());
-const std::vector<std::string> kResultFields = {"distance_m", "time_s", "energy_j", "cot", "mean_power_w",
-                                                "mean_speed_m_s", "energy_balance_residual"};
+const std::vector<std::string> kResultFields = {
+    "distance_m", "time_s", "energy_j", "cot", "mean_power_w", "mean_speed_m_s", "energy_balance_residual"};
 
 std::string lower(std::string s) {
   for (auto& c : s)
@@ -922,7 +924,9 @@ bool has_text(const Ref& r, const std::string& needle) {
     if (lower(tag).find(lower(needle)) != std::string::npos) return true;
   return false;
 }
-bool has_tag(const Ref& r, const std::string& tag) { return std::find(r.tags.begin(), r.tags.end(), tag) != r.tags.end(); }
+bool has_tag(const Ref& r, const std::string& tag) {
+  return std::find(r.tags.begin(), r.tags.end(), tag) != r.tags.end();
+}
 
 // A data set of `n` runs with every kind of NULL and many ties; its reference rows in `refs`.
 struct Corpus {
@@ -982,8 +986,9 @@ Corpus seed(Store& store, int n, std::uint64_t rng_seed) {
     if (s < 2) r.sweep_id = c.sweep_a;
     else if (s < 3) r.sweep_id = c.sweep_b;
     // Every fifth run shares the previous run's millisecond: ties in created_at (broken by id).
-    times[static_cast<std::size_t>(i)] = (i % 5 == 3) ? times[static_cast<std::size_t>(i - 1)]
-                                                      : c.base + std::chrono::seconds(60 * i) + std::chrono::milliseconds(pick(1000));
+    times[static_cast<std::size_t>(i)] =
+        (i % 5 == 3) ? times[static_cast<std::size_t>(i - 1)]
+                     : c.base + std::chrono::seconds(60 * i) + std::chrono::milliseconds(pick(1000));
     NewRun in = new_run(req, r.tags, r.note);
     in.sweep_id = r.sweep_id;
     in.created_at = times[static_cast<std::size_t>(i)];
@@ -1010,7 +1015,10 @@ Corpus seed(Store& store, int n, std::uint64_t rng_seed) {
       continue;
     }
     FinishRun fin;
-    fin.status = s < 14 ? RunState::completed : s < 16 ? RunState::time_limit : s < 18 ? RunState::diverged : RunState::failed;
+    fin.status = s < 14   ? RunState::completed
+                 : s < 16 ? RunState::time_limit
+                 : s < 18 ? RunState::diverged
+                          : RunState::failed;
     r.status = to_string(fin.status);
     const double t = 2 + pick(40) * 0.5;  // many ties
     fin.finished_at = started + std::chrono::milliseconds(static_cast<long>(t * 1000));
@@ -1137,36 +1145,44 @@ TEST_P(StoreContract, EveryFilterMatchesAReferenceFilter) {
   };
   RunQuery q;
   q.robot = "rov";
-  check(q, [](const Ref& r) { return r.robot == "rov"; }, "robot=rov");
+  check(
+      q, [](const Ref& r) { return r.robot == "rov"; }, "robot=rov");
   for (const char* st : {"queued", "running", "completed", "time_limit", "diverged", "failed"}) {
     RunQuery s;
     s.status = st;
     s.sort = "id";
-    check(s, [&](const Ref& r) { return r.status == st; }, std::string("status=") + st);
+    check(
+        s, [&](const Ref& r) { return r.status == st; }, std::string("status=") + st);
   }
   RunQuery links;
   links.links = 5;
-  check(links, [](const Ref& r) { return r.links == 5; }, "links=5");
+  check(
+      links, [](const Ref& r) { return r.links == 5; }, "links=5");
   RunQuery pattern;
   pattern.pattern = "eel";
   pattern.sort = "-alpha_deg";
-  check(pattern, [](const Ref& r) { return r.pattern == "eel"; }, "pattern=eel");
+  check(
+      pattern, [](const Ref& r) { return r.pattern == "eel"; }, "pattern=eel");
   RunQuery method;
   method.solver_method = "adams";
   method.robot = "snake";
-  check(method, [](const Ref& r) { return r.solver_method == "adams" && r.robot == "snake"; }, "solver_method+robot");
+  check(
+      method, [](const Ref& r) { return r.solver_method == "adams" && r.robot == "snake"; }, "solver_method+robot");
   RunQuery sweep;
   sweep.sweep_id = sweep_a;
   sweep.sort = "-energy_j";
-  check(sweep, [&](const Ref& r) { return r.sweep_id == sweep_a; }, "sweep_id");
+  check(
+      sweep, [&](const Ref& r) { return r.sweep_id == sweep_a; }, "sweep_id");
   RunQuery tag;
   tag.tag = "fig3";
-  check(tag, [](const Ref& r) { return has_tag(r, "fig3"); }, "tag=fig3");
+  check(
+      tag, [](const Ref& r) { return has_tag(r, "fig3"); }, "tag=fig3");
   RunQuery tag_case;  // exact: "baseline" is not "Baseline"
   tag_case.tag = "baseline";
   EXPECT_EQ(store->list_runs(tag_case).total, 0);
   tag_case.tag = "Baseline";
-  check(tag_case, [](const Ref& r) { return has_tag(r, "Baseline"); }, "tag=Baseline");
+  check(
+      tag_case, [](const Ref& r) { return has_tag(r, "Baseline"); }, "tag=Baseline");
   RunQuery tag_prefix;  // exact: "fig" is no tag
   tag_prefix.tag = "fig";
   EXPECT_EQ(store->list_runs(tag_prefix).total, 0);
@@ -1176,7 +1192,8 @@ TEST_P(StoreContract, EveryFilterMatchesAReferenceFilter) {
     RunQuery t;
     t.text = needle;
     t.sort = "id";
-    check(t, [&](const Ref& r) { return has_text(r, needle); }, "q=" + needle);
+    check(
+        t, [&](const Ref& r) { return has_text(r, needle); }, "q=" + needle);
   }
   RunQuery none_text;
   none_text.text = "no such words anywhere";
@@ -1193,19 +1210,26 @@ TEST_P(StoreContract, EveryFilterMatchesAReferenceFilter) {
     RunQuery both;
     both.ranges = {RangeFilter{f, lo, hi}};
     both.sort = f;
-    check(both, [&](const Ref& r) { return in_range(r.number(f), lo, hi); }, f + " in [lo, hi]");
+    check(
+        both, [&](const Ref& r) { return in_range(r.number(f), lo, hi); }, f + " in [lo, hi]");
     RunQuery min_only;
     min_only.ranges = {RangeFilter{f, hi, std::nullopt}};
-    check(min_only, [&](const Ref& r) { return in_range(r.number(f), hi, std::nullopt); }, f + "_min");
+    check(
+        min_only, [&](const Ref& r) { return in_range(r.number(f), hi, std::nullopt); }, f + "_min");
     RunQuery max_only;
     max_only.ranges = {RangeFilter{f, std::nullopt, lo}};
     max_only.sort = "-" + f;
-    check(max_only, [&](const Ref& r) { return in_range(r.number(f), std::nullopt, lo); }, f + "_max");
+    check(
+        max_only, [&](const Ref& r) { return in_range(r.number(f), std::nullopt, lo); }, f + "_max");
   }
   RunQuery two_ranges;
   two_ranges.ranges = {{"cot", std::nullopt, 0.5}, {"energy_j", 2000.0, std::nullopt}};
-  check(two_ranges, [](const Ref& r) { return in_range(r.num.at("cot"), std::nullopt, 0.5) && in_range(r.num.at("energy_j"), 2000, std::nullopt); },
-        "cot_max + energy_j_min");
+  check(
+      two_ranges,
+      [](const Ref& r) {
+        return in_range(r.num.at("cot"), std::nullopt, 0.5) && in_range(r.num.at("energy_j"), 2000, std::nullopt);
+      },
+      "cot_max + energy_j_min");
 
   // The creation window: both bounds strict. A bound equal to a run's created_at excludes it.
   const std::string lo = c.refs[30].created_at, hi = c.refs[120].created_at;
@@ -1213,16 +1237,19 @@ TEST_P(StoreContract, EveryFilterMatchesAReferenceFilter) {
   window.created_after = lo;
   window.created_before = hi;
   window.sort = "created_at";
-  check(window, [&](const Ref& r) { return r.created_at > lo && r.created_at < hi; }, "created window");
+  check(
+      window, [&](const Ref& r) { return r.created_at > lo && r.created_at < hi; }, "created window");
   RunQuery after;
   after.created_after = "2024-01-01T01:00:00+01:00";  // = 2024-01-01T00:00:00Z: excludes nothing after it
-  check(after, [&](const Ref& r) { return r.created_at > "2024-01-01T00:00:00.000Z"; }, "created_after with a zone");
+  check(
+      after, [&](const Ref& r) { return r.created_at > "2024-01-01T00:00:00.000Z"; }, "created_after with a zone");
   RunQuery before;
   before.created_before = "2024-01-01";
   EXPECT_EQ(store->list_runs(before).total, 0);  // every run is created at or after 2024-01-01T00:00Z
   RunQuery day;
   day.created_before = "2024-01-02";
-  check(day, [&](const Ref& r) { return r.created_at < "2024-01-02T00:00:00.000Z"; }, "created_before a date");
+  check(
+      day, [&](const Ref& r) { return r.created_at < "2024-01-02T00:00:00.000Z"; }, "created_before a date");
 
   // Combined: everything at once.
   RunQuery all;
@@ -1231,9 +1258,12 @@ TEST_P(StoreContract, EveryFilterMatchesAReferenceFilter) {
   all.text = "a";
   all.ranges = {{"time_s", 5.0, 15.0}};
   all.sort = "-mean_speed_m_s";
-  check(all, [](const Ref& r) {
-    return r.robot == "snake" && r.status == "completed" && has_text(r, "a") && in_range(r.num.at("time_s"), 5, 15);
-  }, "combined");
+  check(
+      all,
+      [](const Ref& r) {
+        return r.robot == "snake" && r.status == "completed" && has_text(r, "a") && in_range(r.num.at("time_s"), 5, 15);
+      },
+      "combined");
 
   // No match: an empty page without a cursor.
   RunQuery none;
@@ -1271,12 +1301,18 @@ TEST_P(StoreContract, ListedItemsCarryTheirSummaryAndDocumentsOnlyWhenAsked) {
       for (const auto& f : kRangeFields) {
         if (f == "links") continue;
         const std::map<std::string, std::optional<double>> got = {
-            {"alpha_deg", item.summary.alpha_deg}, {"omega_deg_s", item.summary.omega_deg_s},
-            {"delta_deg", item.summary.delta_deg}, {"gamma_deg", item.summary.gamma_deg},
-            {"tau_x_n", item.summary.tau_x_n}, {"rtol", item.summary.rtol},
-            {"distance_m", item.summary.distance_m}, {"time_s", item.summary.time_s},
-            {"energy_j", item.summary.energy_j}, {"cot", item.summary.cot},
-            {"mean_power_w", item.summary.mean_power_w}, {"mean_speed_m_s", item.summary.mean_speed_m_s},
+            {"alpha_deg", item.summary.alpha_deg},
+            {"omega_deg_s", item.summary.omega_deg_s},
+            {"delta_deg", item.summary.delta_deg},
+            {"gamma_deg", item.summary.gamma_deg},
+            {"tau_x_n", item.summary.tau_x_n},
+            {"rtol", item.summary.rtol},
+            {"distance_m", item.summary.distance_m},
+            {"time_s", item.summary.time_s},
+            {"energy_j", item.summary.energy_j},
+            {"cot", item.summary.cot},
+            {"mean_power_w", item.summary.mean_power_w},
+            {"mean_speed_m_s", item.summary.mean_speed_m_s},
             {"energy_balance_residual", item.summary.energy_balance_residual}};
         EXPECT_EQ(got.at(f), r.num.at(f)) << item.id << " " << f;
       }
@@ -1411,7 +1447,8 @@ TEST_P(StoreContract, SeveralThreadsWriteAndReadAtOnce) {
           if (page.total < last_total) failures[kWriters + t] = "total went down";
           last_total = page.total;
           for (const auto& item : page.items)
-            if (item.status == RunState::completed && !item.summary.cot) failures[kWriters + t] = "completed without cot";
+            if (item.status == RunState::completed && !item.summary.cot)
+              failures[kWriters + t] = "completed without cot";
           if (!page.items.empty()) {
             const auto one = store->get_run(page.items.front().id);
             if (!one || one->normalized_request_json.empty()) failures[kWriters + t] = "listed run not readable";
@@ -1443,7 +1480,8 @@ TEST_P(StoreContract, SeveralThreadsWriteAndReadAtOnce) {
   EXPECT_EQ(s->values, (std::vector<double>{0, 0, 0.5, 8.0}));
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, StoreContract, ::testing::Values(Backend::sqlite, Backend::postgresql), backend_name);
+INSTANTIATE_TEST_SUITE_P(Backends, StoreContract, ::testing::Values(Backend::sqlite, Backend::postgresql),
+                         backend_name);
 
 }  // namespace
 }  // namespace eelab::db::test

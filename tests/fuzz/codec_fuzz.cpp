@@ -31,7 +31,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto values = unpack_doubles(data, n * 8);
   if (values.size() != n) fuzz::finding("unpack_doubles count");
   const auto packed = pack_doubles(values);
-  if (packed.size() != n * 8 || (n > 0 && std::memcmp(packed.data(), data, n * 8) != 0)) fuzz::finding("pack_doubles is not bit-exact");
+  if (packed.size() != n * 8 || (n > 0 && std::memcmp(packed.data(), data, n * 8) != 0))
+    fuzz::finding("pack_doubles is not bit-exact");
 
   // Cursors, for every sortable field and both directions (the first byte picks one).
   if (size == 0) return 0;
@@ -44,7 +45,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const Cursor c = decode_cursor(text, sort, desc);
     const Cursor again = decode_cursor(encode_cursor(c), sort, desc);
-    if (again.id != c.id || again.field != c.field || again.null_phase != c.null_phase || again.value.index() != c.value.index())
+    if (again.id != c.id || again.field != c.field || again.null_phase != c.null_phase ||
+        again.value.index() != c.value.index())
       fuzz::finding("a decoded cursor does not survive encode/decode");
   } catch (const db::QueryError&) {
     // refused: fine

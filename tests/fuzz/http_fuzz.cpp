@@ -97,10 +97,12 @@ void make_completed_run() {
   req.method = "POST";
   req.path = "/api/v1/runs";
   req.headers["content-type"] = "application/json";
-  req.body = R"({"robot": "snake", "snake": {"links": 3}, "stop": {"distance_m": 0.05, "max_time_s": 2}, "output": {"rate_hz": 20}})";
+  req.body =
+      R"({"robot": "snake", "snake": {"links": 3}, "stop": {"distance_m": 0.05, "max_time_s": 2}, "output": {"rate_hz": 20}})";
   const auto res = g_server->handle(req);
   const auto doc = nlohmann::json::parse(res.body, nullptr, false);
-  if (res.status / 100 != 2 || !doc.is_object() || !doc.contains("id")) fuzz::finding("setup: POST /api/v1/runs answered " + res.body);
+  if (res.status / 100 != 2 || !doc.is_object() || !doc.contains("id"))
+    fuzz::finding("setup: POST /api/v1/runs answered " + res.body);
   g_server->run_id = doc["id"].get<std::string>();
   for (int i = 0; i < 600; ++i) {  // at most 60 s
     const auto rec = g_server->store.get_run(g_server->run_id);
@@ -162,7 +164,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     if (boost::beast::websocket::is_upgrade(msg)) {
       if (auto refused = server::check_host(g_server->config, req)) return check_response(*refused, "Host"), 0;
-      if (auto refused = server::check_origin(g_server->config, req, true)) return check_response(*refused, "Origin"), 0;
+      if (auto refused = server::check_origin(g_server->config, req, true))
+        return check_response(*refused, "Origin"), 0;
       server::UpgradeDecision d = g_server->streams.decide(req);
       if (d.refused) {
         check_response(*d.refused, "the WebSocket upgrade");

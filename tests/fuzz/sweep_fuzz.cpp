@@ -20,7 +20,8 @@ void expand_and_check(const sweep::SweepSpec& spec) {
   const std::size_t n = sweep::grid_size(spec.axes);
   if (n > kMaxExpanded) return;
   const auto points = sweep::expand(spec);
-  if (points.size() != n) fuzz::finding("expand() gave " + std::to_string(points.size()) + " points, grid_size " + std::to_string(n));
+  if (points.size() != n)
+    fuzz::finding("expand() gave " + std::to_string(points.size()) + " points, grid_size " + std::to_string(n));
   for (const auto& p : points) {
     if (p.problem) fuzz::check_problem(*p.problem, "sweep point");
     if (!p.spec && !p.problem) fuzz::finding("a point with neither a spec nor a problem");

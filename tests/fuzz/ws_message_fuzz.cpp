@@ -34,8 +34,9 @@ struct Capture : server::Subscriber {
 
 RunSpec paced_spec(const char* robot) {
   // Paced very slowly, so the session stays live (a few steps per input) for the whole input.
-  return api::parse_run_request_text(std::string(R"({"robot": ")") + robot +
-                                     R"(", "realtime_factor": 0.01, "stop": {"max_time_s": 100}, "output": {"rate_hz": 20}})");
+  return api::parse_run_request_text(
+      std::string(R"({"robot": ")") + robot +
+      R"(", "realtime_factor": 0.01, "stop": {"max_time_s": 100}, "output": {"rate_hz": 20}})");
 }
 
 // A started session on its own io_context, kept across inputs (making one per input costs more

@@ -86,8 +86,7 @@ TEST(Gait, RatesMatchFiniteDifferences) {
   for (auto pattern : {GaitPattern::lateral, GaitPattern::eel}) {
     const int n = 10;
     const Gait gait(make_gait(pattern, 30, 120, 40, 5), n);
-    Eigen::VectorXd p0(n - 1), d0(n - 1), a0(n - 1), pp(n - 1), dp(n - 1), ap(n - 1), pm(n - 1), dm(n - 1),
-        am(n - 1);
+    Eigen::VectorXd p0(n - 1), d0(n - 1), a0(n - 1), pp(n - 1), dp(n - 1), ap(n - 1), pm(n - 1), dm(n - 1), am(n - 1);
     for (double t : {0.0, 0.8, 3.3}) {
       gait.reference(t, p0, d0, a0);
       gait.reference(t + h, pp, dp, ap);

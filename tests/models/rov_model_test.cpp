@@ -63,7 +63,8 @@ TEST(RovModel, PaperMassMatrixHasTheStructureOfModelNotes) {
   // decimal, so the tolerance is the rounding, 0.05 (plus 1e-9).
   const RovParams P;
   const Matrix6d& M = P.M;
-  EXPECT_LT((M.topLeftCorner<3, 3>() - 1.1 * P.mass_kg * Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(), 0.05 + 1e-9);
+  EXPECT_LT((M.topLeftCorner<3, 3>() - 1.1 * P.mass_kg * Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),
+            0.05 + 1e-9);
   EXPECT_LT((M.topRightCorner<3, 3>() + P.mass_kg * skew(P.rg_m)).cwiseAbs().maxCoeff(), 0.05 + 1e-9);
   EXPECT_LT((M.bottomLeftCorner<3, 3>() - P.mass_kg * skew(P.rg_m)).cwiseAbs().maxCoeff(), 0.05 + 1e-9);
 }
@@ -319,9 +320,7 @@ TEST(RovModel, InstantaneousEnergyBalance) {
     const Vector13d x = RovModel::state_from_pose(eta, nu);
     Vector13d xdot;
     model.derivative(x, tau, xdot);
-    auto energy = [&](const Vector13d& s) {
-      return model.kinetic_energy(s.segment<6>(7)) + model.potential_energy(s);
-    };
+    auto energy = [&](const Vector13d& s) { return model.kinetic_energy(s.segment<6>(7)) + model.potential_energy(s); };
     const double dE = (energy(x + h * xdot) - energy(x - h * xdot)) / (2 * h);
     EXPECT_NEAR(dE, tau.dot(nu) - nu.dot(P.D * nu), 1e-4);
   }

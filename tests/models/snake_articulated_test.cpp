@@ -77,7 +77,8 @@ TEST(SnakeArticulated, EqualsTheClosedFormOnRandomStatesForEveryNFrom2To200) {
         EXPECT_LT(e, kTol) << cur.name << ", n = " << n << ", trial " << trial;
       }
     }
-    RecordProperty(std::string("worst_vs_closed_form_") + cur.name, sci(worst, 3) + " at n = " + std::to_string(worst_n));
+    RecordProperty(std::string("worst_vs_closed_form_") + cur.name,
+                   sci(worst, 3) + " at n = " + std::to_string(worst_n));
     std::cout << "articulated vs closed form (" << cur.name << "): worst " << sci(worst, 3) << " at n = " << worst_n
               << "\n";
   }
@@ -108,8 +109,8 @@ TEST(SnakeArticulated, EqualsNewtonEulerOnRandomStatesForEveryNFrom2To200) {
   for (int k = 0; k < 2; ++k) {
     RecordProperty(std::string("worst_vs_newton_euler_") + kCurrents[k].name,
                    sci(worst[k], 3) + " at n = " + std::to_string(worst_n[k]));
-    std::cout << "articulated vs Newton-Euler (" << kCurrents[k].name << "): worst " << sci(worst[k], 3) << " at n = "
-              << worst_n[k] << "\n";
+    std::cout << "articulated vs Newton-Euler (" << kCurrents[k].name << "): worst " << sci(worst[k], 3)
+              << " at n = " << worst_n[k] << "\n";
   }
 }
 

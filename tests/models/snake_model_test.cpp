@@ -255,8 +255,8 @@ TEST(SnakeModel, KineticEnergiesOfAStraightTranslatingSnake) {
   xs.segment(n + 2, n).setConstant(w);
   double r2 = 0.0;
   for (int i = 1; i <= n; ++i) r2 += std::pow(2 * l * (i - 0.5 * (n + 1)), 2);
-  EXPECT_NEAR(model.kinetic_energy_rigid(xs, ws), 0.5 * m * w * w * r2 + 0.5 * n * model.params().link_inertia() * w * w,
-              1e-13);
+  EXPECT_NEAR(model.kinetic_energy_rigid(xs, ws),
+              0.5 * m * w * w * r2 + 0.5 * n * model.params().link_inertia() * w * w, 1e-13);
 }
 
 TEST(SnakeModel, StraightSnakeInTangentialMotionFeelsOnlyTangentialDrag) {
@@ -359,8 +359,8 @@ TEST(SnakeModel, ActuatorPowerEqualsRigidKineticEnergyRatePlusFluidPower) {
         model.derivative(x, u, ws, xdot);
         const Eigen::VectorXd acc = xdot.tail(n + 2);
         const double p_fluid = model.fluid_power(x, acc, ws);
-        const double dke = (model.kinetic_energy_rigid(x + h * xdot, ws) - model.kinetic_energy_rigid(x - h * xdot, ws)) /
-                           (2 * h);
+        const double dke =
+            (model.kinetic_energy_rigid(x + h * xdot, ws) - model.kinetic_energy_rigid(x - h * xdot, ws)) / (2 * h);
         Eigen::VectorXd phi(n - 1), phid(n - 1);
         model.joints(x, phi, phid);
         const double p_act = u.dot(phid);

@@ -15,13 +15,13 @@ using namespace eelab::optimize;
 namespace {
 // A small, fast snake: 4 links over 0.3 m.
 Problem small_problem(std::size_t budget) {
-  Problem p = parse_problem({{"base", {{"snake", {{"links", 4}}}, {"stop", {{"distance_m", 0.3}}}, {"output", {{"rate_hz", 0}}}}},
-                             {"vary", {{{"path", "gait.alpha_deg"}, {"min", 20}, {"max", 40}},
-                                       {{"path", "links"}, {"min", 3}, {"max", 6}}}},
-                             {"objective", "cot"},
-                             {"constraints", {{{"field", "mean_speed_m_s"}, {"min", 0.05}}}},
-                             {"max_evaluations", 10},
-                             {"evaluation_rtol", 1e-5}});
+  Problem p = parse_problem(
+      {{"base", {{"snake", {{"links", 4}}}, {"stop", {{"distance_m", 0.3}}}, {"output", {{"rate_hz", 0}}}}},
+       {"vary", {{{"path", "gait.alpha_deg"}, {"min", 20}, {"max", 40}}, {{"path", "links"}, {"min", 3}, {"max", 6}}}},
+       {"objective", "cot"},
+       {"constraints", {{{"field", "mean_speed_m_s"}, {"min", 0.05}}}},
+       {"max_evaluations", 10},
+       {"evaluation_rtol", 1e-5}});
   p.max_evaluations = budget;
   return p;
 }

@@ -20,12 +20,16 @@ using namespace eelab::optimize;
 
 namespace {
 
-const json kBase = {{"snake", {{"links", 4}}}, {"gait", {{"pattern", "lateral"}}}, {"stop", {{"distance_m", 0.5}}},
+const json kBase = {{"snake", {{"links", 4}}},
+                    {"gait", {{"pattern", "lateral"}}},
+                    {"stop", {{"distance_m", 0.5}}},
                     {"output", {{"rate_hz", 0}}}};
 
 json single_problem() {
   return {{"base", kBase},
-          {"vary", {{{"path", "gait.alpha_deg"}, {"min", 10}, {"max", 60}}, {{"path", "gait.omega_deg_s"}, {"min", 30}, {"max", 210}}}},
+          {"vary",
+           {{{"path", "gait.alpha_deg"}, {"min", 10}, {"max", 60}},
+            {{"path", "gait.omega_deg_s"}, {"min", 30}, {"max", 210}}}},
           {"objective", "cot"},
           {"constraints", {{{"field", "mean_speed_m_s"}, {"min", 0.15}}}},
           {"max_evaluations", 80},
@@ -72,8 +76,9 @@ TEST(Optimization, BeatsTheGridMeetsTheConstraintAndReSimulates) {
   // both at the base tolerance (the grid through the sweep engine).
   sweep::SweepSpec grid;
   grid.base = kBase;
-  grid.axes = {sweep::axis_from_json({{"path", "gait.alpha_deg"}, {"range", {{"from", 10}, {"to", 60}, {"count", 4}}}}, "a"),
-               sweep::axis_from_json({{"path", "gait.omega_deg_s"}, {"range", {{"from", 30}, {"to", 210}, {"count", 4}}}}, "b")};
+  grid.axes = {
+      sweep::axis_from_json({{"path", "gait.alpha_deg"}, {"range", {{"from", 10}, {"to", 60}, {"count", 4}}}}, "a"),
+      sweep::axis_from_json({{"path", "gait.omega_deg_s"}, {"range", {{"from", 30}, {"to", 210}, {"count", 4}}}}, "b")};
   double grid_best = std::numeric_limits<double>::infinity();
   sweep::SweepOptions so;
   so.jobs = 2;
@@ -136,7 +141,8 @@ TEST(Optimization, ParetoFrontIsNonDominatedAndSorted) {
   }
   for (std::size_t i = 1; i < front.size(); ++i) {
     EXPECT_LT(front[i - 1]["objectives"]["cot"].get<double>(), front[i]["objectives"]["cot"].get<double>());
-    EXPECT_LT(front[i - 1]["objectives"]["-mean_speed_m_s"].get<double>(), front[i]["objectives"]["-mean_speed_m_s"].get<double>());
+    EXPECT_LT(front[i - 1]["objectives"]["-mean_speed_m_s"].get<double>(),
+              front[i]["objectives"]["-mean_speed_m_s"].get<double>());
   }
 }
 

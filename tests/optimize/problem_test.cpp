@@ -54,7 +54,8 @@ TEST(OptimizeProblem, TheIssuesProblemParses) {
 
 TEST(OptimizeProblem, IntegerFieldsAndMaximisedObjectives) {
   json j = good();
-  j["vary"] = json::array({{{"path", "links"}, {"min", 5}, {"max", 20}}, {{"path", "gait.alpha_deg"}, {"min", 10}, {"max", 60}}});
+  j["vary"] = json::array(
+      {{{"path", "links"}, {"min", 5}, {"max", 20}}, {{"path", "gait.alpha_deg"}, {"min", 10}, {"max", 60}}});
   j.erase("objective");
   j["objectives"] = {"cot", "-mean_speed_m_s"};
   const Problem p = parse_problem(j);
@@ -73,30 +74,36 @@ TEST(OptimizeProblem, EachBadFieldIsNamedWithValueAndLimit) {
     std::string field;
   };
   const std::vector<Case> cases = {
-      {[](json& j) { j["vary"][0]["path"] = "gait.alpha"; }, "vary[0].path"},             // unknown field
-      {[](json& j) { j["vary"][0]["path"] = "thrust.tau[0]"; }, "vary[0].path"},          // not a snake field
-      {[](json& j) { j["vary"][0]["path"] = "gait.pattern"; }, "vary[0].path"},           // not numeric
-      {[](json& j) { j["vary"][0]["path"] = "gait..x"; }, "vary[0].path"},                // malformed
-      {[](json& j) { j["vary"][1]["path"] = "gait.alpha_deg"; }, "vary[1].path"},         // twice
-      {[](json& j) { j["vary"][0]["min"] = 60; }, "vary[0].min"},                         // min >= max
-      {[](json& j) { j["vary"][0]["max"] = 400; }, "vary[0].max"},                        // past |alpha| <= 180
-      {[](json& j) { j["vary"][1]["min"] = 0; }, "vary[1].min"},                          // omega > 0
+      {[](json& j) { j["vary"][0]["path"] = "gait.alpha"; }, "vary[0].path"},      // unknown field
+      {[](json& j) { j["vary"][0]["path"] = "thrust.tau[0]"; }, "vary[0].path"},   // not a snake field
+      {[](json& j) { j["vary"][0]["path"] = "gait.pattern"; }, "vary[0].path"},    // not numeric
+      {[](json& j) { j["vary"][0]["path"] = "gait..x"; }, "vary[0].path"},         // malformed
+      {[](json& j) { j["vary"][1]["path"] = "gait.alpha_deg"; }, "vary[1].path"},  // twice
+      {[](json& j) { j["vary"][0]["min"] = 60; }, "vary[0].min"},                  // min >= max
+      {[](json& j) { j["vary"][0]["max"] = 400; }, "vary[0].max"},                 // past |alpha| <= 180
+      {[](json& j) { j["vary"][1]["min"] = 0; }, "vary[1].min"},                   // omega > 0
       {[](json& j) { j["vary"][0]["min"] = "ten"; }, "vary[0].min"},
       {[](json& j) { j["vary"][0]["step"] = 1; }, "vary[0].step"},
       {[](json& j) { j["vary"] = json::array(); }, "vary"},
       {[](json& j) { j.erase("vary"); }, "vary"},
       {[](json& j) { j["objective"] = "speed"; }, "objective"},
-      {[](json& j) { j["objective"] = "-endurance.range_m"; }, "objective"},              // no mission in base
-      {[](json& j) { j["objectives"] = {"cot"}; }, "objectives"},                         // both given
+      {[](json& j) { j["objective"] = "-endurance.range_m"; }, "objective"},  // no mission in base
+      {[](json& j) { j["objectives"] = {"cot"}; }, "objectives"},             // both given
       {[](json& j) { j["constraints"][0]["field"] = "pace"; }, "constraints[0].field"},
-      {[](json& j) { j["constraints"][0]["max"] = 0.1; }, "constraints[0].min"},          // min >= max
-      {[](json& j) { j["constraints"][0].erase("min"); }, "constraints[0]"},              // no bound
-      {[](json& j) { j["max_evaluations"] = 10001; }, "max_evaluations"},                 // too many
+      {[](json& j) { j["constraints"][0]["max"] = 0.1; }, "constraints[0].min"},  // min >= max
+      {[](json& j) { j["constraints"][0].erase("min"); }, "constraints[0]"},      // no bound
+      {[](json& j) { j["max_evaluations"] = 10001; }, "max_evaluations"},         // too many
       {[](json& j) { j["max_evaluations"] = 5; }, "max_evaluations"},
       {[](json& j) { j["seed"] = -1; }, "seed"},
       {[](json& j) { j["evaluation_rtol"] = 0; }, "evaluation_rtol"},
-      {[](json& j) { j["method"] = {{"global", "simplex"}}; }, "method.global"},
-      {[](json& j) { j["method"] = {{"population", 10}}; }, "method.population"},
+      {[](json& j) {
+         j["method"] = {{"global", "simplex"}};
+       },
+       "method.global"},
+      {[](json& j) {
+         j["method"] = {{"population", 10}};
+       },
+       "method.population"},
       {[](json& j) { j["base"]["gait"]["alpha_deg"] = 999; }, "base.gait.alpha_deg"},
       {[](json& j) { j["colour"] = "red"; }, "colour"},
   };
@@ -152,7 +159,8 @@ TEST(OptimizeProblem, EnduranceNeedsAMissionAndThenWorks) {
 TEST(OptimizeProblem, RandomBadProblemsAre422) {
   std::mt19937 rng(16);
   const std::vector<json> junk = {nullptr, "x", -1, 0, 1e300, json::array(), json::object(), true, 3.5, "-cot"};
-  const std::vector<std::string> top = {"base", "vary", "objective", "constraints", "max_evaluations", "seed", "method", "evaluation_rtol"};
+  const std::vector<std::string> top = {"base", "vary",   "objective",      "constraints", "max_evaluations",
+                                        "seed", "method", "evaluation_rtol"};
   for (int i = 0; i < 300; ++i) {
     json j = good();
     const int kind = static_cast<int>(rng() % 3);

@@ -57,7 +57,8 @@ TEST(OriginCheck, StateChangingRequestsAndUpgradesNeedTheirOwnOrigin) {
 TEST(ServerConfig, BooleansAreStrict) {
   for (const char* t : {"1", "true", "TRUE", "yes", "on"}) EXPECT_TRUE(parse_bool_option("X", t)) << t;
   for (const char* f : {"0", "false", "No", "off"}) EXPECT_FALSE(parse_bool_option("X", f)) << f;
-  for (const char* bad : {"", "2", "maybe", "tru", " true"}) EXPECT_THROW(parse_bool_option("X", bad), std::invalid_argument) << bad;
+  for (const char* bad : {"", "2", "maybe", "tru", " true"})
+    EXPECT_THROW(parse_bool_option("X", bad), std::invalid_argument) << bad;
   ::setenv("EELAB_INSECURE", "", 1);
   EXPECT_THROW(parse_server_config({}), std::invalid_argument);
   ::setenv("EELAB_INSECURE", "off", 1);

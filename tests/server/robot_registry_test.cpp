@@ -50,8 +50,9 @@ json column(const db::RunSummary& s, const std::string& name) {
 
 // Where each request-side summary column comes from in a normalized request (db/summary.hpp).
 const std::map<std::string, std::string> kColumnPath = {
-    {"links", "/snake/links"},        {"pattern", "/gait/pattern"},     {"alpha_deg", "/gait/alpha_deg"},
-    {"omega_deg_s", "/gait/omega_deg_s"}, {"delta_deg", "/gait/delta_deg"}, {"gamma_deg", "/gait/gamma_deg"},
+    {"links", "/snake/links"},        {"pattern", "/gait/pattern"},
+    {"alpha_deg", "/gait/alpha_deg"}, {"omega_deg_s", "/gait/omega_deg_s"},
+    {"delta_deg", "/gait/delta_deg"}, {"gamma_deg", "/gait/gamma_deg"},
     {"tau_x_n", "/thrust/tau/0"}};
 
 // The preset of a robot made short: 0.1 m (at the snake's ~0.06 m/s or the ROV's 2 m/s rise) and
@@ -91,7 +92,8 @@ TEST(RobotRegistry, EveryRobotKindHasOneTypeAndOneDescriptorUnderOneName) {
     EXPECT_EQ(find_robot_type(types[i].name), &types[i]);
     EXPECT_EQ(api::find_robot(types[i].name), robots[i]);
     EXPECT_TRUE(names.insert(types[i].name).second) << "two robots named " << types[i].name;
-    for (const auto& s : robots[i]->sections) EXPECT_TRUE(sections.insert(s).second) << "section " << s << " owned twice";
+    for (const auto& s : robots[i]->sections)
+      EXPECT_TRUE(sections.insert(s).second) << "section " << s << " owned twice";
   }
   EXPECT_EQ(find_robot_type("submarine"), nullptr);
   EXPECT_EQ(api::find_robot("submarine"), nullptr);
@@ -117,7 +119,8 @@ TEST(RobotRegistry, EachRobotEndToEnd) {
         api::parse_run_request(bad);
         ADD_FAILURE() << "a " << other->sections.front() << " section was taken";
       } catch (const api::ProblemError& e) {
-        EXPECT_NE(e.problem().to_json().dump().find("\"field\":\"" + other->sections.front() + "\""), std::string::npos);
+        EXPECT_NE(e.problem().to_json().dump().find("\"field\":\"" + other->sections.front() + "\""),
+                  std::string::npos);
       }
     }
 
@@ -198,10 +201,8 @@ TEST(RobotRegistry, EachRobotEndToEnd) {
     std::set<std::string> mine(robot->summary_columns.begin(), robot->summary_columns.end());
     for (const auto& [name, path] : kColumnPath) {
       const json v = column(back->summary, name);
-      if (mine.count(name))
-        EXPECT_EQ(v, normalized.at(json::json_pointer(path))) << name;
-      else
-        EXPECT_TRUE(v.is_null()) << name << " is set for a " << robot->name() << " run";
+      if (mine.count(name)) EXPECT_EQ(v, normalized.at(json::json_pointer(path))) << name;
+      else EXPECT_TRUE(v.is_null()) << name << " is set for a " << robot->name() << " run";
     }
     for (const auto& name : mine) EXPECT_TRUE(kColumnPath.count(name)) << "an unknown summary column " << name;
     ASSERT_TRUE(back->summary.distance_m && back->summary.energy_j);
@@ -232,7 +233,8 @@ TEST(RobotRegistry, TheDashboardFieldsAreThoseTheParserChecks) {
       const double over = f.at("maximum").get<double>() + 1.0;
       json bad = preset;
       const bool array = f.at("type") == "vector";
-      bad[array ? api::field_pointer(path + "[0]") : ptr] = f.at("type") == "integer" ? json(static_cast<long>(over)) : json(over);
+      bad[array ? api::field_pointer(path + "[0]") : ptr] =
+          f.at("type") == "integer" ? json(static_cast<long>(over)) : json(over);
       try {
         api::parse_run_request(bad);
         ADD_FAILURE() << "a value over the maximum was taken";

@@ -35,7 +35,8 @@ TEST(Router, MatchesParametersAndPrefersLiterals) {
 // Only routes added with Where::io_thread are answered there; the others go to the blocking pool.
 TEST(Router, WhereARouteRuns) {
   Router router;
-  router.add("GET", "/api/v1/health", [](HttpRequest&) { return named("ok"); }, Router::Where::io_thread);
+  router.add(
+      "GET", "/api/v1/health", [](HttpRequest&) { return named("ok"); }, Router::Where::io_thread);
   router.add("GET", "/api/v1/runs/{id}", [](HttpRequest&) { return named("run"); });
   EXPECT_TRUE(router.runs_on_io_thread(req("GET", "/api/v1/health")));
   EXPECT_TRUE(router.runs_on_io_thread(req("HEAD", "/api/v1/health")));

@@ -42,7 +42,8 @@ std::shared_ptr<const eelab::db::SampleTable> table(std::size_t rows) {
   t->columns = eelab::api::sample_columns();
   for (std::size_t r = 0; r < rows; ++r)
     for (std::size_t c = 0; c < t->columns.size(); ++c)
-      t->values.push_back(c == 0 ? static_cast<double>(r) : (r + 1.0) / (c + 3.0) - (c == 5 ? 1e3 : 0) + (c == 7 ? 1e-300 : 0));
+      t->values.push_back(c == 0 ? static_cast<double>(r)
+                                 : (r + 1.0) / (c + 3.0) - (c == 5 ? 1e3 : 0) + (c == 7 ? 1e-300 : 0));
   return t;
 }
 
@@ -118,7 +119,8 @@ TEST(RunExport, RunsCsvHasOneHeaderAndOneRowPerRunOverSeveralStorePages) {
   std::vector<std::future<eelab::db::RunRecord>> pending;
   for (int i = 0; i < 3000; ++i) {
     eelab::db::NewRun run;
-    run.request_json = (i % 2 ? eelab::db::test::rov_request(100 + i) : eelab::db::test::snake_request(3 + i % 5)).dump();
+    run.request_json =
+        (i % 2 ? eelab::db::test::rov_request(100 + i) : eelab::db::test::snake_request(3 + i % 5)).dump();
     run.normalized_request_json = run.request_json;
     run.request_hash = "h" + std::to_string(i);
     run.version = "test";

@@ -51,8 +51,8 @@ TEST(RunManager, RunsJobsAndBoundsTheQueue) {
   EXPECT_EQ(mgr.submit("q1", quick_run()), SubmitResult::accepted);
   EXPECT_EQ(mgr.submit("q2", quick_run()), SubmitResult::accepted);
   EXPECT_EQ(mgr.submit("q3", quick_run()), SubmitResult::queue_full);  // the caller answers 503
-  EXPECT_TRUE(mgr.cancel("q2"));                 // queued → cancelled without running
-  EXPECT_TRUE(mgr.cancel("slow"));               // running → cancel flag
+  EXPECT_TRUE(mgr.cancel("q2"));                                       // queued → cancelled without running
+  EXPECT_TRUE(mgr.cancel("slow"));                                     // running → cancel flag
   ASSERT_TRUE(rec.wait_for(2));
   EXPECT_EQ(rec.finished["slow"], RunStatus::cancelled);
   EXPECT_EQ(rec.finished["q1"], RunStatus::completed);

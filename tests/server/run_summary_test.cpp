@@ -24,8 +24,8 @@ std::optional<T> maybe(std::mt19937_64& rng, Make make) {
 TEST(RunSummary, TextEqualsTheDumpOfTheDocumentOnRandomRecords) {
   std::mt19937_64 rng(18122026);
   const std::vector<std::string> texts = {"", "lateral", "é \"q\" \\ \n", "bad \xfe byte", "01JABCDEF"};
-  const std::vector<double> specials = {0.0, -0.0, 59.0, 1e-6, 1e17, std::numeric_limits<double>::quiet_NaN(),
-                                        std::numeric_limits<double>::infinity()};
+  const std::vector<double> specials = {
+      0.0, -0.0, 59.0, 1e-6, 1e17, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()};
   auto text = [&] { return texts[rng() % texts.size()]; };
   auto number = [&] { return rng() % 2 ? specials[rng() % specials.size()] : std::bit_cast<double>(rng()); };
   for (int i = 0; i < 300; ++i) {

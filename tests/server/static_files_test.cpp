@@ -46,6 +46,7 @@ TEST_F(StaticFilesTest, ServesIndexAndAssetsWithTypesAndCaching) {
 }
 
 TEST_F(StaticFilesTest, RefusesTraversal) {
-  for (const char* p : {"/../secret.txt", "/js/../../secret.txt", "/link.txt", "/nope.html", "/js/..", "/..\\secret.txt"})
+  for (const char* p :
+       {"/../secret.txt", "/js/../../secret.txt", "/link.txt", "/nope.html", "/js/..", "/..\\secret.txt"})
     EXPECT_EQ(get(p).status, 404) << p;
 }

@@ -35,13 +35,13 @@ TEST(SweepResults, MatchesRunsToPointsByHashInGridOrder) {
   ASSERT_EQ(points.size(), 4u);
   // Runs in another order than the grid's, one still running, one cancelled (no outcome), one
   // from another grid.
-  const std::vector<RunRecord> runs = {run("r3", points[3].hash, RunState::completed, 3),
-                                       run("r0", points[0].hash, RunState::diverged, 0),
-                                       run("r2", points[2].hash, RunState::running, 2),
-                                       run("r1", points[1].hash, RunState::cancelled, 1),
-                                       run("rx", "0123456789abcdef", RunState::completed, 9)};
+  const std::vector<RunRecord> runs = {
+      run("r3", points[3].hash, RunState::completed, 3), run("r0", points[0].hash, RunState::diverged, 0),
+      run("r2", points[2].hash, RunState::running, 2), run("r1", points[1].hash, RunState::cancelled, 1),
+      run("rx", "0123456789abcdef", RunState::completed, 9)};
   const json doc = eelab::server::sweep_results_json(points, runs);
-  EXPECT_EQ(doc["axes"], json::parse(R"([{"path": "links", "values": [3, 4]}, {"path": "gait.alpha_deg", "values": [10, 20]}])"));
+  EXPECT_EQ(doc["axes"],
+            json::parse(R"([{"path": "links", "values": [3, 4]}, {"path": "gait.alpha_deg", "values": [10, 20]}])"));
   ASSERT_EQ(doc["rows"].size(), 2u);
   EXPECT_EQ(doc["rows"][0]["index"], 0);
   EXPECT_EQ(doc["rows"][0]["run_id"], "r0");
@@ -79,8 +79,18 @@ TEST(SweepResults, CsvHasOneColumnPerAxisAndReadsBackToTheSameNumbers) {
   const json doc = eelab::server::sweep_results_json(points, {r});
   const auto records = eelab::sweep::parse_csv(eelab::server::sweep_results_csv(doc));
   ASSERT_EQ(records.size(), 2u);
-  const std::vector<std::string> header = {"index", "links", "gait.alpha_deg", "run_id", "status", "message", "time_s",
-                                           "distance_m", "energy_j", "cot", "mean_power_w", "mean_speed_m_s",
+  const std::vector<std::string> header = {"index",
+                                           "links",
+                                           "gait.alpha_deg",
+                                           "run_id",
+                                           "status",
+                                           "message",
+                                           "time_s",
+                                           "distance_m",
+                                           "energy_j",
+                                           "cot",
+                                           "mean_power_w",
+                                           "mean_speed_m_s",
                                            "energy_balance_residual"};
   EXPECT_EQ(records[0], header);
   const auto& row = records[1];

@@ -249,7 +249,9 @@ TEST_P(IntegratorMethod, FailingRightHandSideIsReported) {
 
 INSTANTIATE_TEST_SUITE_P(Sim, IntegratorMethod,
                          ::testing::Values(SolverMethod::bdf, SolverMethod::adams, SolverMethod::rk45),
-                         [](const ::testing::TestParamInfo<SolverMethod>& i) { return std::string(to_string(i.param)); });
+                         [](const ::testing::TestParamInfo<SolverMethod>& i) {
+                           return std::string(to_string(i.param));
+                         });
 
 TEST(Integrator, BdfHandlesStiffnessThatLimitsRk45) {
   // y' = −1000 (y − cos t) over 10 s: the solution is smooth after 5 ms, but an explicit method is
@@ -308,7 +310,8 @@ TEST(DenseLuSolver, GivesExactlyTheResultsOfSundialsDense) {
     }
     // singular: a zero column
     for (int k = 0; k < n * n; ++k) SUNDenseMatrix_Data(A_ref)[k] = SUNDenseMatrix_Data(A)[k] = U(rng);
-    for (int i = 0; i < n; ++i) SUNDenseMatrix_Data(A_ref)[(n - 1) * n + i] = SUNDenseMatrix_Data(A)[(n - 1) * n + i] = 0.0;
+    for (int i = 0; i < n; ++i)
+      SUNDenseMatrix_Data(A_ref)[(n - 1) * n + i] = SUNDenseMatrix_Data(A)[(n - 1) * n + i] = 0.0;
     EXPECT_GT(SUNLinSolSetup(ls_ref, A_ref), 0);
     EXPECT_GT(SUNLinSolSetup(ls, A), 0);
     SUNLinSolFree(ls);

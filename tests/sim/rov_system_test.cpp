@@ -17,8 +17,8 @@
 namespace eelab {
 namespace {
 
-using test::sci;
 using test::kDeg;
+using test::sci;
 
 TEST(RovSystem, InitialStateFromThePapersSetUp) {
   // RovSpec defaults (model-notes §2): η(0) = 0, ν(0) = [0, 0, −2, 0, 0, 0]; the state is
@@ -30,7 +30,7 @@ TEST(RovSystem, InitialStateFromThePapersSetUp) {
   for (int i = 0; i < 13; ++i) EXPECT_NEAR(x[i], expected[i], 1e-15) << i;
 
   RovSpec spec;
-  spec.initial_pose << 1, 2, 3, 10, 20, 30;          // m, deg
+  spec.initial_pose << 1, 2, 3, 10, 20, 30;         // m, deg
   spec.initial_velocity << 0.1, 0.2, 0.3, 4, 5, 6;  // m/s, deg/s
   const RovSystem sys2{spec};
   sys2.initial_state(x.data());
@@ -205,11 +205,12 @@ TEST(RovPaper, EnergyRatioAndAbsoluteEnergies) {
     EXPECT_NEAR(r->result.distance_m, 4.0, 1e-9);
     EXPECT_TRUE(r->finite);
     EXPECT_LT(r->max_quat_norm_error, 1e-6);
-    EXPECT_LT(r->min_r33, -0.9);                   // turned over beyond 90° from level
-    EXPECT_GT(r->max_abs_pitch, 80.0 * kDeg);       // sampled pitch passes close to ±90°
-    EXPECT_LT(r->result.audit.residual, 1e-6);      // energy balance (acceptance criterion 7)
+    EXPECT_LT(r->min_r33, -0.9);                // turned over beyond 90° from level
+    EXPECT_GT(r->max_abs_pitch, 80.0 * kDeg);   // sampled pitch passes close to ±90°
+    EXPECT_LT(r->result.audit.residual, 1e-6);  // energy balance (acceptance criterion 7)
     ASSERT_TRUE(r->result.cot.has_value());
-    EXPECT_NEAR(r->result.energy_j / *r->result.cot, 3184.0 * kGravity * 4.0, 1e-12 * 3184.0 * kGravity * 4.0);  // COT = E/(m g d)
+    EXPECT_NEAR(r->result.energy_j / *r->result.cot, 3184.0 * kGravity * 4.0,
+                1e-12 * 3184.0 * kGravity * 4.0);  // COT = E/(m g d)
   }
   const double ratio = hi.result.energy_j / lo.result.energy_j;
   EXPECT_NEAR(ratio, 3.694, 0.002);
@@ -233,9 +234,8 @@ TEST(RovPaper, EnergyBalanceComponents) {
   EXPECT_GT(a.dissipated_j, 0.0);
   const double bal = a.kinetic_rigid_change_j + a.kinetic_added_change_j + a.potential_change_j + a.dissipated_j;
   // ΔKE (with M incl. added mass) = kinetic_rigid_change_j + kinetic_added_change_j.
-  const double scale = std::max({r.energy_abs_j,
-                                 std::abs(a.kinetic_rigid_change_j + a.kinetic_added_change_j) +
-                                     std::abs(a.potential_change_j) + std::abs(a.dissipated_j)});
+  const double scale = std::max({r.energy_abs_j, std::abs(a.kinetic_rigid_change_j + a.kinetic_added_change_j) +
+                                                     std::abs(a.potential_change_j) + std::abs(a.dissipated_j)});
   EXPECT_NEAR(a.residual, std::abs(a.actuator_work_j - bal) / scale, 1e-12);
   EXPECT_LT(a.residual, 1e-5);  // rtol 1e-8
 }

@@ -135,7 +135,7 @@ TEST_P(DriverMethod, AnalyticRunEndsExactlyAtTheEvent) {
   EXPECT_NEAR(r.energy_positive_j, 20.0, 1e-9);
   ASSERT_TRUE(r.cot.has_value());
   EXPECT_NEAR(*r.cot, 20.0 / (m * kGravity * 4.0), 1e-10);
-  EXPECT_NEAR(r.mean_power_w, 20.0 / ts, 1e-8);  // E / t
+  EXPECT_NEAR(r.mean_power_w, 20.0 / ts, 1e-8);   // E / t
   EXPECT_NEAR(r.mean_speed_m_s, 4.0 / ts, 1e-8);  // d / t
   EXPECT_NEAR(r.max_speed_m_s, a * ts, 1e-8);
   EXPECT_NEAR(r.max_forward_speed_m_s, a * ts, 1e-8);
@@ -281,7 +281,9 @@ TEST_P(StopMetric, SnakeEventIsLocatedExactly) {
 INSTANTIATE_TEST_SUITE_P(Sim, StopMetric,
                          ::testing::Values(DistanceMetric::euclidean, DistanceMetric::x, DistanceMetric::horizontal,
                                            DistanceMetric::path),
-                         [](const ::testing::TestParamInfo<DistanceMetric>& i) { return std::string(to_string(i.param)); });
+                         [](const ::testing::TestParamInfo<DistanceMetric>& i) {
+                           return std::string(to_string(i.param));
+                         });
 
 TEST(StopRules, RovRiseEventIsLocatedExactly) {
   // The paper's ROV set-up (2000 N, ν(0) = [0, 0, −2, 0, 0, 0]) stops when it has risen 4 m:
@@ -312,7 +314,7 @@ TEST(Observer, SamplesAreOnTheOutputGridFromZeroToTheEnd) {
   for (const RunResult* r : {&b, &k}) {
     const auto& s = r->samples;
     const size_t grid = static_cast<size_t>(std::floor(r->time_s * hz)) + 1;  // k/hz ≤ t_end
-    ASSERT_EQ(s.size(), grid + 1);                                              // plus the end point
+    ASSERT_EQ(s.size(), grid + 1);                                            // plus the end point
     for (size_t j = 0; j < grid; ++j) EXPECT_NEAR(s[j].t_s, j / hz, 1e-12 * (1 + j)) << j;
     EXPECT_EQ(s.front().t_s, 0.0);
     EXPECT_EQ(s.front().x_m, 0.0);
@@ -329,8 +331,8 @@ TEST(Observer, SamplesAreOnTheOutputGridFromZeroToTheEnd) {
   double worst_pos = 0, worst_e = 0;
   for (size_t j = 0; j + 1 < b.samples.size(); ++j) {
     EXPECT_EQ(b.samples[j].t_s, k.samples[j].t_s);
-    worst_pos = std::max({worst_pos, std::abs(b.samples[j].x_m - k.samples[j].x_m),
-                          std::abs(b.samples[j].y_m - k.samples[j].y_m)});
+    worst_pos = std::max(
+        {worst_pos, std::abs(b.samples[j].x_m - k.samples[j].x_m), std::abs(b.samples[j].y_m - k.samples[j].y_m)});
     worst_e = std::max(worst_e, std::abs(b.samples[j].energy_j - k.samples[j].energy_j));
   }
   EXPECT_LT(worst_pos, 1e-7);

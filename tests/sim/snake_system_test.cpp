@@ -21,8 +21,8 @@
 namespace eelab {
 namespace {
 
-using test::sci;
 using test::kDeg;
+using test::sci;
 
 SnakeSpec snake_spec(int n, GaitPattern pattern = GaitPattern::lateral, double alpha = 30, double omega = 120,
                      double delta = 40, double gamma = 0) {
@@ -246,10 +246,10 @@ TEST(SnakeRun, EnergyBalanceResidualAtTightTolerance) {
     EXPECT_EQ(a.potential_change_j, 0.0);  // planar snake: no potential
     const double scale = std::max({r.energy_abs_j, std::abs(a.kinetic_rigid_change_j) +
                                                        std::abs(a.kinetic_added_change_j) + std::abs(a.dissipated_j)});
-    EXPECT_NEAR(a.residual,
-                std::abs(a.actuator_work_j - (a.kinetic_rigid_change_j + a.kinetic_added_change_j + a.dissipated_j)) /
-                    scale,
-                1e-12);
+    EXPECT_NEAR(
+        a.residual,
+        std::abs(a.actuator_work_j - (a.kinetic_rigid_change_j + a.kinetic_added_change_j + a.dissipated_j)) / scale,
+        1e-12);
   }
 }
 
@@ -286,7 +286,8 @@ TEST_P(SolverAgreement, BdfAndRk45AgreeOnEnergyAndTime) {
 INSTANTIATE_TEST_SUITE_P(DefaultGait, SolverAgreement,
                          ::testing::Values(AgreementCase{5, GaitPattern::lateral}, AgreementCase{5, GaitPattern::eel},
                                            AgreementCase{10, GaitPattern::lateral}, AgreementCase{10, GaitPattern::eel},
-                                           AgreementCase{20, GaitPattern::lateral}, AgreementCase{20, GaitPattern::eel}),
+                                           AgreementCase{20, GaitPattern::lateral},
+                                           AgreementCase{20, GaitPattern::eel}),
                          [](const ::testing::TestParamInfo<AgreementCase>& i) {
                            std::string name = std::to_string(i.param.n);
                            name.insert(0, 1, 'n');
@@ -323,18 +324,18 @@ TEST_P(ReferenceCases, MatchTheIndependentImplementation) {
   RecordProperty("rel_diff_energy", sci(r.energy_j / c.energy_j - 1));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Csv, ReferenceCases,
-    ::testing::Values(
-        ReferenceCase{5, GaitPattern::eel, 40, 90, 50, 0, 32.9476061, 3.83594837, 0.0296365241, 3.99993815, 0.0222440287},
-        ReferenceCase{10, GaitPattern::lateral, 40, 90, 50, 0, 12.2966431, 9.72269429, 0.0375587515, 3.95006247,
-                      -0.630084489},
-        ReferenceCase{15, GaitPattern::eel, 30, 150, 30, -3, 5.83862266, 77.88839, 0.200588479, 3.85031935, 1.08399304}),
-    [](const ::testing::TestParamInfo<ReferenceCase>& i) {
-      std::string name = std::to_string(i.param.n);
-      name.insert(0, 1, 'n');
-      return name;
-    });
+INSTANTIATE_TEST_SUITE_P(Csv, ReferenceCases,
+                         ::testing::Values(ReferenceCase{5, GaitPattern::eel, 40, 90, 50, 0, 32.9476061, 3.83594837,
+                                                         0.0296365241, 3.99993815, 0.0222440287},
+                                           ReferenceCase{10, GaitPattern::lateral, 40, 90, 50, 0, 12.2966431,
+                                                         9.72269429, 0.0375587515, 3.95006247, -0.630084489},
+                                           ReferenceCase{15, GaitPattern::eel, 30, 150, 30, -3, 5.83862266, 77.88839,
+                                                         0.200588479, 3.85031935, 1.08399304}),
+                         [](const ::testing::TestParamInfo<ReferenceCase>& i) {
+                           std::string name = std::to_string(i.param.n);
+                           name.insert(0, 1, 'n');
+                           return name;
+                         });
 
 TEST(SnakeRun, EnergyGrowsWithTheNumberOfLinks) {
   // Paper (sect. 6): energy and COT grow with n. At the default gait (α = 30°, ω = 120°/s,
@@ -368,7 +369,8 @@ TEST(SnakeRun, CotGrowsWithTheNumberOfLinksForOneBodyWave) {
     double cot[3];
     int k = 0;
     for (int n : {5, 10, 20}) {
-      const RunResult r = simulate(snake_run(snake_spec(n, pattern, 30, 120, 360.0 / (n - 1)), SolverMethod::bdf, 1e-8));
+      const RunResult r =
+          simulate(snake_run(snake_spec(n, pattern, 30, 120, 360.0 / (n - 1)), SolverMethod::bdf, 1e-8));
       ASSERT_EQ(r.status, RunStatus::completed);
       cot[k++] = *r.cot;
     }

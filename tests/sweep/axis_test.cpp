@@ -159,8 +159,8 @@ TEST(AxisJson, ValuesRangeAndStringForms) {
   EXPECT_EQ(axis_from_json({{"path", "links"}, {"values", {5, 10}}}, "axes[0]").values, (std::vector<json>{5, 10}));
   EXPECT_EQ(axis_from_json({{"path", "links"}, {"values", "5:15:5"}}, "axes[0]").values,
             (std::vector<json>{5, 10, 15}));
-  const Axis r = axis_from_json(json::parse(R"({"path": "gait.delta_deg", "range": {"from": 10, "to": 70, "count": 5}})"),
-                                "axes[0]");
+  const Axis r = axis_from_json(
+      json::parse(R"({"path": "gait.delta_deg", "range": {"from": 10, "to": 70, "count": 5}})"), "axes[0]");
   EXPECT_EQ(r.values, (std::vector<json>{10, 25, 40, 55, 70}));
   const Axis s = axis_from_json(json::parse(R"({"path": "x", "range": {"from": 0.5, "to": 1.5, "step": 0.5}})"), "a");
   EXPECT_EQ(doubles(s), (std::vector<double>{0.5, 1.0, 1.5}));
@@ -175,13 +175,17 @@ TEST(AxisJson, ErrorsNameTheAxisEntry) {
     }
     return "(accepted)";
   };
-  EXPECT_EQ(field_of(json::parse(R"({"path": "x", "values": [1], "range": {"from": 1, "to": 2, "step": 1}})")), "axes[2]");
+  EXPECT_EQ(field_of(json::parse(R"({"path": "x", "values": [1], "range": {"from": 1, "to": 2, "step": 1}})")),
+            "axes[2]");
   EXPECT_EQ(field_of(json::parse(R"({"path": "x", "vals": [1]})")), "axes[2].vals");
   EXPECT_EQ(field_of(json::parse(R"({"values": [1]})")), "axes[2].path");
   EXPECT_EQ(field_of(json::parse(R"({"path": "x", "values": []})")), "axes[2].values");
-  EXPECT_EQ(field_of(json::parse(R"({"path": "x", "range": {"from": 1, "to": 2, "step": 1, "count": 2}})")), "axes[2].range");
-  EXPECT_EQ(field_of(json::parse(R"({"path": "x", "range": {"from": 1, "to": 2, "count": 2.5}})")), "axes[2].range.count");
-  EXPECT_EQ(field_of(json::parse(R"({"path": "x", "range": {"from": "1", "to": 2, "step": 1}})")), "axes[2].range.from");
+  EXPECT_EQ(field_of(json::parse(R"({"path": "x", "range": {"from": 1, "to": 2, "step": 1, "count": 2}})")),
+            "axes[2].range");
+  EXPECT_EQ(field_of(json::parse(R"({"path": "x", "range": {"from": 1, "to": 2, "count": 2.5}})")),
+            "axes[2].range.count");
+  EXPECT_EQ(field_of(json::parse(R"({"path": "x", "range": {"from": "1", "to": 2, "step": 1}})")),
+            "axes[2].range.from");
   EXPECT_EQ(field_of(json::parse(R"({"path": "x", "range": {"from": 1, "to": 2, "step": 0}})")), "x");
 }
 

@@ -39,7 +39,8 @@ fs::path scratch(const std::string& name) {
 // Runs `eelab ARGS` through the shell; stdout and stderr to files.
 Result run_eelab(const std::string& args) {
   const fs::path out = scratch("stdout"), err = scratch("stderr");
-  const std::string cmd = std::string("'") + EELAB_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd =
+      std::string("'") + EELAB_BINARY + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   Result r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -56,8 +56,8 @@ TEST(PaperGrids, FullPlanHasTheIssuesGrids) {
     delta[key].insert(p.spec->snake.gait.delta_deg);
   }
   EXPECT_EQ(snake, 450u);
-  EXPECT_EQ(rov_paper, 4u);   // 2000:8000:2000
-  EXPECT_EQ(rov_fine, 25u);   // 2000:8000:250
+  EXPECT_EQ(rov_paper, 4u);  // 2000:8000:2000
+  EXPECT_EQ(rov_fine, 25u);  // 2000:8000:250
   // (a): δ = 360°/(n−1), α 20..30, ω 20..90, 5 values each.
   EXPECT_EQ(delta["a5"], (std::set<double>{90}));
   EXPECT_EQ(delta["a10"], (std::set<double>{40}));

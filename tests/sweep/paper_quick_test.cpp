@@ -75,7 +75,8 @@ class PaperQuick : public ::testing::Test {
 // One test (ctest runs each test in its own process, and each would rerun `eelab paper`).
 TEST_F(PaperQuick, WritesTheReportAndCsvsFromThisRun) {
   ASSERT_EQ(code_, 0);
-  for (const char* f : {"report.md", "report.json", "rov_paper_grid.csv", "rov_fine_grid.csv", "snake_lateral.csv", "snake_eel.csv"})
+  for (const char* f :
+       {"report.md", "report.json", "rov_paper_grid.csv", "rov_fine_grid.csv", "snake_lateral.csv", "snake_eel.csv"})
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;
   EXPECT_EQ(rows("rov_paper_grid.csv").size(), 4u);
   EXPECT_EQ(rows("rov_fine_grid.csv").size(), 7u);
@@ -101,8 +102,8 @@ TEST_F(PaperQuick, WritesTheReportAndCsvsFromThisRun) {
   const std::regex twice(R"(\| \((3|5)\) [^\n]*— (printed|physical) ROV values \| \*\*(PASS|FAIL)\*\* \|)");
   EXPECT_EQ(std::distance(std::sregex_iterator(report_.begin(), report_.end(), twice), std::sregex_iterator()), 4);
 
-  // The tables come from this run. Table 2, n = 5, (a): max and min Es must be the extremes of the CSV's rows for that group
-  // (5 significant digits in the report).
+  // The tables come from this run. Table 2, n = 5, (a): max and min Es must be the extremes of the CSV's rows for that
+  // group (5 significant digits in the report).
   const auto cells = table_row("### Table 2", "| 5 | 3a/4a |");
   ASSERT_EQ(cells.size(), 14u);
   double mx = -1, mn = 1e300;
@@ -139,8 +140,8 @@ TEST_F(PaperQuick, WritesTheReportAndCsvsFromThisRun) {
     const std::string file = "snake_" + pattern + ".csv";
     double emax = -1e300, emin = 1e300, cmax = -1e300, cmin = 1e300;
     for (const auto& r : rows(file)) {
-      if (r.at("links") != std::to_string(t.at("links").get<int>()) || r.at("subfigure") != t.at("subfigure").get<std::string>() ||
-          r.at("status") != "completed")
+      if (r.at("links") != std::to_string(t.at("links").get<int>()) ||
+          r.at("subfigure") != t.at("subfigure").get<std::string>() || r.at("status") != "completed")
         continue;
       emax = std::max(emax, std::stod(r.at("energy_j")));
       emin = std::min(emin, std::stod(r.at("energy_j")));
@@ -153,7 +154,8 @@ TEST_F(PaperQuick, WritesTheReportAndCsvsFromThisRun) {
     EXPECT_EQ(t.at("eelab").at("max_cot").get<double>(), cmax) << t.dump();
     EXPECT_EQ(t.at("eelab").at("min_cot").get<double>(), cmin) << t.dump();
   }
-  EXPECT_EQ(doc.at("tables")[0].at("paper").at("max_es_j").get<double>(), 1.1967);  // the data file's Table 2, n = 5, (a)
+  EXPECT_EQ(doc.at("tables")[0].at("paper").at("max_es_j").get<double>(),
+            1.1967);  // the data file's Table 2, n = 5, (a)
   ASSERT_EQ(doc.at("claims").size(), 8u);
   for (const auto& c : doc.at("claims")) {
     std::string line = "| " + c.at("claim").get<std::string>();

@@ -34,9 +34,7 @@ Row sample_row(bool with_result) {
 std::string temp_file(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("eelab_rowio_" + std::to_string(::getpid()) + "_" + name)).string();
 }
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write_text(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 }  // namespace
 
 TEST(RowIo, CsvQuotingAndRoundTrip) {
