@@ -2,21 +2,22 @@
 // COT against mean speed on log axes, and a table of their parameters and results.
 import { getRun, samples } from './api.js';
 import { linePlot, uPlot, PALETTE, logAxis, logRange } from './plot.js';
+import { quantities, unitLabel, newestOnly } from './quantities.js';
 import { $, h, fmt, shortId, getPath, showErrors } from './util.js';
 
 let plots = [];
-let token = 0;
+const opening = newestOnly();
 
+// [label, path, unit]: the parameters, then every result.
 const ROWS = [
   ['Robot', 'robot', ''], ['Status', 'status', ''],
   ['Links', 'normalized_request.snake.links', ''], ['Gait', 'normalized_request.gait.pattern', ''],
   ['α', 'normalized_request.gait.alpha_deg', 'deg'], ['ω', 'normalized_request.gait.omega_deg_s', 'deg/s'],
   ['δ', 'normalized_request.gait.delta_deg', 'deg'], ['γ', 'normalized_request.gait.gamma_deg', 'deg'],
   ['τx', 'normalized_request.thrust.tau[0]', 'N'], ['Solver', 'normalized_request.solver.method', ''],
-  ['rtol', 'normalized_request.solver.rtol', '–'], ['Distance', 'result.distance_m', 'm'], ['Time', 'result.time_s', 's'],
-  ['Energy E', 'result.energy_j', 'J'], ['COT', 'result.cot', '–'], ['Mean power', 'result.mean_power_w', 'W'],
-  ['Mean speed', 'result.mean_speed_m_s', 'm/s'], ['Max speed', 'result.max_speed_m_s', 'm/s'],
-  ['Energy-balance residual', 'result.energy_balance_residual', '–'],
+  ['rtol', 'normalized_request.solver.rtol', '–'],
+  ...quantities('distance_m', 'time_s', 'energy_j', 'cot', 'mean_power_w', 'mean_speed_m_s', 'max_speed_m_s', 'energy_balance_residual')
+    .map(([key, name, unit]) => [name, `result.${key}`, unit]),
 ];
 
 const label = (run) => `${run.robot} ${shortId(run.id)}`;
@@ -61,7 +62,7 @@ function table(runs) {
   t.tHead.replaceChildren(head);
   t.tBodies[0].replaceChildren(...ROWS.map(([name, path, unit]) => {
     const base = getPath(runs[0], path);
-    return h('tr', {}, h('th', { scope: 'row' }, name, unit ? h('span', { class: 'unit' }, ` (${unit})`) : ''),
+    return h('tr', {}, h('th', { scope: 'row' }, ...unitLabel(name, unit)),
       ...runs.map((r, i) => {
         const v = getPath(r, path);
         if (typeof v !== 'number') return h('td', {}, v ?? '—');
@@ -76,7 +77,7 @@ function table(runs) {
 }
 
 export async function openCompare(ids) {
-  const my = ++token;
+  const fresh = opening.begin();
   clear();
   showErrors($('#compare-errors'), []);
   if (ids.length < 2) { showErrors($('#compare-errors'), ['Select at least two finished runs in the Runs view.']); return; }
@@ -88,14 +89,14 @@ export async function openCompare(ids) {
       const ci = (n) => s.columns.indexOf(n);
       return { x: s.rows.map((row) => row[ci('t_s')]), p: s.rows.map((row) => row[ci('power_w')]), e: s.rows.map((row) => row[ci('energy_j')]) };
     }));
-    if (my !== token) return;
+    if (!fresh()) return;
     overlay($('#cmp-power'), runs, tables, 'p', 'P (W)');
     overlay($('#cmp-energy'), runs, tables, 'e', 'E (J)');
     scatter($('#cmp-scatter'), runs);
     table(runs);
   } catch (err) {
-    if (my === token) showErrors($('#compare-errors'), [`Could not load the runs: ${err.message}`]);
+    if (fresh()) showErrors($('#compare-errors'), [`Could not load the runs: ${err.message}`]);
   }
 }
 
-export function leaveCompare() { token++; clear(); }
+export function leaveCompare() { opening.cancel(); clear(); }

@@ -9,6 +9,7 @@ import { linePlot } from './plot.js';
 import { FrontPlot } from './front.js';
 import { endurance, missionErrors, MISSION_DEFAULTS } from './mission.js';
 import { duration } from './progress.js';
+import { quantities, unitLabel, unitSuffix, newestOnly } from './quantities.js';
 import { $, h, fmt, getPath, showErrors } from './util.js';
 
 const POLL_MS = 250;
@@ -30,13 +31,14 @@ const OBJECTIVES = [
   ['-mean_speed_m_s', 'highest mean speed', '-mean_speed_m_s'],
   ['-endurance.range_m', 'longest range (the mission panel’s figures)', '-endurance.range_m'],
 ];
+const FRONT_COLUMNS = quantities('mean_speed_m_s', 'cot');
 const MISSION_FIELDS = [
   ['battery_wh', 'Battery', 'Wh', 'any'], ['hotel_w', 'Hotel load', 'W', 'any'], ['propulsion_efficiency', 'Propulsion efficiency η', '–', 'any'],
 ];
 
 let els = null;      // the view's elements
 let fields = null;   // error key -> {input, err}
-let token = 0;       // bumped when the view is left or another optimisation is opened
+const following = newestOnly(); // the optimisation on screen: replies for an earlier one are dropped
 let shown = null;    // {id, doc, front, varied}
 let history = [];    // [[evaluations, best]]
 let historyPlot = null, front = null;
@@ -49,7 +51,7 @@ function field(key, id, label, unit, input) {
   input.id = id;
   input.setAttribute('aria-describedby', err.id);
   fields.set(key, { input, err });
-  return h('div', { class: 'field' }, h('label', { for: id }, label, unit ? h('span', { class: 'unit' }, ` (${unit})`) : ''), input, err);
+  return h('div', { class: 'field' }, h('label', { for: id }, ...unitLabel(label, unit)), input, err);
 }
 const num = (value, attrs = {}) => h('input', { type: 'number', step: 'any', value, ...attrs });
 
@@ -221,12 +223,12 @@ function renderProgress(o) {
 }
 
 /** Every run of a listing (`query` without limit and cursor), MAX_PAGES pages at most. */
-async function allRuns(query, my) {
+async function allRuns(query, fresh) {
   const items = [];
   let cursor = null;
   for (let i = 0; i < MAX_PAGES; i++) {
     const page = await api(`/api/v1/runs?${query}&limit=${PAGE}${cursor ? `&cursor=${encodeURIComponent(cursor)}` : ''}`);
-    if (my !== token) return null;
+    if (!fresh()) return null;
     items.push(...page.items);
     cursor = page.next_cursor;
     if (!cursor) break;
@@ -240,7 +242,7 @@ function frontOf(result) {
   return result.best?.result ? [pt(result.best, result.best.request, result.best.result, { index: result.best.evaluation?.index, best: true })] : [];
 }
 
-async function renderResult(o, my) {
+async function renderResult(o, fresh) {
   const varied = (o.problem.vary || []).map((v) => v.path);
   const base = o.problem.base || {};
   const links = getPath(base, 'snake.links') ?? 10, pattern = getPath(base, 'gait.pattern') ?? 'lateral';
@@ -252,14 +254,14 @@ async function renderResult(o, my) {
   shown.varied = varied;
   els.results.hidden = false;
   try {
-    const [db, evals] = await Promise.all([allRuns(filters.join('&'), my), allRuns(`tag=${encodeURIComponent(o.runs_tag)}&status=completed`, my)]);
-    if (my !== token || !db || !evals) return;
+    const [db, evals] = await Promise.all([allRuns(filters.join('&'), fresh), allRuns(`tag=${encodeURIComponent(o.runs_tag)}&status=completed`, fresh)]);
+    if (!fresh() || !db || !evals) return;
     const mine = (r) => (r.tags || []).some((t) => t.startsWith('optimization:'));
     const xy = (r) => [r.mean_speed_m_s, r.cot];
     front.set({ grid: db.filter((r) => !mine(r)).map(xy), evals: evals.map(xy), front: pts, gridLabel: `runs in the database (snake, n = ${links}, ${pattern})` });
     els.frontNote.textContent = `${pts.length} gait${pts.length === 1 ? '' : 's'} on the ${pts.length > 1 ? 'front' : 'answer'}; ${evals.length} evaluations; ${db.filter((r) => !mine(r)).length} other runs of the same snake from the database.`;
   } catch (err) {
-    if (my === token) showErrors(els.resultErrors, [`Could not load the runs to draw: ${err.message}`]);
+    if (fresh()) showErrors(els.resultErrors, [`Could not load the runs to draw: ${err.message}`]);
   }
   renderTable(pts, varied);
   recolour();
@@ -269,7 +271,8 @@ function renderTable(pts, varied) {
   const sorted = [...pts].sort((a, b) => a.speed - b.speed);
   const param = (path) => PARAMS.find((p) => p.path === path);
   els.tableHead.replaceChildren(h('tr', {},
-    ...['Mean speed (m/s)', 'COT (–)', ...varied.map((p) => (param(p) ? `${param(p).sym} (${param(p).unit})` : p)), 'Range (km)', 'Endurance (h)', 'Hotel share', 'Run'].map((t) => h('th', { scope: 'col' }, t))));
+    ...[...FRONT_COLUMNS.map(([, label, unit]) => `${label}${unitSuffix(unit)}`), ...varied.map((p) => (param(p) ? `${param(p).sym}${unitSuffix(param(p).unit)}` : p)),
+      'Range (km)', 'Endurance (h)', 'Hotel share', 'Run'].map((t) => h('th', { scope: 'col' }, t))));
   els.tableBody.replaceChildren(...sorted.map((p) => h('tr', { 'data-testid': 'opt-front-row', 'data-hash': p.hash },
     h('td', { class: 'num' }, fmt(p.speed)), h('td', { class: 'num' }, fmt(p.cot)),
     ...varied.map((path) => h('td', { class: 'num' }, fmt(p.x?.[path]))),
@@ -316,24 +319,24 @@ async function showRun(p) {
   }
 }
 
-async function follow(id, my) {
+async function follow(id, fresh) {
   history = [];
   for (let i = 0; i < MAX_POLLS; i++) {
     let o;
     try {
       o = await getOptimization(id);
     } catch (err) {
-      if (my !== token) return;
+      if (!fresh()) return;
       els.current.hidden = true;
       showErrors(els.loadErrors, [err instanceof ApiError && err.status === 404
         ? `No optimisation with id ${id}: the server keeps them in memory, so a restart forgets them (their runs stay, tagged optimization:${id}).`
         : `Could not load the optimisation: ${err.message}`]);
       return;
     }
-    if (my !== token) return;
+    if (!fresh()) return;
     if (i === 0) { shown.doc = o; fillForm(o.problem); }
     renderProgress(o);
-    if (o.status !== 'running') { await renderResult(o, my); return; }
+    if (o.status !== 'running') { await renderResult(o, fresh); return; }
     await sleep(POLL_MS);
   }
 }
@@ -351,18 +354,17 @@ function clearCurrent() {
 
 export function openOptimize(id) {
   if (id && shown?.id === id) return;
-  token++;
+  const fresh = following.begin();
   clearCurrent();
   if (!id) return;
-  const my = token;
   shown = { id };
   els.current.hidden = false;
   els.currentId.textContent = id;
-  follow(id, my);
+  follow(id, fresh);
 }
 
 export function leaveOptimize() {
-  token++;
+  following.cancel();
   clearCurrent();
 }
 

@@ -4,6 +4,7 @@
 import { getSweep, listSweeps, startPaper, paperReport, SWEEP_ACTIVE, ApiError } from './api.js';
 import { SweepProgress, duration } from './progress.js';
 import { linePlot, joinPoints, logAxis, logRange, PALETTE } from './plot.js';
+import { unitLabel, newestOnly } from './quantities.js';
 import { $, h, fmt, shortId, showErrors } from './util.js';
 
 const Es = (w) => [`${w} E`, h('sub', {}, 's')];
@@ -12,7 +13,7 @@ const PATTERN = { lateral: 'lateral undulation', eel: 'eel-like motion' };
 
 let progress;
 let plots = [];
-let token = 0;
+const study = newestOnly(); // the study on screen: a reply for an earlier one is dropped
 let shownId = null;
 let downloadUrl = null;
 
@@ -28,7 +29,7 @@ function clearReport() {
 }
 
 function leave() {
-  token++;
+  study.cancel();
   shownId = null;
   progress.clear();
   clearReport();
@@ -59,7 +60,7 @@ function renderTable(el, n, entries) {
     h('caption', {}, `Table ${n} — ${PATTERN[pattern] || pattern || ''}`),
     h('thead', {},
       h('tr', {}, h('th', { scope: 'col', rowspan: 2 }, 'n'), h('th', { scope: 'col', rowspan: 2 }, 'Fig.'),
-        ...QUANTITIES.map(([, name, unit]) => h('th', { scope: 'colgroup', colspan: 3, class: 'group' }, ...name(), h('span', { class: 'unit' }, ` (${unit})`)))),
+        ...QUANTITIES.map(([, name, unit]) => h('th', { scope: 'colgroup', colspan: 3, class: 'group' }, ...name(), ...unitLabel('', unit)))),
       h('tr', {}, ...QUANTITIES.flatMap(() => [h('th', { scope: 'col', class: 'sub' }, 'paper'), h('th', { scope: 'col', class: 'sub' }, 'eelab'), h('th', { scope: 'col', class: 'sub' }, 'Δ')]))),
     h('tbody', {}, ...rows.map((e) => h('tr', { 'data-testid': 'paper-table-row', 'data-links': e.links, 'data-subfigure': e.subfigure },
       h('th', { scope: 'row', class: 'num' }, String(e.links)),
@@ -181,60 +182,60 @@ function renderReport(id, r) {
 
 /* ---------- one study ---------- */
 
-async function loadReport(id, my) {
+async function loadReport(id, fresh) {
   status('Loading the report…');
   try {
     const r = await paperReport(id);
-    if (my !== token) return;
+    if (!fresh()) return;
     renderReport(id, r);
     status('');
   } catch (err) {
-    if (my !== token) return;
+    if (!fresh()) return;
     status('');
     showErrors($('#paper-errors'), [`Could not load the report: ${err.message}${err.status ? ` (HTTP ${err.status})` : ''}`]);
   }
 }
 
-function onEnd(my, s) {
-  if (my !== token) return;
+function onEnd(fresh, s) {
+  if (!fresh()) return;
   syncStart(false);
-  if (s.status === 'completed') loadReport(s.id, my);
+  if (s.status === 'completed') loadReport(s.id, fresh);
   else showErrors($('#paper-errors'), [`The study ended ${s.status}: it has no report. Run it again.`]);
 }
 
-async function show(id, my, first) {
+async function show(id, fresh, first) {
   shownId = id;
   try {
     const s = first || await getSweep(id);
-    if (my !== token) return;
+    if (!fresh()) return;
     if (!isPaper(s)) {
       $('#paper-empty').hidden = false;
       $('#paper-empty').replaceChildren(`Sweep ${id} is not a paper study: `, h('a', { href: `#/sweeps/${id}` }, 'open it in the Sweeps view'), '.');
       return;
     }
     syncStart(SWEEP_ACTIVE.has(s.status));
-    progress.onUpdate = (x) => { if (my === token) syncStart(SWEEP_ACTIVE.has(x.status)); };
-    progress.onEnd = (x) => onEnd(my, x);
+    progress.onUpdate = (x) => { if (fresh()) syncStart(SWEEP_ACTIVE.has(x.status)); };
+    progress.onEnd = (x) => onEnd(fresh, x);
     progress.watch(id, s);
   } catch (err) {
-    if (my !== token) return;
+    if (!fresh()) return;
     showErrors($('#paper-errors'), [err instanceof ApiError && err.status === 404 ? `No sweep with id ${id}.` : `Could not load the study: ${err.message}`]);
   }
 }
 
 /** Without an id: the newest completed paper study, if any. */
-async function showNewest(my) {
+async function showNewest(fresh) {
   try {
     const { items } = await listSweeps();
     // Also when the user has navigated on and the hashchange is still queued: replaceState
     // below would otherwise overwrite the newer URL.
-    if (my !== token || !/^#\/paper\/?$/.test(location.hash)) return;
+    if (!fresh() || !/^#\/paper\/?$/.test(location.hash)) return;
     const papers = items.filter(isPaper);
     const done = papers.find((s) => s.status === 'completed');
     const running = papers.find((s) => SWEEP_ACTIVE.has(s.status));
     if (done) {
       history.replaceState(null, '', `#/paper/${done.id}`);
-      show(done.id, my, done);
+      show(done.id, fresh, done);
       return;
     }
     const empty = $('#paper-empty');
@@ -242,7 +243,7 @@ async function showNewest(my) {
     empty.replaceChildren('No completed paper study yet: run one with the button above.',
       ...(running ? [' One is running: ', h('a', { href: `#/paper/${running.id}` }, 'follow its progress'), '.'] : []));
   } catch (err) {
-    if (my === token) showErrors($('#paper-errors'), [`Could not list the sweeps: ${err.message}`]);
+    if (fresh()) showErrors($('#paper-errors'), [`Could not list the sweeps: ${err.message}`]);
   }
 }
 
@@ -267,8 +268,8 @@ async function start(ev) {
 export function openPaper(id) {
   if (id && id === shownId) return;
   leave();
-  const my = token;
-  if (id) show(id, my); else showNewest(my);
+  const fresh = study.begin();
+  if (id) show(id, fresh); else showNewest(fresh);
 }
 
 export function leavePaper() { leave(); }

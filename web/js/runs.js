@@ -1,15 +1,17 @@
 // View 3: the run database — filters, server-side sort, keyset pages, tags and notes, delete,
 // selection for comparison and CSV export of the filter.
 import { api, patchRun, deleteRun, TERMINAL, ApiError } from './api.js';
+import { quantities, unitLabel, emptyRow, newestOnly } from './quantities.js';
 import { $, $$, h, fmt, shortId, showErrors } from './util.js';
 
-// [key, header, unit, sortable]
+// [key, header, unit, sortable]; the results (all sortable) under short headers.
 const COLUMNS = [
   ['id', 'Run', '', true], ['created_at', 'Created', '', true], ['robot', 'Robot', '', false], ['status', 'Status', '', false],
   ['links', 'Links', '', true], ['pattern', 'Gait', '', false], ['alpha_deg', 'α', 'deg', true], ['omega_deg_s', 'ω', 'deg/s', true],
-  ['delta_deg', 'δ', 'deg', true], ['gamma_deg', 'γ', 'deg', true], ['tau_x_n', 'τx', 'N', true], ['distance_m', 'Distance', 'm', true],
-  ['time_s', 'Time', 's', true], ['energy_j', 'Energy', 'J', true], ['cot', 'COT', '–', true], ['mean_power_w', 'Mean P', 'W', true],
-  ['mean_speed_m_s', 'Mean speed', 'm/s', true], ['energy_balance_residual', 'Residual', '–', true], ['tags', 'Tags', '', false], ['note', 'Note', '', false],
+  ['delta_deg', 'δ', 'deg', true], ['gamma_deg', 'γ', 'deg', true], ['tau_x_n', 'τx', 'N', true],
+  ...quantities('distance_m', 'time_s', ['energy_j', 'Energy'], 'cot', ['mean_power_w', 'Mean P'], 'mean_speed_m_s',
+    ['energy_balance_residual', 'Residual']).map((q) => [...q, true]),
+  ['tags', 'Tags', '', false], ['note', 'Note', '', false],
 ];
 
 const state = { sort: '-created_at', limit: 50, cursors: [null], page: 0, selected: new Map(), items: [], nextCursor: null };
@@ -37,7 +39,7 @@ function renderHead() {
   const key = state.sort.replace(/^-/, ''), desc = state.sort.startsWith('-');
   const cells = [h('th', { scope: 'col' }, h('span', { class: 'sr-only' }, 'Select'))];
   for (const [k, title, unit, sortable] of COLUMNS) {
-    const label = [title, unit ? h('span', { class: 'unit' }, ` (${unit})`) : ''];
+    const label = unitLabel(title, unit);
     const sortState = k === key ? (desc ? 'descending' : 'ascending') : 'none';
     cells.push(h('th', { scope: 'col', 'aria-sort': sortable ? sortState : undefined, 'data-col': k },
       sortable ? h('button', { type: 'button', class: 'sort', 'data-testid': `sort-${k}`, onclick: () => sortBy(k) }, ...label,
@@ -85,7 +87,7 @@ function renderBody() {
         ' ',
         h('button', { type: 'button', class: 'small danger', 'data-testid': 'delete-run', 'aria-label': `${finished ? 'Delete' : 'Cancel'} run ${run.id}`, onclick: () => remove(run) }, finished ? 'Delete' : 'Cancel')));
   });
-  if (!rows.length) rows.push(h('tr', {}, h('td', { colspan: COLUMNS.length + 2, class: 'empty' }, 'No runs match these filters.')));
+  if (!rows.length) rows.push(emptyRow(COLUMNS.length + 2, 'No runs match these filters.'));
   $('#runs-body').replaceChildren(...rows);
 }
 
@@ -107,14 +109,14 @@ function syncPager(total) {
   $('#export-csv').href = `/api/v1/runs/export?format=csv&${ex}`;
 }
 
-let loadSeq = 0; // only the newest request's answer is shown (quick clicks can overtake each other)
+const listing = newestOnly(); // quick clicks can overtake each other
 
 export async function load() {
   clearTimeout(refreshTimer);
-  const my = ++loadSeq;
+  const fresh = listing.begin();
   try {
     const page = await api(`/api/v1/runs?${listQuery()}`);
-    if (my !== loadSeq) return;
+    if (!fresh()) return;
     // The header (sort marks) is redrawn with the rows, not before the fetch: one layout, not two
     // (scripts/bench-dashboard.mjs, docs/benchmarks.md).
     renderHead();
@@ -126,7 +128,7 @@ export async function load() {
     // Keep unfinished runs fresh while the view is open.
     if (page.items.some((r) => !TERMINAL.has(r.status)) && !$('#view-runs').hidden) refreshTimer = setTimeout(load, 1500);
   } catch (err) {
-    if (my !== loadSeq) return;
+    if (!fresh()) return;
     const msgs = err instanceof ApiError && err.errors.length ? err.errors.map((e) => `${e.field}: ${e.limit} (got ${JSON.stringify(e.value)})`) : [err.message];
     showErrors($('#runs-errors'), msgs);
     for (const e of err.errors || []) $(`#runs-filters [name="${e.field}"]`)?.setAttribute('aria-invalid', 'true');
