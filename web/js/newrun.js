@@ -2,7 +2,8 @@
 // field (and in its problem+json errors), so requests are built and errors placed generically.
 // The robot choice and each robot's fields (labels, units, defaults, limits) are rendered from
 // GET /api/v1/robots, the server's robot registry; only the common fields are in index.html.
-import { createRun, presets, robots, ApiError } from './api.js';
+import { createRun, presets, ApiError } from './api.js';
+import { loadRobots } from './robots.js';
 import { $, $$, h, getPath, setPath, showErrors } from './util.js';
 
 let form;
@@ -172,7 +173,7 @@ export async function initNewRun() {
   form.addEventListener('submit', submit);
   $('#load-preset').addEventListener('click', loadPreset);
   try {
-    renderRobots((await robots()).robots);
+    renderRobots(await loadRobots());
   } catch (err) {
     showErrors($('#form-errors'), [`Could not load the robot types: ${err.message}`]);
     return;
