@@ -3,9 +3,14 @@
 import { api, getRun, control, changeInputs, waitRun, TERMINAL, ApiError } from './api.js';
 import { LivePlot } from './plot.js';
 import { drawingOf } from './draw.js';
+import { initSliders, showSliders, hideSliders, describeInputs } from './live-sliders.js';
+import { quantities } from './quantities.js';
 import { $, $$, h, fmt } from './util.js';
 
 const STREAM_RATE_HZ = 30;
+// The result panel: [key, label, unit] and each one's data-testid="result-…".
+const RESULT_ROWS = quantities('energy_j', ['cot', 'Cost of transport'], 'mean_speed_m_s', 'time_s', 'distance_m', 'mean_power_w', 'energy_balance_residual');
+const RESULT_IDS = ['energy', 'cot', 'speed', 'time', 'distance', 'power', 'residual'];
 const MAX_TRAIL = 20000;
 let plots;
 let cur = null; // the run on screen
@@ -50,14 +55,7 @@ function logEvent(ev) {
   if (ev.event === 'stop' && ev.reason) what = `stop (${ev.reason})`;
   if (ev.event === 'rate') what = `speed ×${fmt(ev.realtime_factor)}`;
   if (ev.event === 'inputs') {
-    const parts = [];
-    const g = ev.gait || {};
-    if (cur?.lastGait) {
-      for (const [k, sym, unit] of [['alpha_deg', 'α', '°'], ['omega_deg_s', 'ω', '°/s'], ['delta_deg', 'δ', '°'], ['gamma_deg', 'γ', '°']])
-        if (g[k] !== undefined && g[k] !== cur.lastGait[k]) parts.push(`${sym} = ${fmt(g[k])}${unit}`);
-    }
-    if (ev.gait) cur.lastGait = { ...cur.lastGait, ...ev.gait };
-    if (ev.thrust) parts.push(`τ = [${ev.thrust.tau.map((x) => fmt(x)).join(', ')}] N, N·m`);
+    const parts = describeInputs(ev);
     if (ev.blend_s !== undefined) parts.push(`blend ${fmt(ev.blend_s)} s`);
     what = `inputs: ${parts.join(', ') || 'unchanged'}`;
   }
@@ -134,11 +132,7 @@ function draw() {
 
 function showResult(status, r) {
   const box = $('#live-result');
-  const rows = [
-    ['Status', status, '', 'status'], ['Energy E', r?.energy_j, 'J', 'energy'], ['Cost of transport', r?.cot, '–', 'cot'],
-    ['Mean speed', r?.mean_speed_m_s, 'm/s', 'speed'], ['Time', r?.time_s, 's', 'time'], ['Distance', r?.distance_m, 'm', 'distance'],
-    ['Mean power', r?.mean_power_w, 'W', 'power'], ['Energy-balance residual', r?.energy_balance_residual, '–', 'residual'],
-  ];
+  const rows = [['Status', status, '', 'status'], ...RESULT_ROWS.map(([key, label, unit], i) => [label, r?.[key], unit, RESULT_IDS[i]])];
   $('#result-grid').replaceChildren(...rows.map(([k, v, unit, key]) => h('div', {},
     h('dt', {}, k), h('dd', { 'data-testid': `result-${key}` }, typeof v === 'number' ? fmt(v, 5) : (v ?? '—'), unit && unit !== '–' && typeof v === 'number' ? ` ${unit}` : ''))));
   if (r?.message) $('#result-grid').append(h('div', { class: 'wide' }, h('dt', {}, 'Message'), h('dd', {}, r.message)));
@@ -205,6 +199,7 @@ function closeCurrent() {
   if (!cur) return;
   const c = cur;
   cur = null;
+  hideSliders();
   clearTimeout(c.retryTimer);
   c.abort.abort();
   if (c.ws) { c.ws.onclose = null; c.ws.close(1000); }
@@ -217,30 +212,6 @@ function resetUi() {
   for (const id of ['#ro-t', '#ro-d', '#ro-v', '#ro-p', '#ro-e']) $(id).textContent = '—';
   $('#ro-n').textContent = '0';
   message('');
-}
-
-function setSliders(run) {
-  const req = run.normalized_request || {};
-  const isSnake = run.robot === 'snake';
-  $('#sliders-snake').hidden = !isSnake;
-  $('#sliders-rov').hidden = isSnake;
-  if (isSnake) {
-    cur.lastGait = { ...(req.gait || {}) };
-    for (const s of $$('#sliders-snake input[type=range]')) {
-      const v = req.gait?.[s.dataset.gait];
-      if (v !== undefined) {
-        s.min = String(Math.min(Number(s.min), v));
-        s.max = String(Math.max(Number(s.max), v));
-        s.value = String(v);
-        s.nextElementSibling.value = String(v);
-      }
-    }
-  } else {
-    cur.tau = (req.thrust?.tau || [0, 0, 0, 0, 0, 0]).slice();
-    const s = $('#s-taux');
-    s.value = String(cur.tau[0]);
-    $('#o-taux').value = String(cur.tau[0]);
-  }
 }
 
 async function listRunning() {
@@ -261,7 +232,7 @@ export async function openLive(id) {
   if (!id) { setConn('idle', 'not connected'); setStatus('—'); listRunning(); return; }
   resetUi();
   const c = {
-    id, robot: 'snake', ws: null, lastSeq: null, frames: 0, dropped: 0, events: new Set(), ended: false, attempts: 0, connects: 0,
+    id, robot: null, ws: null, lastSeq: null, frames: 0, dropped: 0, events: new Set(), ended: false, attempts: 0, connects: 0,
     trail: [], latest: null, nLinks: 10, linkLength: 0.28, status: '…', abort: new AbortController(), replayed: false,
   };
   cur = c;
@@ -272,7 +243,7 @@ export async function openLive(id) {
     if (cur !== c) return;
     c.robot = run.robot;
     drawingOf(c.robot).setup(c, run.normalized_request);
-    setSliders(run);
+    showSliders(run);
     setStatus(run.status);
     requestDraw();
     if (run.status === 'queued') {
@@ -301,11 +272,6 @@ async function doControl(action) {
   } catch (err) {
     if (cur === c) message(`${action} failed: ${err.message}`, true);
   }
-}
-
-function debounce(fn, ms) {
-  let t;
-  return (...a) => { clearTimeout(t); t = setTimeout(() => fn(...a), ms); };
 }
 
 async function sendInputs(body, what) {
@@ -344,19 +310,7 @@ export function initLive() {
       message(`speed refused: ${detail}`, true);
     }
   });
-  for (const s of $$('#sliders-snake input[type=range]')) {
-    const send = debounce(() => sendInputs({ gait: { [s.dataset.gait]: Number(s.value) }, blend_s: 0.5 }, `${s.labels[0].textContent.split(' (')[0]} = ${s.value}`), 200);
-    s.addEventListener('input', () => { s.nextElementSibling.value = s.value; });
-    s.addEventListener('change', send);
-  }
-  const tx = $('#s-taux');
-  const sendTau = debounce(() => {
-    if (!cur?.tau) return;
-    cur.tau[0] = Number(tx.value);
-    sendInputs({ thrust: { tau: cur.tau.slice() } }, `τx = ${tx.value} N`);
-  }, 200);
-  tx.addEventListener('input', () => { $('#o-taux').value = tx.value; });
-  tx.addEventListener('change', sendTau);
+  initSliders($('#live-sliders'), sendInputs);
   new ResizeObserver(() => requestDraw()).observe($('#live-canvas'));
   syncButtons();
   // For the end-to-end tests: drop the socket as a network fault would.

@@ -1,27 +1,43 @@
-// View 4: the paper's snake and ROV presets over the same distance, side by side.
+// View 4: the paper's preset of every robot in the registry (the snake and the ROV) over the same
+// distance, side by side, each relative to the first.
 import { presets, createRun, waitRun, TERMINAL } from './api.js';
+import { quantities, unitLabel } from './quantities.js';
+import { loadRobots, shortTitle } from './robots.js';
 import { $, h, fmt, showErrors } from './util.js';
 
+// [key, label, unit]: the status, then the results.
 const ROWS = [
-  ['Status', 'status', ''], ['Energy E', 'energy_j', 'J'], ['Cost of transport', 'cot', '–'], ['Time', 'time_s', 's'],
-  ['Mean power', 'mean_power_w', 'W'], ['Mean speed', 'mean_speed_m_s', 'm/s'], ['Distance', 'distance_m', 'm'], ['Mass', 'mass_kg', 'kg'],
+  ['status', 'Status', ''],
+  ...quantities('energy_j', ['cot', 'Cost of transport'], 'time_s', 'mean_power_w', 'mean_speed_m_s', 'distance_m', 'mass_kg'),
 ];
 
 let busy = false;
 
-function render(snake, rov) {
+const cellOf = (v) => h('td', { class: 'num' }, typeof v === 'number' ? fmt(v, 5) : (v ?? '—'));
+
+/** One column per robot (runs[i] of robots[i]), then each robot after the first relative to the first. */
+function render(robots, runs) {
   const t = $('#versus-table');
-  t.tBodies[0].replaceChildren(...ROWS.map(([name, key, unit]) => {
-    const a = key === 'status' ? snake.status : snake.result?.[key];
-    const b = key === 'status' ? rov.status : rov.result?.[key];
-    const ratio = typeof a === 'number' && typeof b === 'number' && a !== 0 ? `${fmt(b / a, 3)} ×` : '';
-    return h('tr', { 'data-key': key }, h('th', { scope: 'row' }, name, unit ? h('span', { class: 'unit' }, ` (${unit})`) : ''),
-      h('td', { class: 'num', 'data-testid': `versus-snake-${key}` }, typeof a === 'number' ? fmt(a, 5) : (a ?? '—')),
-      h('td', { class: 'num', 'data-testid': `versus-rov-${key}` }, typeof b === 'number' ? fmt(b, 5) : (b ?? '—')),
-      h('td', { class: 'num' }, ratio));
+  const [base, ...others] = robots.map((r, i) => ({ r, run: runs[i] }));
+  t.tHead.replaceChildren(h('tr', {}, h('th', { scope: 'col' }, 'Quantity'), ...robots.map((r) => h('th', { scope: 'col' }, shortTitle(r))),
+    ...others.map(({ r }) => h('th', { scope: 'col' }, `${shortTitle(r)} / ${base.r.name}`))));
+  t.caption.textContent = `Same distance; ${robots.map((r) => `${r.name} metric ${r.default_metric}`).join(', ')} (the presets')`;
+  const valueOf = (run, key) => (key === 'status' ? run.status : run.result?.[key]);
+  t.tBodies[0].replaceChildren(...ROWS.map(([key, name, unit]) => {
+    const a = valueOf(base.run, key);
+    return h('tr', { 'data-key': key }, h('th', { scope: 'row' }, ...unitLabel(name, unit)),
+      ...robots.map((r, i) => {
+        const td = cellOf(valueOf(runs[i], key));
+        td.dataset.testid = `versus-${r.name}-${key}`;
+        return td;
+      }),
+      ...others.map(({ run }) => {
+        const b = valueOf(run, key);
+        return h('td', { class: 'num' }, typeof a === 'number' && typeof b === 'number' && a !== 0 ? `${fmt(b / a, 3)} ×` : '');
+      }));
   }));
   t.tBodies[0].append(h('tr', {}, h('th', { scope: 'row' }, 'Runs'),
-    h('td', {}, h('a', { href: `#/live/${snake.id}` }, snake.id)), h('td', {}, h('a', { href: `#/live/${rov.id}` }, rov.id)), h('td', {})));
+    ...runs.map((x) => h('td', {}, h('a', { href: `#/live/${x.id}` }, x.id))), ...others.map(() => h('td', {}))));
   t.hidden = false;
 }
 
@@ -35,12 +51,12 @@ async function run(ev) {
   showErrors($('#versus-errors'), []);
   try {
     const d = Number($('#v-distance').value);
-    const p = await presets();
-    const reqs = ['snake', 'rov'].map((k) => ({ ...p[k], stop: { ...p[k].stop, distance_m: d } }));
-    status.textContent = 'Running both presets…';
+    const [robots, p] = await Promise.all([loadRobots(), presets()]);
+    const reqs = robots.map(({ name }) => ({ ...p[name], stop: { ...p[name].stop, distance_m: d } }));
+    status.textContent = robots.length === 2 ? 'Running both presets…' : `Running the ${robots.length} presets…`;
     const created = await Promise.all(reqs.map((r) => createRun(r)));
     const done = await Promise.all(created.map((r) => waitRun(r.id, (x) => TERMINAL.has(x.status), { intervalMs: 250 })));
-    render(done[0], done[1]);
+    render(robots, done);
     status.textContent = `Done: ${d} m each`;
   } catch (err) {
     status.textContent = '';
