@@ -42,7 +42,7 @@ function slider(x, send) {
     const body = bodyOf(x, Number(input.value));
     if (body) send(body, `${x.symbol} = ${input.value}${unitAfter(x.unit)}`);
   }, 200));
-  const el = h('div', { class: 'slider' }, h('label', { for: id }, `${x.label} `, h('span', { class: 'unit' }, `(${x.unit})`)), input, output);
+  const el = h('div', { class: 'slider' }, h('label', { for: id }, `${x.live.label ?? x.label} `, h('span', { class: 'unit' }, `(${x.unit})`)), input, output);
   return { x, input, output, el };
 }
 

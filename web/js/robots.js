@@ -9,7 +9,8 @@
 //           first: true on the axes a new sweep form starts with; a vector: one per element (null:
 //           not an axis)
 //   live    a slider in the live view (a field a running session's PATCH /inputs takes):
-//           {min, max, step, id, blend_s}; a vector: one per element (null: no slider)
+//           {min, max, step, id, blend_s, label (when not the field's)}; a vector: one per element
+//           (null: no slider)
 import { robots as fetchRobots } from './api.js';
 
 const ANGLE = (min, max, step) => ({ min, max, step, blend_s: 0.5 });
@@ -25,7 +26,7 @@ const PENDING = {
   'thrust.tau': {
     symbol: ['τx', 'τy', 'τz', 'τK', 'τM', 'τN'],
     sweep: [{ from: 1000, to: 4000, count: 4, first: true }, ...Array(2).fill({ from: -500, to: 500, count: 3 }), ...Array(3).fill({ from: -100, to: 100, count: 3 })],
-    live: [{ min: -5000, max: 5000, step: 100, id: 'taux' }, null, null, null, null, null],
+    live: [{ min: -5000, max: 5000, step: 100, id: 'taux', label: 'τx surge thrust' }, null, null, null, null, null],
   },
 };
 

@@ -21,7 +21,7 @@ function render(robots, runs) {
   const [base, ...others] = robots.map((r, i) => ({ r, run: runs[i] }));
   t.tHead.replaceChildren(h('tr', {}, h('th', { scope: 'col' }, 'Quantity'), ...robots.map((r) => h('th', { scope: 'col' }, shortTitle(r))),
     ...others.map(({ r }) => h('th', { scope: 'col' }, `${shortTitle(r)} / ${base.r.name}`))));
-  t.caption.textContent = `Same distance; ${robots.map((r) => `${r.name} metric ${r.default_metric}`).join(', ')} (the presets')`;
+  t.caption.textContent = `Same distance; ${robots.map((r) => `${shortTitle(r)} metric ${r.default_metric}`).join(', ')} (the presets')`;
   const valueOf = (run, key) => (key === 'status' ? run.status : run.result?.[key]);
   t.tBodies[0].replaceChildren(...ROWS.map(([key, name, unit]) => {
     const a = valueOf(base.run, key);
