@@ -1,13 +1,16 @@
 // The robot registry as the dashboard reads it: GET /api/v1/robots (each robot's name, title and
 // fields with labels, units, defaults and limits), fetched once. The new-run form, the sweep
-// form's axes and the live view's sliders are rendered from it; no view names a robot.
+// form (robots, base fields, axes), the live view's sliders and the snake-vs-ROV table are
+// rendered from it.
 //
-// Three things per field the registry does not serve yet are added here, by request path, where a
+// Four things per field the registry does not serve yet are added here, by request path, where a
 // field lacks them (the server's value wins once it sends one; then delete the entry):
 //   symbol  the short name of plots, legends and the event log ("α"); a vector: one per element
 //   sweep   the values a new sweep axis over it starts with: {from, to, count} or {list}, and
 //           first: true on the axes a new sweep form starts with; a vector: one per element (null:
 //           not an axis)
+//   base    a base field of the sweep form (the preset's value, changeable): true, or {choices}
+//           to offer only some of a choice's values
 //   live    a slider in the live view (a field a running session's PATCH /inputs takes):
 //           {min, max, step, id, blend_s, label (when not the field's)}; a vector: one per element
 //           (null: no slider)
@@ -15,8 +18,8 @@ import { robots as fetchRobots } from './api.js';
 
 const ANGLE = (min, max, step) => ({ min, max, step, blend_s: 0.5 });
 const PENDING = {
-  'snake.links': { symbol: 'n', sweep: { list: '5, 10, 20' }, axis: 'links' }, // the sweep's short name (docs/sweeps.md)
-  'gait.pattern': { symbol: 'pattern', sweep: { list: 'lateral, eel' } },
+  'snake.links': { symbol: 'n', sweep: { list: '5, 10, 20' }, axis: 'links', base: true }, // axis: the sweep's short name (docs/sweeps.md)
+  'gait.pattern': { symbol: 'pattern', sweep: { list: 'lateral, eel' }, base: { choices: ['lateral', 'eel'] } },
   'gait.alpha_deg': { symbol: 'α', sweep: { from: 20, to: 40, count: 3, first: true }, live: { ...ANGLE(0, 90, 1), id: 'alpha' } },
   'gait.omega_deg_s': { symbol: 'ω', sweep: { from: 60, to: 180, count: 3, first: true }, live: { ...ANGLE(10, 360, 5), id: 'omega' } },
   'gait.delta_deg': { symbol: 'δ', sweep: { from: 20, to: 60, count: 3 }, live: { ...ANGLE(0, 180, 1), id: 'delta' } },

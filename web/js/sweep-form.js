@@ -3,13 +3,14 @@
 // point count; POST /api/v1/sweeps, and the server's 422 placed beside the axis or field it names.
 import { presets, createSweep, ApiError } from './api.js';
 import { axisFields, canonical, fieldOf, loadAxes } from './sweep-axes.js';
+import { shortTitle } from './robots.js';
 import { $, $$, h, fmt, getPath, setPath, showErrors } from './util.js';
 
 let form;
 let rowSeq = 0;
 let presetCache = null;
 
-const robot = () => form.elements['sw-robot'].value;
+const robot = () => form.elements['sw-robot']?.value;
 
 function axisRows() { return $$('#sw-axis-list > li'); }
 
@@ -137,6 +138,8 @@ function addAxis(path) {
 function defaultAxes() {
   $('#sw-axis-list').replaceChildren();
   for (const f of axisFields(robot()).filter((x) => x.def.first)) addAxis(f.path);
+  renumber();
+  syncCount();
 }
 
 function syncRobot() {
@@ -264,13 +267,38 @@ async function submit(ev) {
   }
 }
 
-/** Wires the form; its axes once the registry's fields are there. */
+/** A robot's base field (its `base` entry, robots.js): id sw-<key>, data-path, the preset's value. */
+function baseField(r, f) {
+  const id = `sw-${f.key}`;
+  const label = h('label', { for: id }, `${f.label}`, f.unit ? [' ', h('span', { class: 'unit' }, `(${f.unit})`)] : '');
+  const control = f.type === 'choice'
+    ? h('select', { id, 'data-path': f.path, 'data-preset': true, 'data-type': 'string' },
+      ...f.choices.filter((c) => !f.base.choices || f.base.choices.includes(c.value)).map((c) => h('option', { value: c.value, selected: c.value === f.default }, c.label)))
+    : h('input', { id, 'data-path': f.path, 'data-preset': true, type: 'number', step: f.type === 'integer' ? '1' : 'any', value: f.default });
+  return h('div', { class: 'field', 'data-robot': r.name }, label, control);
+}
+
+/** The robot choice (the first checked) and each robot's base fields, before the common ones. */
+function renderRobots(list) {
+  const toggle = $('#sw-robot-toggle'), base = $('#sw-base'), common = $('#sw-base > .field');
+  list.forEach((r, i) => {
+    const radio = h('input', { type: 'radio', name: 'sw-robot', value: r.name, checked: i === 0, 'data-testid': `sweep-robot-${r.name}` });
+    radio.addEventListener('change', syncRobot);
+    toggle.append(h('label', {}, radio, ` ${shortTitle(r)}`));
+    for (const f of r.fields.filter((x) => x.base)) base.insertBefore(baseField(r, f), common);
+  });
+}
+
+/** Wires the form; the robots, their base fields and the axes once the registry is there. */
 export function initSweepForm() {
   form = $('#sweep-form');
-  for (const r of form.elements['sw-robot']) r.addEventListener('change', syncRobot);
   $('#sw-add-axis').addEventListener('click', () => { const row = addAxis(); row.els.path.focus(); });
   form.addEventListener('submit', submit);
-  syncRobot();
-  fillFromPreset();
-  loadAxes().then(syncRobot, (err) => showErrors($('#sweep-errors'), [`Could not load the robot types: ${err.message}`]));
+  $('#sw-add-axis').disabled = true; // until the robots are there
+  syncCount();
+  loadAxes().then((list) => {
+    renderRobots(list);
+    syncRobot();
+    fillFromPreset();
+  }, (err) => showErrors($('#sweep-errors'), [`Could not load the robot types: ${err.message}`]));
 }
