@@ -19,6 +19,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(SQLite3 REQUIRED)
+# HTTPS/WSS of `eelab serve --tls-cert` (Debian's libssl-dev; shared, as libpq links it too).
+find_package(OpenSSL 1.1.1 REQUIRED)
 include(cmake/static_deps.cmake)  # eelab::sundials, eelab::yaml_cpp, eelab::sqlite3, eelab::pagmo
 
 # Version: release from project(), commit from git at configure time ("unknown" outside a checkout).
@@ -98,6 +100,7 @@ add_library(eelab_server
   server/router.cpp
   server/static_files.cpp
   server/server_config.cpp
+  server/tls_context.cpp
   server/auth.cpp
   server/origin_check.cpp
   server/http_session.cpp
@@ -116,7 +119,8 @@ add_library(eelab_server
   server/sweep_scheduler.cpp
   server/sweep_service.cpp
   server/optimization_service.cpp)
-target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep eelab_optimize Boost::headers Threads::Threads)
+target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep eelab_optimize Boost::headers Threads::Threads
+                      OpenSSL::SSL OpenSSL::Crypto)
 
 # db/: the result store (db/store.hpp) with its SQLite backend (sqlite3.h stays private to db/).
 add_library(eelab_db

@@ -24,6 +24,7 @@
 #include "server/static_files.hpp"
 #include "server/stream_service.hpp"
 #include "server/sweep_service.hpp"
+#include "server/tls_context.hpp"
 
 namespace eelab::cli {
 
@@ -55,9 +56,11 @@ int serve_command(const std::vector<std::string>& args) {
       return 0;
     }
   server::ServerConfig config;
+  std::shared_ptr<boost::asio::ssl::context> tls;  // null: plain HTTP
   try {
     config = server::parse_server_config(args);
     server::finalize_server_config(config);
+    if (config.tls()) tls = server::make_tls_context(config.tls_cert_file, config.tls_key_file);
   } catch (const std::invalid_argument& e) {
     return usage_error(e.what());
   }
@@ -167,7 +170,7 @@ int serve_command(const std::vector<std::string>& args) {
               decide(std::move(d));
             });
       },
-      [&blocking](std::function<void()> work) { blocking.post(std::move(work)); });
+      [&blocking](std::function<void()> work) { blocking.post(std::move(work)); }, tls);
   unsigned short port = 0;
   try {
     port = http.listen();
@@ -176,8 +179,8 @@ int serve_command(const std::vector<std::string>& args) {
     return 1;
   }
   http.start();
-  std::cout << "eelab serve: listening on http://" << config.host << ":" << port << " (db "
-            << db::redacted_url(config.db_path) << ", " << config.workers << " workers)" << std::endl;
+  std::cout << "eelab serve: listening on " << (tls ? "https" : "http") << "://" << config.host << ":" << port
+            << " (db " << db::redacted_url(config.db_path) << ", " << config.workers << " workers)" << std::endl;
 
   int sig = 0;
   sigwait(&stop_signals, &sig);

@@ -7,6 +7,9 @@
 # the same -dev packages as the shared libraries (libpagmo-dev, libboost-serialization-dev,
 # libsundials-dev, libyaml-cpp-dev, libsqlite3-dev), so no package is added.
 #
+# OpenSSL (CMakeLists.txt, find_package(OpenSSL)) stays shared: libpq5 loads libssl.so.3 anyway,
+# and a static copy would be a second OpenSSL in the process, patched only by relinking.
+#
 # Defines eelab::sundials, eelab::yaml_cpp, eelab::sqlite3 and eelab::pagmo; with
 # -DEELAB_STATIC_DEPS=OFF they are the shared libraries.
 option(EELAB_STATIC_DEPS "Link SUNDIALS, yaml-cpp, SQLite, pagmo and Boost.Serialization from their archives" ON)

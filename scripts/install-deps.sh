@@ -13,11 +13,12 @@ set -euo pipefail
 # Build: the compiler, CMake (find_package in CMakeLists.txt: Eigen3, SUNDIALS, Boost,
 # nlohmann_json, Threads, yaml-cpp, SQLite3, GTest, benchmark, pagmo; pkg-config: libpqxx, the
 # PostgreSQL store backend, and nlopt_cxx), git (CMake runs `git rev-parse`), python3 (the
-# layering test). NLopt and pagmo2 are the optimizers of `eelab optimize`.
+# layering test). NLopt and pagmo2 are the optimizers of `eelab optimize`. libssl-dev: OpenSSL,
+# the HTTPS/WSS of `eelab serve --tls-cert` (find_package(OpenSSL); linked shared).
 native_pkgs=(
   build-essential cmake git pkg-config
   libeigen3-dev libboost-dev nlohmann-json3-dev libsqlite3-dev libsundials-dev libyaml-cpp-dev libpqxx-dev
-  libnlopt-cxx-dev libpagmo-dev
+  libnlopt-cxx-dev libpagmo-dev libssl-dev
   googletest libgtest-dev libbenchmark-dev
   sqlite3 python3
 )
@@ -33,7 +34,8 @@ native_pkgs=(
 # postgresql: the throwaway PostgreSQL 15 of the PostgreSQL backend's tests (scripts/pg-harness.sh);
 # prometheus: promtool, which checks GET /metrics (tests/metrics) and deploy/prometheus/;
 # slurmctld slurmd slurm-client munge: the throwaway Slurm cluster of scripts/test-slurm.sh;
-# nginx and openssl: deploy/nginx/ run for real in front of eelab with TLS (tests/deploy/).
+# nginx and openssl: deploy/nginx/ run for real in front of eelab with TLS (tests/deploy/), and
+# the throwaway certificates of tests/tls/ (eelab serve --tls-cert).
 # valgrind: the load-independent instruction counts of scripts/bench.sh --issue14 (callgrind).
 test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-dev clang-format-14 ccache postgresql prometheus
   slurmctld slurmd slurm-client munge nginx openssl valgrind
@@ -42,7 +44,7 @@ test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-
 # The shared libraries of build/eelab (its NEEDED entries; CVODES carries the serial N_Vector, the
 # dense matrix and solvers in Debian's libsundials_cvodes.so.6). scripts/check-deps.sh checks this
 # list against `ldd build/eelab`.
-runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libpqxx-6.4 libpq5 libstdc++6 libnlopt-cxx0 libpagmo8)
+runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libpqxx-6.4 libpq5 libssl3 libstdc++6 libnlopt-cxx0 libpagmo8)
 
 # Node.js: the tests need >= 20 (Playwright 1.66, the lockfile's tooling); Debian 12 ships 18.
 # When `node` is missing or older, Debian's nodejs + npm are installed, and with that npm the

@@ -12,10 +12,11 @@ namespace eelab::server {
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
-HttpServer::HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade, Offload offload)
+HttpServer::HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade, Offload offload,
+                       std::shared_ptr<asio::ssl::context> tls)
     : config_(config), handler_(std::move(handler)), upgrade_(std::move(upgrade)), offload_(std::move(offload)),
-      ioc_(config.io_threads), acceptor_(asio::make_strand(ioc_)), accept_timer_(acceptor_.get_executor()),
-      connections_(std::make_shared<std::atomic<int>>(0)) {}
+      tls_(std::move(tls)), ioc_(config.io_threads), acceptor_(asio::make_strand(ioc_)),
+      accept_timer_(acceptor_.get_executor()), connections_(std::make_shared<std::atomic<int>>(0)) {}
 
 HttpServer::~HttpServer() {
   stop();
@@ -38,8 +39,10 @@ void HttpServer::do_accept() {
     if (ec == asio::error::operation_aborted || !acceptor_.is_open()) return;
     if (ec) return accept_later();
     const int n = connections_->fetch_add(1) + 1;
-    std::make_shared<HttpSession>(std::move(socket), config_, handler_, upgrade_, offload_,
-                                  std::make_shared<ConnectionSlot>(connections_), n > config_.max_connections)
+    boost::beast::tcp_stream tcp(std::move(socket));
+    std::make_shared<HttpSession>(tls_ ? ServerStream(std::move(tcp), *tls_) : ServerStream(std::move(tcp)), config_,
+                                  handler_, upgrade_, offload_, std::make_shared<ConnectionSlot>(connections_),
+                                  n > config_.max_connections)
         ->run();
     do_accept();
   });

@@ -3,11 +3,13 @@
 // connection (server/http_session.hpp), a connection limit. Requests go to a RequestHandler;
 // nothing slow runs on these threads (simulations run on the RunManager's workers, handlers that
 // wait on the blocking pool). Accept errors such as EMFILE back off for a moment instead of
-// spinning; the process raises RLIMIT_NOFILE at start (raise_open_file_limit).
+// spinning; the process raises RLIMIT_NOFILE at start (raise_open_file_limit). With a TLS
+// context (server/tls_context.hpp) every connection is HTTPS/WSS, without one plain.
 
 #include <atomic>
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/ssl/context.hpp>
 #include <boost/asio/steady_timer.hpp>
 #include <functional>
 #include <memory>
@@ -26,7 +28,9 @@ long raise_open_file_limit();
 class HttpServer {
  public:
   // `offload` runs work off the io threads (the pieces of a chunked body); empty: in place.
-  HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade = {}, Offload offload = {});
+  // `tls`: serve HTTPS and WSS with it; null: plain HTTP and WS.
+  HttpServer(const ServerConfig& config, RequestHandler handler, UpgradeHandler upgrade = {}, Offload offload = {},
+             std::shared_ptr<boost::asio::ssl::context> tls = nullptr);
   ~HttpServer();
 
   // Binds and starts listening; returns the bound port (useful with port 0).
@@ -46,6 +50,7 @@ class HttpServer {
   RequestHandler handler_;
   UpgradeHandler upgrade_;
   Offload offload_;
+  std::shared_ptr<boost::asio::ssl::context> tls_;
   boost::asio::io_context ioc_;
   boost::asio::ip::tcp::acceptor acceptor_;
   boost::asio::steady_timer accept_timer_;

@@ -31,14 +31,35 @@ std::optional<HttpResponse> read_request_head(const UpgradeRequest& msg, HttpReq
   return std::nullopt;
 }
 
-HttpSession::HttpSession(boost::asio::ip::tcp::socket&& socket, const ServerConfig& config,
-                         const RequestHandler& handler, const UpgradeHandler& upgrade, const Offload& offload,
-                         std::shared_ptr<ConnectionSlot> slot, bool over_limit)
-    : stream_(std::move(socket)), config_(config), handler_(handler), upgrade_(upgrade), offload_(offload),
+HttpSession::HttpSession(ServerStream&& stream, const ServerConfig& config, const RequestHandler& handler,
+                         const UpgradeHandler& upgrade, const Offload& offload, std::shared_ptr<ConnectionSlot> slot,
+                         bool over_limit)
+    : stream_(std::move(stream)), config_(config), handler_(handler), upgrade_(upgrade), offload_(offload),
       slot_(std::move(slot)), over_limit_(over_limit) {}
 
+namespace {
+
+// The peer has gone, or its TLS records are broken (a truncated stream, garbage, plain HTTP to
+// the TLS port): nothing to answer, close.
+bool connection_gone(const beast::error_code& ec) {
+  return ec == http::error::end_of_stream || ec == beast::error::timeout || ec == boost::asio::error::eof ||
+         ec == boost::asio::error::connection_reset || ec == boost::asio::ssl::error::stream_truncated ||
+         ec.category() == boost::asio::error::get_ssl_category();
+}
+
+}  // namespace
+
 void HttpSession::run() {
-  boost::asio::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+  boost::asio::dispatch(stream_.get_executor(), [self = shared_from_this()] {
+    if (!self->stream_.is_tls()) return self->do_read();
+    self->stream_.tcp().expires_after(self->config_.header_timeout);
+    self->stream_.async_handshake(beast::bind_front_handler(&HttpSession::on_handshake, self));
+  });
+}
+
+void HttpSession::on_handshake(beast::error_code ec) {
+  if (ec) return stream_.tcp().close();  // timeout, garbage, plain HTTP, a refused protocol version
+  do_read();
 }
 
 void HttpSession::do_read() {
@@ -46,15 +67,13 @@ void HttpSession::do_read() {
   parser_.emplace();
   parser_->body_limit(config_.body_limit);
   parser_->header_limit(16 * 1024);
-  stream_.expires_after(config_.header_timeout);
+  stream_.tcp().expires_after(config_.header_timeout);
   http::async_read_header(stream_, buffer_, *parser_,
                           beast::bind_front_handler(&HttpSession::on_read_header, shared_from_this()));
 }
 
 void HttpSession::on_read_header(beast::error_code ec, std::size_t) {
-  if (ec == http::error::end_of_stream || ec == beast::error::timeout || ec == boost::asio::error::eof ||
-      ec == boost::asio::error::connection_reset)
-    return do_close();
+  if (connection_gone(ec)) return do_close();
   if (ec == http::error::header_limit)
     return send(problem_response(431, "Request header fields too large", "header limit is 16 KiB"), false);
   if (ec == http::error::body_limit)  // a declared Content-Length over the limit
@@ -69,7 +88,7 @@ void HttpSession::on_read_header(beast::error_code ec, std::size_t) {
                                  "body of " + std::to_string(*len) + " bytes is over the limit of " +
                                      std::to_string(config_.body_limit) + " bytes"),
                 false);
-  stream_.expires_after(config_.body_timeout);
+  stream_.tcp().expires_after(config_.body_timeout);
   http::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
 
@@ -80,8 +99,7 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
                 false);
   if (ec == beast::error::timeout)
     return send(problem_response(408, "Request timeout", "the body did not arrive in time"), false);
-  if (ec == http::error::end_of_stream || ec == boost::asio::error::eof || ec == boost::asio::error::connection_reset)
-    return do_close();
+  if (connection_gone(ec)) return do_close();
   if (ec)
     return send(problem_response(400, "Bad request", std::string("malformed HTTP request: ") + ec.message()), false);
 
@@ -136,7 +154,7 @@ void HttpSession::send(HttpResponse r, bool keep_alive) {
   if (!head_) res->body() = std::move(r.body);
   if (r.status != 204 && r.status != 304) res->prepare_payload();  // 204/304 carry no Content-Length
   response_ = res;
-  stream_.expires_after(config_.body_timeout);
+  stream_.tcp().expires_after(config_.body_timeout);
   http::async_write(stream_, *res, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), keep_alive));
 }
 
@@ -159,7 +177,7 @@ void HttpSession::send_chunked(HttpResponse r, bool keep_alive) {
   res.chunked(true);
   chunked_->next = std::move(r.chunks);
   chunked_->serializer.emplace(res);
-  stream_.expires_after(config_.body_timeout);
+  stream_.tcp().expires_after(config_.body_timeout);
   http::async_write_header(stream_, *chunked_->serializer,
                            [self = shared_from_this(), keep_alive](beast::error_code ec, std::size_t n) {
                              if (ec) return self->do_close();
@@ -187,7 +205,7 @@ void HttpSession::make_chunk(bool keep_alive) {
       } catch (...) {
       }
       std::cerr << "eelab serve: a response body failed midway (" << what << "); closing the connection\n";
-      return boost::asio::post(self->stream_.get_executor(), [self] { self->stream_.close(); });
+      return boost::asio::post(self->stream_.get_executor(), [self] { self->stream_.tcp().close(); });
     }
     boost::asio::post(self->stream_.get_executor(), [self, piece = std::move(piece), more, keep_alive]() mutable {
       self->write_chunk(std::move(piece), more, keep_alive);
@@ -200,7 +218,7 @@ void HttpSession::make_chunk(bool keep_alive) {
 void HttpSession::write_chunk(std::string piece, bool more, bool keep_alive) {
   auto self = shared_from_this();
   auto last = [self, keep_alive] {
-    self->stream_.expires_after(self->config_.body_timeout);
+    self->stream_.tcp().expires_after(self->config_.body_timeout);
     boost::asio::async_write(self->stream_, http::make_chunk_last(),
                              [self, keep_alive](beast::error_code ec, std::size_t n) {
                                self->chunked_.reset();
@@ -209,7 +227,7 @@ void HttpSession::write_chunk(std::string piece, bool more, bool keep_alive) {
   };
   if (piece.empty()) return more ? make_chunk(keep_alive) : last();
   chunked_->piece = std::move(piece);
-  stream_.expires_after(config_.body_timeout);
+  stream_.tcp().expires_after(config_.body_timeout);
   boost::asio::async_write(stream_, http::make_chunk(boost::asio::buffer(chunked_->piece)),
                            [self, more, keep_alive, last](beast::error_code ec, std::size_t) {
                              if (ec) return self->do_close();
@@ -226,12 +244,18 @@ void HttpSession::on_write(bool keep_alive, beast::error_code ec, std::size_t) {
 }
 
 void HttpSession::do_close() {
+  // TLS: close_notify, then a brief wait for the client's (no half-close and drain here: an error
+  // answer sent before the whole body was read may be lost to a reset, as with a plain reset).
+  if (stream_.is_tls()) {
+    stream_.tcp().expires_after(std::chrono::seconds(1));
+    return stream_.async_shutdown([self = shared_from_this()](beast::error_code) { self->stream_.tcp().close(); });
+  }
   // Half-close, then read and discard what the client still sends (briefly), so that an error
   // answer sent before the whole request was read is not lost to a TCP reset.
   beast::error_code ec;
-  stream_.socket().shutdown(boost::asio::ip::tcp::socket::shutdown_send, ec);
-  if (ec) return stream_.close();
-  stream_.expires_after(std::chrono::seconds(1));
+  stream_.tcp().socket().shutdown(boost::asio::ip::tcp::socket::shutdown_send, ec);
+  if (ec) return stream_.tcp().close();
+  stream_.tcp().expires_after(std::chrono::seconds(1));
   do_drain();
 }
 
@@ -239,7 +263,7 @@ void HttpSession::do_drain() {
   auto buf = std::make_shared<std::array<char, 4096>>();
   stream_.async_read_some(boost::asio::buffer(*buf),
                           [self = shared_from_this(), buf](beast::error_code e, std::size_t) {
-                            if (e) return self->stream_.close();  // EOF, timeout or reset: done
+                            if (e) return self->stream_.tcp().close();  // EOF, timeout or reset: done
                             self->do_drain();
                           });
 }

@@ -7,6 +7,8 @@
 // takes over the stream and the connection's slot (so WebSocket connections count against
 // --max-connections too). A body in pieces (HttpResponse::chunks) is sent with chunked transfer
 // encoding: each piece is made off the io thread and written before the next is made.
+// Over TLS (ServerStream) the handshake comes first, within the header timeout: a client that sends
+// nothing, or no ClientHello, is dropped then, as a plain client that sends no request is.
 
 #include <atomic>
 #include <boost/asio/ip/tcp.hpp>
@@ -17,6 +19,7 @@
 
 #include "server/http_message.hpp"
 #include "server/server_config.hpp"
+#include "server/server_stream.hpp"
 
 namespace eelab::server {
 
@@ -41,8 +44,7 @@ using UpgradeRequest = boost::beast::http::request<boost::beast::http::string_bo
 // `accept` then runs on the connection's strand and takes the stream.
 struct UpgradeDecision {
   std::optional<HttpResponse> refused;
-  std::function<void(boost::beast::tcp_stream&& stream, UpgradeRequest&& request, std::shared_ptr<ConnectionSlot> slot)>
-      accept;
+  std::function<void(ServerStream&& stream, UpgradeRequest&& request, std::shared_ptr<ConnectionSlot> slot)> accept;
 };
 using Decide = std::function<void(UpgradeDecision)>;  // callable from any thread, once
 using UpgradeHandler = std::function<void(HttpRequest&& parsed, Decide decide)>;
@@ -56,12 +58,14 @@ std::optional<HttpResponse> read_request_head(const UpgradeRequest& msg, HttpReq
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(boost::asio::ip::tcp::socket&& socket, const ServerConfig& config, const RequestHandler& handler,
+  // `stream`: a plain or TLS stream (the TLS handshake not yet done) on the accepted socket.
+  HttpSession(ServerStream&& stream, const ServerConfig& config, const RequestHandler& handler,
               const UpgradeHandler& upgrade, const Offload& offload, std::shared_ptr<ConnectionSlot> slot,
               bool over_limit);
   void run();
 
  private:
+  void on_handshake(boost::beast::error_code ec);
   void do_read();
   void on_read_header(boost::beast::error_code ec, std::size_t);
   void on_read(boost::beast::error_code ec, std::size_t);
@@ -76,7 +80,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void do_close();
   void do_drain();
 
-  boost::beast::tcp_stream stream_;
+  ServerStream stream_;
   boost::beast::flat_buffer buffer_;
   const ServerConfig& config_;
   const RequestHandler& handler_;

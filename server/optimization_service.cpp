@@ -190,8 +190,7 @@ UpgradeDecision OptimizationService::decide_upgrade(HttpRequest& parsed, WsLimit
   }
   if (!job) return refuse(no_optimization(id));
   UpgradeDecision d;
-  d.accept = [this, job, limits](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
-                                 std::shared_ptr<ConnectionSlot> slot) {
+  d.accept = [this, job, limits](ServerStream&& stream, UpgradeRequest&& req, std::shared_ptr<ConnectionSlot> slot) {
     auto ws = std::make_shared<WsSession>(std::move(stream), limits, std::move(slot));
     ws->run(
         std::move(req),

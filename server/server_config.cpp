@@ -14,7 +14,7 @@ Runs the REST server (and the dashboard's static files). Every option also reads
 environment variable (EELAB_HOST, EELAB_PORT, ...); the command line wins.
 
   --host ADDR             listen address (127.0.0.1). Any other address needs --auth-token-file
-                          or --insecure
+                          and --tls-cert/--tls-key, or --insecure
   --port N                TCP port, 0 for an ephemeral one (8080); the port is printed on stdout
   --db FILE               SQLite run store (./eelab.db)
   --web-root DIR          static dashboard files (./web if present)
@@ -27,7 +27,11 @@ environment variable (EELAB_HOST, EELAB_PORT, ...); the command line wins.
   --body-limit BYTES      request body limit, 413 above it (1048576)
   --auth-token-file FILE  bearer token required on POST, PATCH, DELETE
   --auth-reads            require the token on GET as well
-  --insecure              allow a non-loopback address without a token
+  --tls-cert FILE         PEM certificate (chain) file: HTTPS and WSS on --port, TLS 1.2 or later;
+                          plain HTTP is then refused. Needs --tls-key
+  --tls-key FILE          PEM private key of --tls-cert (unencrypted)
+  --insecure              allow a non-loopback address without a token, or with a token but
+                          without TLS (the token then crosses the network in clear text)
   --allowed-hosts LIST    Host names accepted besides loopback and the bound address, comma-
                           separated ("*": any); others get 403 (DNS rebinding)
   --allowed-origins LIST  origins (http://name:port) allowed to POST/PATCH/DELETE and open streams
@@ -94,6 +98,8 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
       {"--auth-token-file", "EELAB_AUTH_TOKEN_FILE", true},
       {"--auth-reads", "EELAB_AUTH_READS", false},
       {"--insecure", "EELAB_INSECURE", false},
+      {"--tls-cert", "EELAB_TLS_CERT", true},
+      {"--tls-key", "EELAB_TLS_KEY", true},
       {"--finish-on-stop", "EELAB_FINISH_ON_STOP", false},
       {"--max-sessions", "EELAB_MAX_SESSIONS", true},
       {"--max-session-s", "EELAB_MAX_SESSION_S", true},
@@ -119,6 +125,8 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
     else if (flag == "--auth-token-file") c.auth_token_file = v;
     else if (flag == "--auth-reads") c.auth_reads = parse_bool_option(name, v);
     else if (flag == "--insecure") c.insecure = parse_bool_option(name, v);
+    else if (flag == "--tls-cert") c.tls_cert_file = v;
+    else if (flag == "--tls-key") c.tls_key_file = v;
     else if (flag == "--finish-on-stop") c.finish_on_stop = parse_bool_option(name, v);
     else if (flag == "--blocking-threads") c.blocking_threads = static_cast<int>(to_long(flag, v, 1, 256));
     else if (flag == "--allowed-hosts") c.allowed_hosts = split_list(v);
@@ -165,10 +173,19 @@ void finalize_server_config(ServerConfig& c) {
     if (t.size() < 16) throw std::invalid_argument("--auth-token-file: the token must have at least 16 characters");
     c.auth_token = t;
   }
+  if (c.tls_cert_file.empty() != c.tls_key_file.empty())
+    throw std::invalid_argument(c.tls_cert_file.empty()
+                                    ? "--tls-key needs --tls-cert FILE (the certificate of the key)"
+                                    : "--tls-cert needs --tls-key FILE (the certificate's private key)");
   if (!is_loopback(c.host) && c.auth_token.empty() && !c.insecure)
     throw std::invalid_argument("--host = \"" + c.host +
                                 "\" is not a loopback address: give --auth-token-file FILE, or --insecure to run "
                                 "without authentication");
+  if (!is_loopback(c.host) && !c.auth_token.empty() && !c.tls() && !c.insecure)
+    throw std::invalid_argument("--host = \"" + c.host +
+                                "\" is not a loopback address: the bearer token would cross the network in clear "
+                                "text; give --tls-cert FILE --tls-key FILE (HTTPS), or --insecure to accept clear "
+                                "text (e.g. behind a TLS proxy on the same machine)");
   if (c.auth_reads && c.auth_token.empty()) throw std::invalid_argument("--auth-reads needs --auth-token-file");
 }
 

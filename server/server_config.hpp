@@ -25,13 +25,18 @@ struct ServerConfig {
   int max_pending_sweeps = 32;  // queued + running sweeps before 503
   int max_paced_lifetime_s = 3600, max_paused_s = 600, stall_timeout_s = 10;
   std::string auth_token_file;
-  bool insecure = false;    // allow a non-loopback bind without a token
+  // Waives the refusals of a non-loopback bind: without a token, and with a token but no TLS
+  // (the token then crosses the network in clear text).
+  bool insecure = false;
   bool auth_reads = false;  // also require the token for GET
   std::size_t body_limit = 1 << 20;
   int max_connections = 1024;
   std::chrono::seconds header_timeout{10}, body_timeout{30}, idle_timeout{60};
   bool finish_on_stop = false;  // on SIGTERM: finish running runs instead of cancelling them
   std::string auth_token;       // read from auth_token_file
+  // HTTPS and WSS on the port (both or neither; server/tls_context.hpp loads them).
+  std::string tls_cert_file, tls_key_file;
+  bool tls() const { return !tls_cert_file.empty(); }
   // Host header names accepted besides the loopback names and the bound address (a reverse
   // proxy's name); "*" accepts any. Origins (scheme://host[:port]) allowed to make state-changing
   // requests and WebSocket upgrades besides the server's own origin.
@@ -43,8 +48,9 @@ struct ServerConfig {
 bool parse_bool_option(const std::string& option, const std::string& value);
 
 ServerConfig parse_server_config(const std::vector<std::string>& args);
-// Checks the combination (e.g. a non-loopback host needs a token or --insecure) and reads the
-// token file; throws std::invalid_argument.
+// Checks the combination and reads the token file; throws std::invalid_argument. A non-loopback
+// host needs a token and TLS (--tls-cert/--tls-key), or --insecure; --tls-cert and --tls-key
+// come together. Opens no socket (the refusal comes before any bind).
 void finalize_server_config(ServerConfig& config);
 bool is_loopback(const std::string& host);
 extern const char* kServeHelp;

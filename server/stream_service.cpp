@@ -108,8 +108,8 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
   const WsLimits limits = limits_;
   if (live) {
     std::weak_ptr<LiveSession> weak = live;
-    d.accept = [this, id, live, weak, opts, limits, write_authorised](
-                   boost::beast::tcp_stream&& stream, UpgradeRequest&& req, std::shared_ptr<ConnectionSlot> slot) {
+    d.accept = [this, id, live, weak, opts, limits, write_authorised](ServerStream&& stream, UpgradeRequest&& req,
+                                                                      std::shared_ptr<ConnectionSlot> slot) {
       auto ws = std::make_shared<WsSession>(std::move(stream), limits, counted(std::move(slot)));
       ws->options = opts;
       ws->client.write_authorised = write_authorised;
@@ -126,7 +126,7 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
   if (opts.since) {
     if (auto table = store_.get_samples(rec->id)) samples = std::make_shared<const db::SampleTable>(std::move(*table));
   }
-  d.accept = [this, record = *rec, samples, opts, limits](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
+  d.accept = [this, record = *rec, samples, opts, limits](ServerStream&& stream, UpgradeRequest&& req,
                                                           std::shared_ptr<ConnectionSlot> slot) {
     auto ws = std::make_shared<WsSession>(std::move(stream), limits, counted(std::move(slot)));
     ws->options = opts;

@@ -14,7 +14,7 @@ namespace websocket = beast::websocket;
 namespace http = beast::http;
 using Clock = std::chrono::steady_clock;
 
-WsSession::WsSession(beast::tcp_stream&& stream, WsLimits limits, std::shared_ptr<void> slot)
+WsSession::WsSession(ServerStream&& stream, WsLimits limits, std::shared_ptr<void> slot)
     : ws_(std::move(stream)), limits_(limits), timer_(ws_.get_executor()), slot_(std::move(slot)) {}
 
 WsSession::~WsSession() = default;

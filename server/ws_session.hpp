@@ -26,6 +26,7 @@
 #include <mutex>
 
 #include "server/live_session.hpp"
+#include "server/server_stream.hpp"
 #include "server/stream_message.hpp"
 
 namespace eelab::server {
@@ -46,7 +47,7 @@ class WsSession : public Subscriber, public std::enable_shared_from_this<WsSessi
   using CloseFn = std::function<void(WsSession*)>;
 
   // `slot` (the connection's ConnectionSlot) is held while the connection lives.
-  WsSession(boost::beast::tcp_stream&& stream, WsLimits limits, std::shared_ptr<void> slot = nullptr);
+  WsSession(ServerStream&& stream, WsLimits limits, std::shared_ptr<void> slot = nullptr);
   ~WsSession() override;
 
   // Completes the upgrade; then on_open runs (on the connection's strand).
@@ -80,7 +81,7 @@ class WsSession : public Subscriber, public std::enable_shared_from_this<WsSessi
   void on_tick();
   void shutdown();
 
-  boost::beast::websocket::stream<boost::beast::tcp_stream> ws_;
+  boost::beast::websocket::stream<ServerStream> ws_;
   WsLimits limits_;
   boost::beast::flat_buffer buffer_;
   boost::asio::steady_timer timer_;

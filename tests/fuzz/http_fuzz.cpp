@@ -3,7 +3,7 @@
 // (as HttpSession) -> the Host and Origin checks -> check_auth -> the real Router with the real
 // RunService, SweepService, meta routes and fallback over a temporary SQLite store, assembled
 // as cli/serve_command.cpp does. WebSocket upgrades go to StreamService::decide (its refusals
-// are checked; an accepted upgrade is run on an unconnected tcp_stream and fails on it). The literal "@RUN@"
+// are checked; an accepted upgrade is run on an unconnected plain stream and fails on it). The literal "@RUN@"
 // in the input is replaced by the id of a completed run made at start-up, so the fuzzer can
 // reach the per-run routes. A finding: an exception escaping what the server would call, a
 // 500, or a sanitizer report (a 503 from a full queue or a busy store is allowed).
@@ -172,7 +172,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         return 0;
       }
       boost::asio::io_context io;
-      boost::beast::tcp_stream stream(io);  // never connected
+      server::ServerStream stream(boost::beast::tcp_stream{io});  // never connected
       d.accept(std::move(stream), std::move(msg), nullptr);
       io.run_for(std::chrono::milliseconds(50));  // the accepted session fails on the closed socket and ends
       return 0;

@@ -1,10 +1,7 @@
-// Bearer tokens and the bind rule (server/auth.hpp, server/server_config.hpp).
+// Bearer tokens (server/auth.hpp); the bind rules are in server_config_test.cpp.
 #include "server/auth.hpp"
 
 #include <gtest/gtest.h>
-
-#include <filesystem>
-#include <fstream>
 
 using namespace eelab::server;
 
@@ -34,23 +31,4 @@ TEST(Auth, WritesNeedTheTokenReadsOnlyWithAuthReads) {
   EXPECT_EQ(check_auth(c, get)->status, 401);
   get.path = "/api/v1/health";
   EXPECT_FALSE(check_auth(c, get).has_value());
-}
-
-TEST(ServerConfig, NonLoopbackNeedsTokenOrInsecure) {
-  auto c = parse_server_config({"--host", "0.0.0.0"});
-  EXPECT_THROW(finalize_server_config(c), std::invalid_argument);
-  c = parse_server_config({"--host", "0.0.0.0", "--insecure"});
-  EXPECT_NO_THROW(finalize_server_config(c));
-  const auto token = std::filesystem::temp_directory_path() / ("eelab-token-" + std::to_string(::getpid()));
-  std::ofstream(token) << "s3cret-token-of-enough-length\n";
-  c = parse_server_config({"--host", "0.0.0.0", "--auth-token-file", token.string()});
-  EXPECT_NO_THROW(finalize_server_config(c));
-  EXPECT_EQ(c.auth_token, "s3cret-token-of-enough-length");
-  std::filesystem::remove(token);
-  c = parse_server_config({});
-  EXPECT_EQ(c.host, "127.0.0.1");
-  EXPECT_NO_THROW(finalize_server_config(c));
-  EXPECT_THROW(parse_server_config({"--port", "70000"}), std::invalid_argument);
-  EXPECT_THROW(parse_server_config({"--workers", "x"}), std::invalid_argument);
-  EXPECT_THROW(parse_server_config({"--bogus"}), std::invalid_argument);
 }

@@ -151,7 +151,8 @@ function waitExit(child, ms) {
   });
 }
 
-// Starts `eelab serve --port 0` on loopback and resolves once it printed its port.
+// Starts `eelab serve --port 0` on loopback and resolves once it printed its port (and scheme:
+// https with --tls-cert/--tls-key).
 // `db` is a file path; on PostgreSQL (EELAB_TEST_PG_URL) its database's URL is passed instead.
 // Returns { base, port, db, target, child, stop(), stderr() }. stop() sends SIGTERM and resolves with
 // { code, signal, ms } (SIGKILL and a throw after timeoutMs).
@@ -167,16 +168,18 @@ export async function startServer({ db, workers = 2, args = [], env = {}, startT
     }),
   );
   const err = tail(child.stderr);
+  let scheme = 'http';
   const port = await new Promise((resolve, reject) => {
     let out = '';
     const timer = setTimeout(() => reject(new Error(`eelab serve did not print its port in ${startTimeoutMs} ms\n${err.text}`)), startTimeoutMs);
     child.stdout.setEncoding('utf8');
     child.stdout.on('data', (chunk) => {
       out += chunk;
-      const m = /eelab serve: listening on http:\/\/127\.0\.0\.1:(\d+)/.exec(out);
+      const m = /eelab serve: listening on (https?):\/\/127\.0\.0\.1:(\d+)/.exec(out);
       if (m) {
         clearTimeout(timer);
-        resolve(Number(m[1]));
+        scheme = m[1];
+        resolve(Number(m[2]));
       }
     });
     child.once('exit', (code, signal) => {
@@ -186,7 +189,7 @@ export async function startServer({ db, workers = 2, args = [], env = {}, startT
   });
   child.stdout.resume();
   const server = {
-    base: `http://${LOOPBACK}:${port}`,
+    base: `${scheme}://${LOOPBACK}:${port}`,
     port,
     db,
     target,
