@@ -24,6 +24,14 @@ info:
 servers:
   - url: http://127.0.0.1:8080
     description: local server (eelab serve)
+  - url: https://{host}:{port}
+    description: >-
+      a lab server with --tls-cert/--tls-key: HTTPS and WSS on one port, TLS 1.2 or later. A
+      non-loopback address with a bearer token is refused without TLS (or --insecure), so that the
+      token never crosses a network in clear text.
+    variables:
+      host: {default: lab.example.org}
+      port: {default: "8080"}
 tags:
   - name: runs
     description: Simulation runs
@@ -742,7 +750,10 @@ components:
     bearer:
       type: http
       scheme: bearer
-      description: Required on writes when the server runs with --auth-token-file (and on reads with --auth-reads).
+      description: >-
+        Required on writes when the server runs with --auth-token-file (and on reads with
+        --auth-reads). Beyond loopback the server sends and takes it over TLS only (--tls-cert,
+        --tls-key) unless started with --insecure.
   parameters:
     id:
       name: id

@@ -4,7 +4,11 @@
 #   printf '%s' "$(openssl rand -hex 24)" > deploy/secrets/eelab-token
 #   docker compose -p eelab -f deploy/compose.yaml up --build --scale worker=4
 # The dashboard is then on http://127.0.0.1:8080 (published on loopback only: put TLS in front,
-# deploy/nginx/eelab.conf, before opening it to a lab network). The image is docker/Dockerfile.
+# deploy/nginx/eelab.conf, before opening it to a lab network, or give the server --tls-cert and
+# --tls-key from two more secrets, README "Serving beyond loopback"). The server binds 0.0.0.0
+# inside its container with a token and no TLS, which it refuses without --insecure: here the
+# clear text stays on this machine (the port is published on 127.0.0.1 only). The image is
+# docker/Dockerfile.
 # Linted by tests/deploy/manifests.test.mjs against the Compose Specification's JSON schema.
 
 services:
@@ -40,7 +44,7 @@ services:
     restart: unless-stopped
     secrets: [db-password, eelab-token]
     command: [serve, --host, 0.0.0.0, --port, "8080", --workers, "0", --web-root, /usr/local/share/eelab/web,
-              --auth-token-file, /run/secrets/eelab-token, --allowed-hosts, localhost]
+              --auth-token-file, /run/secrets/eelab-token, --allowed-hosts, localhost, --insecure]
     ports:
       - "127.0.0.1:8080:8080"
     healthcheck:  # the runtime image has no curl: bash's /dev/tcp

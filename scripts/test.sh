@@ -12,8 +12,9 @@ scripts/check-format.sh
 # The REST contract and integration tests (Spectral, Prism, fuzzing) against the real server.
 scripts/test-integration.sh
 # Live sessions, the WebSocket stream, sweeps, the hardening cases, real store faults and
-# /metrics (checked with promtool) against the real server, and deploy/nginx/ in front of it.
-EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/ tests/hardening/ tests/faults/ tests/metrics/ tests/deploy/ tests/optimizations/
+# /metrics (checked with promtool) against the real server, deploy/nginx/ in front of it, and the
+# server's own TLS (--tls-cert/--tls-key, tests/tls).
+EELAB_BIN="${BUILD_DIR:-build}/eelab" node --test tests/stream/ tests/sweeps/ tests/hardening/ tests/faults/ tests/metrics/ tests/deploy/ tests/optimizations/ tests/tls/
 # The store contract on both backends, then the REST, stream, sweep, hardening, metrics and
 # worker suites against `eelab serve --db postgresql://…` on a throwaway PostgreSQL 15.
 scripts/test-postgres.sh

@@ -6,6 +6,10 @@ global:
 scrape_configs:
   - job_name: eelab
     metrics_path: /metrics
+    # A server with --tls-cert/--tls-key (beyond loopback) is scraped over HTTPS:
+    # scheme: https
+    # tls_config:
+    #   ca_file: /etc/prometheus/eelab-cert.pem  # the server's certificate, or the lab CA's
     # With --auth-reads the server wants the read token here too (a file Prometheus can read).
     # authorization:
     #   type: Bearer

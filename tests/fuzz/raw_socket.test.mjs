@@ -11,13 +11,23 @@
 //
 // Bounded: RAW_FUZZ_CASES cases (default 600) and RAW_FUZZ_SECONDS (default 90) of wall time,
 // whichever comes first. RAW_FUZZ_SEED repeats a run (the seed is printed).
+// RAW_FUZZ_TLS=1: the server runs with --tls-cert/--tls-key (a throwaway self-signed certificate
+// from `openssl req -x509`); the same cases go through a TLS connection, and one case in five is
+// instead garbage on the TCP connection where the ClientHello belongs (random bytes, a real
+// ClientHello cut short or with bytes flipped, a record header with a false length).
 import assert from 'node:assert/strict';
+import { spawnSync } from 'node:child_process';
+import fs from 'node:fs';
+import http from 'node:http';
+import https from 'node:https';
 import net from 'node:net';
 import path from 'node:path';
+import tls from 'node:tls';
 import { after, before, test } from 'node:test';
 
 import { LOOPBACK, makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
 
+const TLS = process.env.RAW_FUZZ_TLS === '1';
 const SEED = Number(process.env.RAW_FUZZ_SEED ?? (Date.now() % 2 ** 31));
 const MAX_CASES = Number(process.env.RAW_FUZZ_CASES ?? 600);
 const MAX_SECONDS = Number(process.env.RAW_FUZZ_SECONDS ?? 90);
@@ -48,18 +58,33 @@ let liveId = null;
 const crashes = [];
 const fiveXX = [];
 
-async function api(method, target, body) {
-  const r = await fetch(`${server.base}${target}`, {
-    method,
-    headers: body ? { 'content-type': 'application/json' } : {},
-    body: body ? JSON.stringify(body) : undefined,
-    signal: AbortSignal.timeout(5000),
+let tlsArgs = []; // --tls-cert/--tls-key with RAW_FUZZ_TLS=1
+let clientHello = null; // what Node's TLS client sends first (RAW_FUZZ_TLS=1)
+
+// One request over HTTP or HTTPS (the certificate is the test's own: not verified), JSON back.
+function api(method, target, body, timeoutMs = 5000) {
+  return new Promise((resolve, reject) => {
+    const req = (TLS ? https : http).request(`${server.base}${target}`, {
+      method, agent: false, rejectUnauthorized: false,
+      headers: body ? { 'content-type': 'application/json' } : {},
+    }, (res) => {
+      let text = '';
+      res.setEncoding('utf8');
+      res.on('data', (c) => (text += c));
+      res.on('end', () => {
+        let json = null;
+        try { json = JSON.parse(text); } catch { /* not JSON */ }
+        resolve({ status: res.statusCode, body: json });
+      });
+    });
+    req.setTimeout(timeoutMs, () => req.destroy(new Error('timeout')));
+    req.once('error', reject);
+    req.end(body ? JSON.stringify(body) : undefined);
   });
-  return { status: r.status, body: await r.json().catch(() => null) };
 }
 
 async function start() {
-  server = await startServer({ db: path.join(dir, `runs-${crashes.length}.db`), workers: 2, args: ['--stall-timeout-s', '2'] });
+  server = await startServer({ db: path.join(dir, `runs-${crashes.length}.db`), workers: 2, args: ['--stall-timeout-s', '2', ...tlsArgs] });
   const r = await api('POST', '/api/v1/runs', { robot: 'rov', stop: { distance_m: 0.01 }, output: { rate_hz: 10 } });
   assert.equal(r.status, 201, JSON.stringify(r.body));
   finishedId = r.body.id;
@@ -288,11 +313,48 @@ function wsCase() {
   return { kind: 'ws', handshake, frames: wsFrames() };
 }
 
+// ---- TLS handshake cases (RAW_FUZZ_TLS=1): bytes where the ClientHello belongs -------------
+
+function handshakeCase() {
+  const record = (length, body) => {
+    const h = Buffer.from([0x16, 0x03, pick([0, 1, 3, 4]), 0, 0]);
+    h.writeUInt16BE(length, 3);
+    return Buffer.concat([h, body]);
+  };
+  const bytes = pick([
+    () => randomBytes(1 + int(2000)),
+    () => clientHello.subarray(0, 1 + int(clientHello.length - 1)),
+    () => mutate(clientHello),
+    () => record(pick([0, 1, 40, 0x4000, 0x4001, 0xffff]), randomBytes(int(400))),
+    () => Buffer.concat([clientHello, randomBytes(int(600))]),
+    () => Buffer.concat([record(2, Buffer.from([0x15, 0x02])), clientHello]), // an alert first
+  ])();
+  return { kind: 'handshake', bytes };
+}
+
+function captureClientHello() {
+  return new Promise((resolve, reject) => {
+    const srv = net.createServer((s) => s.once('data', (d) => { resolve(d); s.destroy(); srv.close(); }));
+    srv.once('error', reject);
+    srv.listen(0, LOOPBACK, () => {
+      tls.connect({ host: LOOPBACK, port: srv.address().port, servername: 'localhost', rejectUnauthorized: false }).on('error', () => {});
+    });
+  });
+}
+
 // ---- running a case ----------------------------------------------------------------------
+
+// A connection to the server: TLS with RAW_FUZZ_TLS=1 (the case's bytes then go inside it),
+// plain TCP otherwise and for the handshake cases.
+function connect(c) {
+  if (TLS && c.kind !== 'handshake')
+    return tls.connect({ host: LOOPBACK, port: server.port, servername: 'localhost', rejectUnauthorized: false });
+  return net.connect({ host: LOOPBACK, port: server.port });
+}
 
 function exchange(c, waitMs = 800) {
   return new Promise((resolve) => {
-    const sock = net.connect({ host: LOOPBACK, port: server.port });
+    const sock = connect(c);
     const chunks = [];
     let sentFrames = false;
     const done = () => {
@@ -301,7 +363,7 @@ function exchange(c, waitMs = 800) {
       resolve(Buffer.concat(chunks));
     };
     const timer = setTimeout(done, waitMs);
-    sock.on('connect', () => sock.write(c.kind === 'http' ? c.bytes : c.handshake));
+    sock.on(TLS && c.kind !== 'handshake' ? 'secureConnect' : 'connect', () => sock.write(c.kind === 'ws' ? c.handshake : c.bytes));
     sock.on('data', (d) => {
       chunks.push(d);
       if (c.kind === 'ws' && !sentFrames && Buffer.concat(chunks).includes('\r\n\r\n')) {
@@ -322,7 +384,7 @@ function statuses(reply) {
   return out;
 }
 
-const bytesOf = (c) => (c.kind === 'http' ? c.bytes : Buffer.concat([c.handshake, c.frames]));
+const bytesOf = (c) => (c.kind === 'ws' ? Buffer.concat([c.handshake, c.frames]) : c.bytes);
 function describe(c) {
   const bytes = bytesOf(c);
   return `${c.kind} ${bytes.length} bytes: ${JSON.stringify(bytes.subarray(0, 300).toString('latin1'))}`;
@@ -331,8 +393,7 @@ function describe(c) {
 async function healthy() {
   if (server.child.exitCode !== null || server.child.signalCode !== null) return false;
   try {
-    const r = await fetch(`${server.base}/api/v1/health`, { signal: AbortSignal.timeout(3000) });
-    return r.status === 200;
+    return (await api('GET', '/api/v1/health', undefined, 3000)).status === 200;
   } catch {
     return false;
   }
@@ -340,7 +401,16 @@ async function healthy() {
 
 before(async () => {
   dir = makeTemp('eelab-rawfuzz-');
-  console.log(`raw-socket fuzzer: seed ${SEED} (RAW_FUZZ_SEED=${SEED} repeats it), at most ${MAX_CASES} cases / ${MAX_SECONDS} s`);
+  console.log(`raw-socket fuzzer${TLS ? ' (TLS)' : ''}: seed ${SEED} (RAW_FUZZ_SEED=${SEED} repeats it), at most ${MAX_CASES} cases / ${MAX_SECONDS} s`);
+  if (TLS) {
+    const [cert, key] = [path.join(dir, 'cert.pem'), path.join(dir, 'key.pem')];
+    const gen = spawnSync('openssl', ['req', '-x509', '-newkey', 'ec', '-pkeyopt', 'ec_paramgen_curve:prime256v1', '-nodes', '-days', '1',
+      '-subj', '/CN=localhost', '-keyout', key, '-out', cert], { encoding: 'utf8', timeout: 60000 });
+    assert.equal(gen.status, 0, gen.stderr);
+    assert.ok(fs.existsSync(cert));
+    tlsArgs = ['--tls-cert', cert, '--tls-key', key];
+    clientHello = await captureClientHello();
+  }
   await start();
 });
 after(async () => {
@@ -351,16 +421,20 @@ after(async () => {
 test('no raw request or WebSocket frame crashes the server or gets a 5xx', { timeout: (MAX_SECONDS + 120) * 1000 }, async () => {
   const t0 = Date.now();
   let cases = 0;
-  const kinds = { http: 0, ws: 0 };
+  const kinds = { http: 0, ws: 0, handshake: 0 };
+  let answered = 0, upgraded = 0; // cases that got an HTTP answer, and a 101 (the cases reached the server)
   while (cases < MAX_CASES && Date.now() - t0 < MAX_SECONDS * 1000) {
     const batch = [];
-    for (let i = 0; i < BATCH && cases < MAX_CASES; ++i, ++cases) batch.push(rand() < 0.55 ? httpCase() : wsCase());
+    for (let i = 0; i < BATCH && cases < MAX_CASES; ++i, ++cases)
+      batch.push(TLS && rand() < 0.2 ? handshakeCase() : rand() < 0.55 ? httpCase() : wsCase());
     // A few connections at once: the io threads see interleaved bad input.
     for (let i = 0; i < batch.length; i += 4) {
       const group = batch.slice(i, i + 4);
       const replies = await Promise.all(group.map((c) => exchange(c)));
       group.forEach((c, k) => {
         kinds[c.kind] += 1;
+        if (statuses(replies[k]).length > 0) answered += 1;
+        if (/^HTTP\/1\.1 101/.test(replies[k].toString('latin1'))) upgraded += 1;
         for (const s of statuses(replies[k]))
           if (s.status >= 500 && !(s.status === 503 && s.retryAfter)) fiveXX.push({ status: s.status, head: s.head, input: describe(c), b64: bytesOf(c).toString('base64') });
       });
@@ -394,9 +468,11 @@ test('no raw request or WebSocket frame crashes the server or gets a 5xx', { tim
       await ensureLive();
     }
   }
-  console.log(`raw-socket fuzzer: ${cases} cases (${kinds.http} HTTP, ${kinds.ws} WebSocket) in ${((Date.now() - t0) / 1000).toFixed(1)} s, ` +
-    `${crashes.length} crash(es), ${fiveXX.length} 5xx answer(s), seed ${SEED}`);
+  console.log(`raw-socket fuzzer${TLS ? ' (TLS)' : ''}: ${cases} cases (${kinds.http} HTTP, ${kinds.ws} WebSocket, ${kinds.handshake} handshake) in ${((Date.now() - t0) / 1000).toFixed(1)} s, ` +
+    `${crashes.length} crash(es), ${fiveXX.length} 5xx answer(s), ${answered} answered, ${upgraded} upgraded, seed ${SEED}`);
   for (const f of fiveXX.slice(0, 10)) console.log(`5xx: ${f.head.split('\r\n')[0]} <- ${f.input}\n  base64: ${f.b64}`);
   assert.equal(crashes.length, 0, `${crashes.length} crash(es); seed ${SEED}`);
+  // Not fuzzing into a void (a TLS layer that refused everything, say): many cases got answers.
+  assert.ok(answered > (kinds.http + kinds.ws) / 4 && upgraded > 0, `${answered} answered, ${upgraded} upgraded; seed ${SEED}`);
   assert.equal(fiveXX.length, 0, `${fiveXX.length} 5xx answer(s); seed ${SEED}`);
 });
