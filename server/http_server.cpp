@@ -39,6 +39,11 @@ void HttpServer::do_accept() {
     if (ec == asio::error::operation_aborted || !acceptor_.is_open()) return;
     if (ec) return accept_later();
     const int n = connections_->fetch_add(1) + 1;
+    // TLS writes the end of its handshake (TLS 1.3's session tickets) and the first answer as two
+    // small segments: without TCP_NODELAY, Nagle holds the second until the client's delayed ACK
+    // (40 ms on Linux) of the first.
+    boost::system::error_code nodelay_ec;
+    if (tls_) socket.set_option(tcp::no_delay(true), nodelay_ec);  // a failure costs only latency
     boost::beast::tcp_stream tcp(std::move(socket));
     std::make_shared<HttpSession>(tls_ ? ServerStream(std::move(tcp), *tls_) : ServerStream(std::move(tcp)), config_,
                                   handler_, upgrade_, offload_, std::make_shared<ConnectionSlot>(connections_),
