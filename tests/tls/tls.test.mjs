@@ -1,6 +1,6 @@
 // Native TLS of `eelab serve --tls-cert FILE --tls-key FILE` (issue 15) against the real binary on
 // loopback: a throwaway self-signed certificate made with `openssl req -x509`, HTTPS reads and a
-// write with the token, a WSS stream, plain HTTP and garbage or truncated ClientHellos on the TLS
+// write with the token, TLS 1.2 and 1.3 but not 1.1, a WSS stream, plain HTTP and garbage or truncated ClientHellos on the TLS
 // port (refused, the server stays up and answers), a client that sends nothing (dropped within
 // the header timeout, 10 s, while other clients are served), the start-up refusals (bad files,
 // a key that is not the certificate's, one of the two options alone, a token off loopback without
@@ -143,6 +143,23 @@ describe('HTTPS and WSS on the TLS port', () => {
       }),
       /self[- ]signed|unable to verify|certificate/i,
     );
+  });
+
+  test('TLS 1.2 and 1.3 are accepted, TLS 1.1 is refused by the server (a protocol_version alert)', async () => {
+    // The client allows the old versions (security level 0), so the refusal is the server's: an
+    // alert it sends ("tlsv1 alert protocol version", read by the client), not a client-side error.
+    const hello = (minVersion, maxVersion) => new Promise((resolve) => {
+      const c = tls.connect({ host: LOOPBACK, port: server.port, servername: 'localhost', ca, minVersion, maxVersion,
+        ciphers: 'DEFAULT:@SECLEVEL=0' });
+      c.setTimeout(10000, () => { c.destroy(); resolve({ error: 'timeout' }); });
+      c.once('secureConnect', () => { const v = c.getProtocol(); c.end(); resolve({ version: v }); });
+      c.once('error', (e) => resolve({ error: e.message }));
+    });
+    assert.deepEqual(await hello('TLSv1.3', 'TLSv1.3'), { version: 'TLSv1.3' });
+    assert.deepEqual(await hello('TLSv1.2', 'TLSv1.2'), { version: 'TLSv1.2' });
+    const old = await hello('TLSv1', 'TLSv1.1');
+    assert.match(old.error ?? '', /alert protocol version/i, JSON.stringify(old));
+    assert.ok(alive());
   });
 
   test('a WSS stream: the replay of a finished run arrives whole, hello to summary', async () => {
