@@ -11,6 +11,13 @@ eelab_bench(eelab_bench_rhs bench_rhs.cpp)            # snake RHS, closed form v
 eelab_bench(eelab_bench_run bench_run.cpp)            # full snake and ROV runs
 eelab_bench(eelab_bench_alt bench_alt.cpp)            # experiment: M_θ factorisation (Cholesky / LLT / LU)
 eelab_bench(eelab_bench_cvodes bench_cvodes.cpp)      # experiment: bare CVODES loop, solver variants
+# ... and bare explicit loops (ARKODE ERKStep) for issue 14's stiffness question: ARKODE is in
+# Debian's libsundials-dev already.
+if(TARGET SUNDIALS::arkode_static)
+  target_link_libraries(eelab_bench_cvodes PRIVATE SUNDIALS::arkode_static)
+else()
+  target_link_libraries(eelab_bench_cvodes PRIVATE SUNDIALS::arkode_shared)
+endif()
 
 add_custom_target(eelab_benchmarks DEPENDS eelab_bench_rhs eelab_bench_run eelab_bench_alt eelab_bench_cvodes)
 

@@ -12,8 +12,16 @@
 //   BM_Cvodes14/ref/<lever>/n:<links>          issue 14: one CVODES setting or the structured
 //                                              Jacobian at a time on the production settings,
 //                                              n = 5, 10, 20 (counters: steps, RHS, Newton, order)
+//   BM_Erk14/<table>/tol:<t>/n:<links>         issue 14: is the snake stiff? explicit adaptive
+//                                              Runge-Kutta (ARKODE ERKStep: dopri5, verner6 = Verner
+//                                              6(5) 8 stages, fehlberg8 = Fehlberg 7(8) 13 stages;
+//                                              odeint_rkf78 = Boost.Odeint's controlled Fehlberg 7(8))
+//                                              with the quadratures appended to the state, to the
+//                                              same end time; energy against the bdf 1e-10 run
 
+#include <arkode/arkode_erkstep.h>
 #include <benchmark/benchmark.h>
+#include <boost/numeric/odeint.hpp>
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -220,6 +228,76 @@ CvStats cvodes_run(RobotSystem& sys, double t_end, double tol, const CvOptions& 
   return s;
 }
 
+// ---- the explicit loops (issue 14, step 1: is the problem stiff at these settings?) ----
+
+struct ErkStats {
+  long steps = 0, rhs = 0, err_fails = 0;
+  double energy = 0;
+};
+
+struct ErkUser {
+  RobotSystem* sys = nullptr;
+  int n = 0;
+};
+
+int f_all(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* u = static_cast<ErkUser*>(user);
+  const double* yd = N_VGetArrayPointer(y);
+  double* d = N_VGetArrayPointer(ydot);
+  return u->sys->rhs(t, yd, d) && u->sys->quadrature_rhs(t, yd, d + u->n) ? 0 : 1;
+}
+
+// table < 0: Boost.Odeint's controlled runge_kutta_fehlberg78 (no dense output; step counts only).
+ErkStats erk_run(RobotSystem& sys, double t_end, double tol, int table) {
+  const int n = sys.state_size(), nq = sys.quadrature_size();
+  ErkStats s;
+  if (table < 0) {
+    namespace odeint = boost::numeric::odeint;
+    std::vector<double> x(static_cast<std::size_t>(n + nq), 0.0);
+    sys.initial_state(x.data());
+    auto rhs = [&](const std::vector<double>& y, std::vector<double>& dy, double t) {
+      ++s.rhs;
+      if (!sys.rhs(t, y.data(), dy.data()) || !sys.quadrature_rhs(t, y.data(), dy.data() + n))
+        throw std::runtime_error("rhs failed");
+    };
+    s.steps = static_cast<long>(odeint::integrate_adaptive(
+        odeint::make_controlled(tol, tol, odeint::runge_kutta_fehlberg78<std::vector<double>>()), rhs, x, 0.0, t_end,
+        1e-4));
+    s.energy = x[static_cast<std::size_t>(n + kEnergy)];
+    return s;
+  }
+  SUNContext ctx = nullptr;
+  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create");
+  N_Vector y = N_VNew_Serial(n + nq, ctx), dky = N_VNew_Serial(n + nq, ctx);
+  N_VEnableFusedOps_Serial(y, SUNTRUE);
+  N_VConst(0.0, y);
+  sys.initial_state(N_VGetArrayPointer(y));
+  ErkUser u{&sys, n};
+  void* mem = ERKStepCreate(f_all, 0.0, y, ctx);
+  ERKStepSetUserData(mem, &u);
+  ERKStepSStolerances(mem, tol, tol);
+  ERKStepSetTableNum(mem, static_cast<ARKODE_ERKTableID>(table));
+  ERKStepSetMaxNumSteps(mem, 20'000'000);
+  // At the stability limit the default 7 consecutive error-test failures end the run (it did,
+  // at t = 0.4-0.7 s for verner6 / fehlberg8 at 1e-8).
+  ERKStepSetMaxErrTestFails(mem, 1000);
+  ERKStepSetStopTime(mem, t_end);
+  double t = 0.0;
+  while (t < t_end) {
+    if (ERKStepEvolve(mem, t_end, y, &t, ARK_ONE_STEP) < 0) throw std::runtime_error("ERKStepEvolve failed");
+    ERKStepGetDky(mem, t, 0, dky);  // as the driver: the dense output read after every step
+  }
+  ERKStepGetNumSteps(mem, &s.steps);
+  ERKStepGetNumRhsEvals(mem, &s.rhs);
+  ERKStepGetNumErrTestFails(mem, &s.err_fails);
+  s.energy = N_VGetArrayPointer(y)[n + kEnergy];
+  ERKStepFree(&mem);
+  N_VDestroy(y);
+  N_VDestroy(dky);
+  SUNContext_Free(&ctx);
+  return s;
+}
+
 enum class Impl { ref };
 
 std::unique_ptr<RobotSystem> make_system(Impl, const RunSpec& spec) {
@@ -266,6 +344,33 @@ void bm_cvodes(benchmark::State& state, Impl impl, CvOptions o, int links) {
   state.counters["d_energy_rel"] = std::abs(s.energy - e_ref) / std::abs(e_ref);
   state.counters["energy_j"] = s.energy;
   state.counters["d_energy_1e10"] = std::abs(s.energy - fine.energy);  // J, same t_end
+}
+
+void bm_erk(benchmark::State& state, int table, double tol, int links) {
+  const RunSpec spec = spec_of(links);
+  const double t_end = simulate(spec).time_s;
+  CvStats fine;
+  {
+    auto sys = make_system(Impl::ref, spec);
+    CvOptions o10;
+    o10.ls = Ls::hand;
+    fine = cvodes_run(*sys, t_end, 1e-10, o10);
+  }
+  ErkStats s;
+  {
+    auto sys = make_system(Impl::ref, spec);
+    s = erk_run(*sys, t_end, tol, table);
+  }
+  for (auto _ : state) {
+    auto sys = make_system(Impl::ref, spec);
+    benchmark::DoNotOptimize(erk_run(*sys, t_end, tol, table).steps);
+  }
+  state.counters["steps"] = static_cast<double>(s.steps);
+  state.counters["rhs_evals"] = static_cast<double>(s.rhs);
+  state.counters["err_fails"] = static_cast<double>(s.err_fails);
+  state.counters["energy_j"] = s.energy;
+  state.counters["d_energy_1e10"] = std::abs(s.energy - fine.energy);                    // J, same t_end
+  state.counters["d_energy_1e10_rel"] = std::abs(s.energy - fine.energy) / fine.energy;  // the criterion, 1e-7
 }
 
 void bm_simulate(benchmark::State& state, Impl impl) {
@@ -338,6 +443,17 @@ void register_all() {
             o.fused = true;
           }));
   }
+  const std::pair<int, const char*> tables[] = {{ARKODE_DORMAND_PRINCE_7_4_5, "dopri5"},
+                                                {ARKODE_VERNER_8_5_6, "verner6"},
+                                                {ARKODE_FEHLBERG_13_7_8, "fehlberg8"},
+                                                {-1, "odeint_rkf78"}};
+  for (const auto& table : tables)
+    for (const char* tol : {"1e-6", "1e-8"})
+      for (int links : {5, 10, 20})
+        RegisterBenchmark(
+            (std::string("BM_Erk14/") + table.second + "/tol:" + tol + "/n:" + std::to_string(links)).c_str(), bm_erk,
+            table.first, std::stod(tol), links)
+            ->Unit(benchmark::kMillisecond);
 }
 
 }  // namespace
