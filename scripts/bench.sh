@@ -11,7 +11,8 @@
 #                               the figures of docs/benchmarks.md "Issue 14": instruction counts
 #                               (valgrind callgrind, load-independent) of `eelab simulate` of the
 #                               n = 5, 10, 20 snake at bdf 1e-8 and its energy against a 1e-10 run,
-#                               the CVODES levers (eelab_bench_cvodes BM_Cvodes14 counters), the run
+#                               the CVODES levers (eelab_bench_cvodes BM_Cvodes14 counters), the
+#                               explicit methods (BM_Erk14; rk45 / adams processes under callgrind), the run
 #                               benchmarks of this build and OLD_BUILD_DIR alternated (BM_SnakeRunLinks,
 #                               BENCH_AB_ROUNDS rounds, default 4), and `eelab paper` / `eelab sweep`
 #                               wall and CPU time at --jobs 1 and 2 alternated (BENCH_PAPER_ROUNDS, 2)
@@ -98,6 +99,31 @@ for b in json.load(open(sys.argv[1]))["benchmarks"]:
           f"newton {b['newton_iters']:5.0f} jac {b['jac_evals']:3.0f} fails {b['err_fails']:3.0f} "
           f"|dE(1e-10)| {b['d_energy_1e10']:.2e} J")
 PY
+  echo "== explicit methods (is the snake stiff?): bare ERKStep / odeint loops, and eelab simulate rk45 / adams"
+  "$build/bench/eelab_bench_cvodes" --benchmark_filter='BM_Erk14' --benchmark_min_time=0.01 \
+    --benchmark_out="$out/erk14.json" --benchmark_out_format=json >/dev/null
+  python3 - "$out/erk14.json" <<'PY'
+import json, sys
+for b in json.load(open(sys.argv[1]))["benchmarks"]:
+    print(f"  {b['name']:<36} cpu {b['cpu_time']:8.2f} ms  steps {b['steps']:7.0f} rhs {b['rhs_evals']:7.0f} "
+          f"fails {b['err_fails']:5.0f}  |E-E(1e-10)|/E {b['d_energy_1e10_rel']:.2e}")
+PY
+  for n in 5 10 20; do
+    for mt in rk45:1e-6 rk45:1e-8 adams:1e-8; do
+      log="$out/callgrind.$n.${mt/:/.}.log"
+      valgrind --tool=callgrind --callgrind-out-file=/dev/null "$build/eelab" simulate --preset snake \
+        --set output.rate_hz=0 --set links=$n --set solver.method=${mt%%:*} --set solver.rtol=${mt#*:} \
+        --set solver.atol=${mt#*:} >"$out/sim.$n.$mt.json" 2>"$log"
+      python3 - "$n" "$mt" "$(grep -o 'Collected : [0-9]*' "$log" | grep -o '[0-9]*$')" "$out/sim.$n.$mt.json" \
+        "$out/sim.$n.fine.json" <<'PY'
+import json, sys
+n, mt, ir, a, f = sys.argv[1:]
+r = json.load(open(a)); s = r["solver"]; e10 = json.load(open(f))["energy_j"]
+print(f"  n={n:>2} {mt:<10} Ir {int(ir)/1e6:8.1f} M  steps {s['steps']:6d} rhs {s['rhs_evals']:6d} "
+      f"fails {s['failed_steps']:3d}  |E-E(1e-10)|/E {abs(r['energy_j']-e10)/e10:.2e}")
+PY
+    done
+  done
   echo "== the n = 10 run (and BM_SnakeRunLinks where the build has it), builds alternated"
   echo "   (CPU / wall medians of 3 repetitions per round)"
   for r in $(seq "${BENCH_AB_ROUNDS:-4}"); do
