@@ -18,7 +18,12 @@
 //                                              odeint_rkf78 = Boost.Odeint's controlled Fehlberg 7(8))
 //                                              with the quadratures appended to the state, to the
 //                                              same end time; energy against the bdf 1e-10 run
+//   BM_Imex14/order:<q>/tol:<t>/n:<links>      issue 14: ARKODE ARKStep, additive RK of order q with
+//                                              the joint damping kd (φ̇* − φ̇) implicit: fI = f(kd) −
+//                                              f(kd = 0) on the accelerations (2 RHS calls), fE =
+//                                              f(kd = 0) and the quadratures; dense DQ Jacobian of fI
 
+#include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
 #include <benchmark/benchmark.h>
 #include <boost/numeric/odeint.hpp>
@@ -298,6 +303,82 @@ ErkStats erk_run(RobotSystem& sys, double t_end, double tol, int table) {
   return s;
 }
 
+// ARKStep IMEX: the kd term of the joint controller implicit (it sets the explicit methods' step:
+// rk45's steps are proportional to kd). rhs counts model evaluations (fI costs two).
+struct ImexUser {
+  RobotSystem* full = nullptr;  // kd as specified
+  RobotSystem* nokd = nullptr;  // kd = 0
+  int n = 0, half = 0;
+  std::vector<double> tmp;
+  long rhs = 0;
+};
+
+int f_explicit(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* u = static_cast<ImexUser*>(user);
+  const double* yd = N_VGetArrayPointer(y);
+  double* d = N_VGetArrayPointer(ydot);
+  u->rhs += 1;
+  return u->nokd->rhs(t, yd, d) && u->full->quadrature_rhs(t, yd, d + u->n) ? 0 : 1;
+}
+
+int f_implicit(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* u = static_cast<ImexUser*>(user);
+  const double* yd = N_VGetArrayPointer(y);
+  double* d = N_VGetArrayPointer(ydot);
+  u->rhs += 2;
+  if (!u->full->rhs(t, yd, d) || !u->nokd->rhs(t, yd, u->tmp.data())) return 1;
+  const int nq = static_cast<int>(N_VGetLength(y)) - u->n;
+  for (int i = 0; i < u->half; ++i) d[i] = 0.0;
+  for (int i = u->half; i < u->n; ++i) d[i] -= u->tmp[static_cast<std::size_t>(i)];
+  for (int i = 0; i < nq; ++i) d[u->n + i] = 0.0;
+  return 0;
+}
+
+struct ImexStats {
+  long steps = 0, rhs = 0, err_fails = 0, newton_iters = 0, jac = 0;
+  double energy = 0;
+};
+
+ImexStats imex_run(RobotSystem& full, RobotSystem& nokd, double t_end, double tol, int order) {
+  const int n = full.state_size(), nq = full.quadrature_size();
+  SUNContext ctx = nullptr;
+  if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create");
+  N_Vector y = N_VNew_Serial(n + nq, ctx), dky = N_VNew_Serial(n + nq, ctx);
+  N_VEnableFusedOps_Serial(y, SUNTRUE);
+  N_VConst(0.0, y);
+  full.initial_state(N_VGetArrayPointer(y));
+  ImexUser u{&full, &nokd, n, n / 2, std::vector<double>(static_cast<std::size_t>(n)), 0};
+  void* mem = ARKStepCreate(f_explicit, f_implicit, 0.0, y, ctx);
+  ARKStepSetUserData(mem, &u);
+  ARKStepSStolerances(mem, tol, tol);
+  ARKStepSetOrder(mem, order);
+  ARKStepSetMaxNumSteps(mem, 20'000'000);
+  ARKStepSetMaxErrTestFails(mem, 1000);
+  SUNMatrix A = SUNDenseMatrix(n + nq, n + nq, ctx);
+  SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
+  ARKStepSetLinearSolver(mem, LS, A);
+  ARKStepSetStopTime(mem, t_end);
+  double t = 0.0;
+  while (t < t_end) {
+    if (ARKStepEvolve(mem, t_end, y, &t, ARK_ONE_STEP) < 0) throw std::runtime_error("ARKStepEvolve failed");
+    ARKStepGetDky(mem, t, 0, dky);
+  }
+  ImexStats s;
+  ARKStepGetNumSteps(mem, &s.steps);
+  ARKStepGetNumErrTestFails(mem, &s.err_fails);
+  ARKStepGetNumNonlinSolvIters(mem, &s.newton_iters);
+  ARKStepGetNumJacEvals(mem, &s.jac);
+  s.rhs = u.rhs;
+  s.energy = N_VGetArrayPointer(y)[n + kEnergy];
+  ARKStepFree(&mem);
+  SUNLinSolFree(LS);
+  SUNMatDestroy(A);
+  N_VDestroy(y);
+  N_VDestroy(dky);
+  SUNContext_Free(&ctx);
+  return s;
+}
+
 enum class Impl { ref };
 
 std::unique_ptr<RobotSystem> make_system(Impl, const RunSpec& spec) {
@@ -371,6 +452,29 @@ void bm_erk(benchmark::State& state, int table, double tol, int links) {
   state.counters["energy_j"] = s.energy;
   state.counters["d_energy_1e10"] = std::abs(s.energy - fine.energy);                    // J, same t_end
   state.counters["d_energy_1e10_rel"] = std::abs(s.energy - fine.energy) / fine.energy;  // the criterion, 1e-7
+}
+
+void bm_imex(benchmark::State& state, int order, double tol, int links) {
+  const RunSpec spec = spec_of(links);
+  const double t_end = simulate(spec).time_s;
+  CvOptions o10;
+  o10.ls = Ls::hand;
+  const double e_fine = cvodes_run(*make_system(Impl::ref, spec), t_end, 1e-10, o10).energy;
+  RunSpec spec0 = spec;
+  spec0.snake.kd = 0.0;
+  auto run = [&] {
+    auto full = make_system(Impl::ref, spec);
+    auto nokd = make_system(Impl::ref, spec0);
+    return imex_run(*full, *nokd, t_end, tol, order);
+  };
+  const ImexStats s = run();
+  for (auto _ : state) benchmark::DoNotOptimize(run().steps);
+  state.counters["steps"] = static_cast<double>(s.steps);
+  state.counters["rhs_evals"] = static_cast<double>(s.rhs);
+  state.counters["err_fails"] = static_cast<double>(s.err_fails);
+  state.counters["newton_iters"] = static_cast<double>(s.newton_iters);
+  state.counters["jac_evals"] = static_cast<double>(s.jac);
+  state.counters["d_energy_1e10_rel"] = std::abs(s.energy - e_fine) / e_fine;
 }
 
 void bm_simulate(benchmark::State& state, Impl impl) {
@@ -453,6 +557,14 @@ void register_all() {
         RegisterBenchmark(
             (std::string("BM_Erk14/") + table.second + "/tol:" + tol + "/n:" + std::to_string(links)).c_str(), bm_erk,
             table.first, std::stod(tol), links)
+            ->Unit(benchmark::kMillisecond);
+  for (int order : {4, 5})
+    for (const char* tol : {"1e-6", "1e-8"})
+      for (int links : {5, 10, 20})
+        RegisterBenchmark(
+            (std::string("BM_Imex14/order:") + std::to_string(order) + "/tol:" + tol + "/n:" + std::to_string(links))
+                .c_str(),
+            bm_imex, order, std::stod(tol), links)
             ->Unit(benchmark::kMillisecond);
 }
 

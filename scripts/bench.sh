@@ -12,7 +12,8 @@
 #                               (valgrind callgrind, load-independent) of `eelab simulate` of the
 #                               n = 5, 10, 20 snake at bdf 1e-8 and its energy against a 1e-10 run,
 #                               the CVODES levers (eelab_bench_cvodes BM_Cvodes14 counters), the
-#                               explicit methods (BM_Erk14; rk45 / adams processes under callgrind), the run
+#                               explicit and IMEX methods (BM_Erk14, BM_Imex14; rk45 / adams processes
+#                               under callgrind), the run
 #                               benchmarks of this build and OLD_BUILD_DIR alternated (BM_SnakeRunLinks,
 #                               BENCH_AB_ROUNDS rounds, default 4), and `eelab paper` / `eelab sweep`
 #                               wall and CPU time at --jobs 1 and 2 alternated (BENCH_PAPER_ROUNDS, 2)
@@ -99,14 +100,15 @@ for b in json.load(open(sys.argv[1]))["benchmarks"]:
           f"newton {b['newton_iters']:5.0f} jac {b['jac_evals']:3.0f} fails {b['err_fails']:3.0f} "
           f"|dE(1e-10)| {b['d_energy_1e10']:.2e} J")
 PY
-  echo "== explicit methods (is the snake stiff?): bare ERKStep / odeint loops, and eelab simulate rk45 / adams"
-  "$build/bench/eelab_bench_cvodes" --benchmark_filter='BM_Erk14' --benchmark_min_time=0.01 \
+  echo "== explicit and IMEX methods (is the snake stiff?): bare ERKStep / ARKStep / odeint loops, eelab simulate rk45 / adams"
+  "$build/bench/eelab_bench_cvodes" --benchmark_filter='BM_Erk14|BM_Imex14' --benchmark_min_time=0.01 \
     --benchmark_out="$out/erk14.json" --benchmark_out_format=json >/dev/null
   python3 - "$out/erk14.json" <<'PY'
 import json, sys
 for b in json.load(open(sys.argv[1]))["benchmarks"]:
     print(f"  {b['name']:<36} cpu {b['cpu_time']:8.2f} ms  steps {b['steps']:7.0f} rhs {b['rhs_evals']:7.0f} "
-          f"fails {b['err_fails']:5.0f}  |E-E(1e-10)|/E {b['d_energy_1e10_rel']:.2e}")
+          f"fails {b['err_fails']:5.0f} newton {b.get('newton_iters', 0):6.0f}  "
+          f"|E-E(1e-10)|/E {b['d_energy_1e10_rel']:.2e}")
 PY
   for n in 5 10 20; do
     for mt in rk45:1e-6 rk45:1e-8 adams:1e-8; do
