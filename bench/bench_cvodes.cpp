@@ -22,6 +22,8 @@
 //                                              the joint damping kd (φ̇* − φ̇) implicit: fI = f(kd) −
 //                                              f(kd = 0) on the accelerations (2 RHS calls), fE =
 //                                              f(kd = 0) and the quadratures; dense DQ Jacobian of fI
+//   BM_Dirk14/order:<q>/tol:<t>/n:<links>      the same ARKStep fully implicit (ESDIRK of order q on
+//                                              the states and the quadratures)
 
 #include <arkode/arkode_arkstep.h>
 #include <arkode/arkode_erkstep.h>
@@ -339,7 +341,16 @@ struct ImexStats {
   double energy = 0;
 };
 
-ImexStats imex_run(RobotSystem& full, RobotSystem& nokd, double t_end, double tol, int order) {
+// Everything implicit (fI = f and the quadratures, no explicit part): ARKODE's ESDIRK methods.
+int f_dirk(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* u = static_cast<ImexUser*>(user);
+  const double* yd = N_VGetArrayPointer(y);
+  double* d = N_VGetArrayPointer(ydot);
+  u->rhs += 1;
+  return u->full->rhs(t, yd, d) && u->full->quadrature_rhs(t, yd, d + u->n) ? 0 : 1;
+}
+
+ImexStats imex_run(RobotSystem& full, RobotSystem& nokd, double t_end, double tol, int order, bool dirk = false) {
   const int n = full.state_size(), nq = full.quadrature_size();
   SUNContext ctx = nullptr;
   if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create");
@@ -348,7 +359,7 @@ ImexStats imex_run(RobotSystem& full, RobotSystem& nokd, double t_end, double to
   N_VConst(0.0, y);
   full.initial_state(N_VGetArrayPointer(y));
   ImexUser u{&full, &nokd, n, n / 2, std::vector<double>(static_cast<std::size_t>(n)), 0};
-  void* mem = ARKStepCreate(f_explicit, f_implicit, 0.0, y, ctx);
+  void* mem = dirk ? ARKStepCreate(nullptr, f_dirk, 0.0, y, ctx) : ARKStepCreate(f_explicit, f_implicit, 0.0, y, ctx);
   ARKStepSetUserData(mem, &u);
   ARKStepSStolerances(mem, tol, tol);
   ARKStepSetOrder(mem, order);
@@ -454,7 +465,7 @@ void bm_erk(benchmark::State& state, int table, double tol, int links) {
   state.counters["d_energy_1e10_rel"] = std::abs(s.energy - fine.energy) / fine.energy;  // the criterion, 1e-7
 }
 
-void bm_imex(benchmark::State& state, int order, double tol, int links) {
+void bm_imex(benchmark::State& state, int order, double tol, int links, bool dirk) {
   const RunSpec spec = spec_of(links);
   const double t_end = simulate(spec).time_s;
   CvOptions o10;
@@ -465,7 +476,7 @@ void bm_imex(benchmark::State& state, int order, double tol, int links) {
   auto run = [&] {
     auto full = make_system(Impl::ref, spec);
     auto nokd = make_system(Impl::ref, spec0);
-    return imex_run(*full, *nokd, t_end, tol, order);
+    return imex_run(*full, *nokd, t_end, tol, order, dirk);
   };
   const ImexStats s = run();
   for (auto _ : state) benchmark::DoNotOptimize(run().steps);
@@ -564,7 +575,15 @@ void register_all() {
         RegisterBenchmark(
             (std::string("BM_Imex14/order:") + std::to_string(order) + "/tol:" + tol + "/n:" + std::to_string(links))
                 .c_str(),
-            bm_imex, order, std::stod(tol), links)
+            bm_imex, order, std::stod(tol), links, false)
+            ->Unit(benchmark::kMillisecond);
+  for (int order : {4, 5})
+    for (const char* tol : {"1e-6", "1e-8"})
+      for (int links : {5, 10, 20})
+        RegisterBenchmark(
+            (std::string("BM_Dirk14/order:") + std::to_string(order) + "/tol:" + tol + "/n:" + std::to_string(links))
+                .c_str(),
+            bm_imex, order, std::stod(tol), links, true)
             ->Unit(benchmark::kMillisecond);
 }
 
