@@ -12,7 +12,7 @@
 #                               (valgrind callgrind, load-independent) of `eelab simulate` of the
 #                               n = 5, 10, 20 snake at bdf 1e-8 and its energy against a 1e-10 run,
 #                               the CVODES levers (eelab_bench_cvodes BM_Cvodes14 counters), the
-#                               explicit and IMEX methods (BM_Erk14, BM_Imex14; rk45 / adams processes
+#                               explicit, IMEX and ESDIRK methods (BM_Erk14, BM_Imex14, BM_Dirk14; rk45 / adams processes
 #                               under callgrind), the run
 #                               benchmarks of this build and OLD_BUILD_DIR alternated (BM_SnakeRunLinks,
 #                               BENCH_AB_ROUNDS rounds, default 4), and `eelab paper` / `eelab sweep`
@@ -101,7 +101,7 @@ for b in json.load(open(sys.argv[1]))["benchmarks"]:
           f"|dE(1e-10)| {b['d_energy_1e10']:.2e} J")
 PY
   echo "== explicit and IMEX methods (is the snake stiff?): bare ERKStep / ARKStep / odeint loops, eelab simulate rk45 / adams"
-  "$build/bench/eelab_bench_cvodes" --benchmark_filter='BM_Erk14|BM_Imex14' --benchmark_min_time=0.01 \
+  "$build/bench/eelab_bench_cvodes" --benchmark_filter='BM_Erk14|BM_Imex14|BM_Dirk14' --benchmark_min_time=0.01 \
     --benchmark_out="$out/erk14.json" --benchmark_out_format=json >/dev/null
   python3 - "$out/erk14.json" <<'PY'
 import json, sys
