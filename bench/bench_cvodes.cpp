@@ -350,7 +350,26 @@ int f_dirk(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return u->full->rhs(t, yd, d) && u->full->quadrature_rhs(t, yd, d + u->n) ? 0 : 1;
 }
 
-ImexStats imex_run(RobotSystem& full, RobotSystem& nokd, double t_end, double tol, int order, bool dirk = false) {
+// The same with the quadratures as the explicit part (outside the Newton system, as in CVODES).
+int f_quad_only(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* u = static_cast<ImexUser*>(user);
+  const double* yd = N_VGetArrayPointer(y);
+  double* d = N_VGetArrayPointer(ydot);
+  for (int i = 0; i < u->n; ++i) d[i] = 0.0;
+  return u->full->quadrature_rhs(t, yd, d + u->n) ? 0 : 1;  // cached after rhs() at the same (t, x)
+}
+int f_state_only(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* u = static_cast<ImexUser*>(user);
+  double* d = N_VGetArrayPointer(ydot);
+  u->rhs += 1;
+  if (!u->full->rhs(t, N_VGetArrayPointer(y), d)) return 1;
+  for (long i = u->n; i < N_VGetLength(y); ++i) d[i] = 0.0;
+  return 0;
+}
+
+// dirk: 0 IMEX (kd implicit), 1 fully implicit, 2 states implicit and quadratures explicit with
+// ARKODE's maximum-order stage predictor.
+ImexStats imex_run(RobotSystem& full, RobotSystem& nokd, double t_end, double tol, int order, int dirk = 0) {
   const int n = full.state_size(), nq = full.quadrature_size();
   SUNContext ctx = nullptr;
   if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create");
@@ -359,7 +378,10 @@ ImexStats imex_run(RobotSystem& full, RobotSystem& nokd, double t_end, double to
   N_VConst(0.0, y);
   full.initial_state(N_VGetArrayPointer(y));
   ImexUser u{&full, &nokd, n, n / 2, std::vector<double>(static_cast<std::size_t>(n)), 0};
-  void* mem = dirk ? ARKStepCreate(nullptr, f_dirk, 0.0, y, ctx) : ARKStepCreate(f_explicit, f_implicit, 0.0, y, ctx);
+  void* mem = dirk == 1   ? ARKStepCreate(nullptr, f_dirk, 0.0, y, ctx)
+              : dirk == 2 ? ARKStepCreate(f_quad_only, f_state_only, 0.0, y, ctx)
+                          : ARKStepCreate(f_explicit, f_implicit, 0.0, y, ctx);
+  if (dirk == 2) ARKStepSetPredictorMethod(mem, 1);
   ARKStepSetUserData(mem, &u);
   ARKStepSStolerances(mem, tol, tol);
   ARKStepSetOrder(mem, order);
@@ -465,7 +487,7 @@ void bm_erk(benchmark::State& state, int table, double tol, int links) {
   state.counters["d_energy_1e10_rel"] = std::abs(s.energy - fine.energy) / fine.energy;  // the criterion, 1e-7
 }
 
-void bm_imex(benchmark::State& state, int order, double tol, int links, bool dirk) {
+void bm_imex(benchmark::State& state, int order, double tol, int links, int dirk) {
   const RunSpec spec = spec_of(links);
   const double t_end = simulate(spec).time_s;
   CvOptions o10;
@@ -575,7 +597,7 @@ void register_all() {
         RegisterBenchmark(
             (std::string("BM_Imex14/order:") + std::to_string(order) + "/tol:" + tol + "/n:" + std::to_string(links))
                 .c_str(),
-            bm_imex, order, std::stod(tol), links, false)
+            bm_imex, order, std::stod(tol), links, 0)
             ->Unit(benchmark::kMillisecond);
   for (int order : {4, 5})
     for (const char* tol : {"1e-6", "1e-8"})
@@ -583,8 +605,15 @@ void register_all() {
         RegisterBenchmark(
             (std::string("BM_Dirk14/order:") + std::to_string(order) + "/tol:" + tol + "/n:" + std::to_string(links))
                 .c_str(),
-            bm_imex, order, std::stod(tol), links, true)
+            bm_imex, order, std::stod(tol), links, 1)
             ->Unit(benchmark::kMillisecond);
+  for (const char* tol : {"1e-6", "1e-7"})
+    for (int links : {5, 10, 20})
+      RegisterBenchmark(
+          (std::string("BM_Dirk14/order:5/quad:explicit/predictor:1/tol:") + tol + "/n:" + std::to_string(links))
+              .c_str(),
+          bm_imex, 5, std::stod(tol), links, 2)
+          ->Unit(benchmark::kMillisecond);
 }
 
 }  // namespace
