@@ -368,7 +368,7 @@ int f_state_only(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
 }
 
 // dirk: 0 IMEX (kd implicit), 1 fully implicit, 2 states implicit and quadratures explicit with
-// ARKODE's maximum-order stage predictor.
+// ARKODE's maximum-order stage predictor and eelab's LU.
 ImexStats imex_run(RobotSystem& full, RobotSystem& nokd, double t_end, double tol, int order, int dirk = 0) {
   const int n = full.state_size(), nq = full.quadrature_size();
   SUNContext ctx = nullptr;
@@ -388,7 +388,8 @@ ImexStats imex_run(RobotSystem& full, RobotSystem& nokd, double t_end, double to
   ARKStepSetMaxNumSteps(mem, 20'000'000);
   ARKStepSetMaxErrTestFails(mem, 1000);
   SUNMatrix A = SUNDenseMatrix(n + nq, n + nq, ctx);
-  SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
+  // dirk 2: eelab's LU (sim/cvodes_dense_lu.hpp; SUNDIALS' denseGETRS was 42 % of the run).
+  SUNLinearSolver LS = dirk == 2 ? make_dense_lu_solver(ctx, n + nq) : SUNLinSol_Dense(y, A, ctx);
   ARKStepSetLinearSolver(mem, LS, A);
   ARKStepSetStopTime(mem, t_end);
   double t = 0.0;
@@ -609,10 +610,10 @@ void register_all() {
             ->Unit(benchmark::kMillisecond);
   for (const char* tol : {"1e-6", "1e-7"})
     for (int links : {5, 10, 20})
-      RegisterBenchmark(
-          (std::string("BM_Dirk14/order:5/quad:explicit/predictor:1/tol:") + tol + "/n:" + std::to_string(links))
-              .c_str(),
-          bm_imex, 5, std::stod(tol), links, 2)
+      RegisterBenchmark((std::string("BM_Dirk14/order:5/quad:explicit/predictor:1/ls:hand/tol:") + tol +
+                         "/n:" + std::to_string(links))
+                            .c_str(),
+                        bm_imex, 5, std::stod(tol), links, 2)
           ->Unit(benchmark::kMillisecond);
 }
 
