@@ -92,7 +92,7 @@ struct RunPatch {
 
 struct RunRecord {
   std::string id;
-  std::string robot;  // "snake" | "rov"
+  std::string robot;  // a robot type's name (the registry's: "snake", "rov", ...)
   RunState status = RunState::queued;
   std::string created_at;
   std::optional<std::string> started_at, finished_at;

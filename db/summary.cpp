@@ -34,9 +34,11 @@ std::optional<std::string> text(const json& doc, std::initializer_list<const cha
 }  // namespace
 
 std::string robot_of_request(const json& normalized_request) {
+  // Which robots exist is the registry's (sim/, api/), checked at the API; the store keeps the
+  // name as text (the CHECK of runs.robot: 1 to 64 bytes).
   auto robot = text(normalized_request, {"robot"});
-  if (!robot || (*robot != "snake" && *robot != "rov"))
-    throw ValidationError("normalized_request.robot", robot.value_or(""), "\"snake\" or \"rov\"");
+  if (!robot || robot->empty() || robot->size() > 64)
+    throw ValidationError("normalized_request.robot", robot.value_or(""), "a robot name, 1 to 64 bytes");
   return *robot;
 }
 

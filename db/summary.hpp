@@ -10,7 +10,8 @@
 
 namespace eelab::db {
 
-// "robot" of a normalized request; throws ValidationError when it is missing or unknown.
+// "robot" of a normalized request; throws ValidationError when it is missing, empty or longer
+// than 64 bytes (which robots exist is the registry's, checked at the API).
 std::string robot_of_request(const nlohmann::json& normalized_request);
 
 // Fills links, pattern, alpha_deg, omega_deg_s, delta_deg, gamma_deg (snake), tau_x_n (ROV:

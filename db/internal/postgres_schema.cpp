@@ -120,8 +120,15 @@ ALTER TABLE runs ADD COLUMN attempts integer NOT NULL DEFAULT 0 CHECK (attempts 
 CREATE INDEX runs_pool_queue ON runs(created_at, id) WHERE status = 'queued' AND runner = 'pool';
 )sql";
 
+// Version 3: the robot is any registered robot type's name (issue 12; the registry in sim/ and
+// api/ validates it at the API): text, not empty, at most 64 bytes, no fixed list.
+constexpr const char* kV3 = R"sql(
+ALTER TABLE runs DROP CONSTRAINT runs_robot_check;
+ALTER TABLE runs ADD CONSTRAINT runs_robot_name CHECK (octet_length(robot) BETWEEN 1 AND 64);
+)sql";
+
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> m = {kV1, kV2};
+  static const std::vector<const char*> m = {kV1, kV2, kV3};
   return m;
 }
 

@@ -144,6 +144,23 @@ CREATE TABLE sweep_reports (
 );
 )sql";
 
+// Version 5: the robot is any registered robot type's name (issue 12): the list of robots lives
+// in the registry (sim/, api/), which validates it at the API; the store keeps it as text, not
+// empty and at most 64 bytes (db/summary.cpp). SQLite cannot drop a CHECK in place: the
+// table's definition is edited in sqlite_schema, which the SQLite manual (ALTER TABLE, "making
+// other kinds of table schema changes") allows for removing CHECK constraints; the new CHECK
+// holds for every stored row ('snake', 'rov'). migrate() then bumps schema_version (other
+// connections reload the schema), ends with writable_schema = RESET (this one reloads it: OFF
+// alone would keep the old CHECK compiled in the migrating connection, the store's writer) and
+// runs quick_check before it commits (Migration::edits_schema).
+constexpr const char* kSchemaV5 = R"sql(
+PRAGMA writable_schema = ON;
+UPDATE sqlite_schema
+   SET sql = replace(sql, 'robot           TEXT NOT NULL CHECK (robot IN (''snake'',''rov'')),',
+                          'robot           TEXT NOT NULL CHECK (length(robot) BETWEEN 1 AND 64),')
+ WHERE type = 'table' AND name = 'runs';
+)sql";
+
 std::int64_t int_of(const sql::Value& v) { return v.index() == 1 ? std::get<std::int64_t>(v) : 0; }
 
 }  // namespace
@@ -154,6 +171,7 @@ const std::vector<Migration>& migrations() {
       {2, "indexes for list_runs", kSchemaV2},
       {3, "free text: runs.seq and the trigram index run_text", kSchemaV3},
       {4, "sweeps.message and the sweep reports (sweep_reports)", kSchemaV4},
+      {5, "runs.robot: any robot name (1 to 64 bytes), no fixed list", kSchemaV5, true},
   };
   return kSteps;
 }
@@ -219,7 +237,16 @@ void migrate(sql::Connection& conn, int target) {
     if (current != step.version - 1)
       throw DatabaseError(SQLITE_ERROR, "schema version " + std::to_string(current) + " cannot be migrated to " +
                                             std::to_string(step.version));
+    const auto cookie = int_of(sql::query_value(conn, "PRAGMA schema_version"));
     conn.exec(step.sql);
+    if (step.edits_schema) {
+      conn.exec(("PRAGMA schema_version = " + std::to_string(cookie + 1)).c_str());
+      conn.exec("PRAGMA writable_schema = RESET");
+      const auto check = sql::query_texts(conn, "PRAGMA quick_check(5)");
+      if (check.size() != 1 || check[0] != "ok")
+        throw DatabaseError(SQLITE_CORRUPT, "schema step " + std::to_string(step.version) +
+                                                " left a bad schema: " + (check.empty() ? std::string("?") : check[0]));
+    }
     conn.exec(("PRAGMA user_version = " + std::to_string(step.version)).c_str());
     tx.commit();
   }

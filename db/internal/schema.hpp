@@ -15,6 +15,10 @@ struct Migration {
   int version;  // user_version once applied (1, 2, ... in order)
   const char* description;
   const char* sql;  // never edited once released: add a new step instead
+  // The step rewrites table definitions in sqlite_schema (writable_schema): migrate() bumps
+  // schema_version, resets writable_schema (the connection reloads its schema) and runs
+  // quick_check in the same transaction.
+  bool edits_schema = false;
 };
 const std::vector<Migration>& migrations();
 int latest_schema_version();

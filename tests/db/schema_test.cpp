@@ -149,6 +149,57 @@ TEST(Schema, OlderDatabaseIsMigratedForwardKeepingItsRows) {
   EXPECT_GE(count_objects(path, "index"), 20);
 }
 
+// Issue 12: a file of schema version 4 (robot limited to snake and rov by a CHECK) opened by
+// this eelab: the rows stay, the version is 5, and a robot of another name is stored.
+TEST(Schema, Version4FileLosesTheRobotListKeepingItsRows) {
+  TempDir dir;
+  const auto path = dir.file("v4.db");
+  auto runs_sql = [&] {
+    sql::Connection c(path, SQLITE_OPEN_READWRITE);
+    const auto v = sql::query_value(c, "SELECT sql FROM sqlite_schema WHERE type = 'table' AND name = 'runs'");
+    return v.index() == 3 ? std::get<std::string>(v) : std::string();
+  };
+  {
+    sql::Connection c(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    detail::migrate(c, 4);
+    c.exec(
+        "INSERT INTO runs (id, robot, status, created_at, version, request_hash, links, cot, seq) VALUES "
+        "('01OLDSNAKE', 'snake', 'completed', '2024-01-01T00:00:00.000Z', '0.0.9', 'h', 9, 0.5, 1),"
+        "('01OLDROV', 'rov', 'completed', '2024-01-02T00:00:00.000Z', '0.0.9', 'h', NULL, 2.0, 2);"
+        "INSERT INTO run_documents (run_id, request, normalized_request, result) VALUES "
+        "('01OLDSNAKE', '{}', '{\"robot\":\"snake\"}', '{\"cot\":0.5}'),"
+        "('01OLDROV', '{}', '{\"robot\":\"rov\"}', '{\"cot\":2.0}');");
+    // The old schema refuses another robot: this is the file the migration starts from.
+    EXPECT_THROW(c.exec("INSERT INTO runs (id, robot, status, created_at, version, request_hash, seq) "
+                        "VALUES ('01EEL', 'eel', 'queued', '2024-01-03T00:00:00.000Z', 'v', 'h', 3)"),
+                 DatabaseError);
+  }
+  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), 4);
+  EXPECT_NE(runs_sql().find("CHECK (robot IN ('snake','rov'))"), std::string::npos);
+  {
+    auto store = SqliteStore::open(path);
+    EXPECT_EQ(store.schema_version(), 5);
+    ASSERT_TRUE(store.get_run("01OLDSNAKE"));
+    EXPECT_EQ(store.get_run("01OLDSNAKE")->summary.links, 9);
+    EXPECT_EQ(store.get_run("01OLDROV")->robot, "rov");
+    EXPECT_EQ(store.get_run("01OLDROV")->result_json, "{\"cot\":2.0}");
+    const auto eel = store.create_run(new_run(nlohmann::json{{"robot", "eel"}}));
+    EXPECT_EQ(store.get_run(eel.id)->robot, "eel");
+    EXPECT_EQ(store.list_runs({}).total, 3);
+    expect_integrity(store);
+  }
+  EXPECT_EQ(pragma_int(path, "PRAGMA user_version"), 5);
+  const std::string after = runs_sql();
+  EXPECT_EQ(after.find("'snake'"), std::string::npos) << after;
+  EXPECT_NE(after.find("CHECK (length(robot) BETWEEN 1 AND 64)"), std::string::npos) << after;
+  {  // the new CHECK holds in the file itself: an empty name is refused below the store too
+    sql::Connection c(path, SQLITE_OPEN_READWRITE);
+    EXPECT_THROW(c.exec("INSERT INTO runs (id, robot, status, created_at, version, request_hash, seq) "
+                        "VALUES ('01EMPTY', '', 'queued', '2024-01-03T00:00:00.000Z', 'v', 'h', 9)"),
+                 DatabaseError);
+  }
+}
+
 TEST(Schema, NewerSchemaIsRefusedWithAClearMessage) {
   TempDir dir;
   const auto path = dir.file("newer.db");

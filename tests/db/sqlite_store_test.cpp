@@ -263,7 +263,7 @@ TEST_F(SqliteStoreTest, ValidationErrorsNameTheField) {
   NewRun bad_json = new_run(snake_request());
   bad_json.normalized_request_json = "{not json";
   EXPECT_EQ(field_of(bad_json), "normalized_request");
-  NewRun no_robot = new_run(json{{"robot", "submarine"}});
+  NewRun no_robot = new_run(json{{"robot", ""}});  // any name of 1 to 64 bytes is stored (issue 12)
   EXPECT_EQ(field_of(no_robot), "normalized_request.robot");
   NewRun bad_utf8 = new_run(snake_request(), {}, std::string("caf\xC3", 4));
   EXPECT_EQ(field_of(bad_utf8), "note");

@@ -587,7 +587,10 @@ TEST_P(StoreContract, ValidationErrorsNameTheFieldAndStoreNothing) {
   NewRun bad_json = new_run(snake_request());
   bad_json.normalized_request_json = "{not json";
   EXPECT_EQ(field_of(bad_json), "normalized_request");
-  EXPECT_EQ(field_of(new_run(json{{"robot", "submarine"}})), "normalized_request.robot");
+  // Which robots exist is the registry's (at the API); the store takes any name of 1 to 64 bytes.
+  EXPECT_EQ(field_of(new_run(json{{"robot", ""}})), "normalized_request.robot");
+  EXPECT_EQ(field_of(new_run(json{{"robot", std::string(65, 'r')}})), "normalized_request.robot");
+  EXPECT_EQ(field_of(new_run(json{{"solver", json::object()}})), "normalized_request.robot");
   NewRun empty_key = new_run(snake_request());
   empty_key.idempotency_key = "";
   EXPECT_EQ(field_of(empty_key), "idempotency_key");
@@ -620,6 +623,19 @@ TEST_P(StoreContract, ValidationErrorsNameTheFieldAndStoreNothing) {
   bad_sweep.total = -1;
   EXPECT_STORE_THROW(store->create_sweep(bad_sweep), ValidationError);
   EXPECT_TRUE(store->list_sweeps().empty());
+}
+
+// Issue 12: runs.robot is text, not a fixed list (schema step 5 of SQLite, 3 of PostgreSQL).
+TEST_P(StoreContract, AnyRobotNameOfOneTo64BytesIsStored) {
+  const RunRecord eel = make(json{{"robot", "eel"}});
+  const RunRecord longest = make(json{{"robot", std::string(64, 'r')}});
+  EXPECT_EQ(store->get_run(eel.id)->robot, "eel");
+  EXPECT_EQ(store->get_run(longest.id)->robot, std::string(64, 'r'));
+  // (The list filter ?robot= still takes snake and rov only: db/internal/query_plan.cpp.)
+  const RunPage page = store->list_runs({});
+  ASSERT_EQ(page.total, 2);
+  EXPECT_EQ(page.items.at(0).robot, std::string(64, 'r'));  // newest first
+  EXPECT_EQ(page.items.at(1).robot, "eel");
 }
 
 TEST_P(StoreContract, DeletePurgesTheRunAndOnlyIt) {
@@ -1478,6 +1494,51 @@ TEST_P(StoreContract, SeveralThreadsWriteAndReadAtOnce) {
   const auto s = store->get_samples(ids[1][8]);  // writer 1, i = 8: samples {0, 0, 0.5, 8}
   ASSERT_TRUE(s);
   EXPECT_EQ(s->values, (std::vector<double>{0, 0, 0.5, 8.0}));
+}
+
+// Issue 12 on PostgreSQL: a database of schema version 2 (robot limited to snake and rov by
+// runs_robot_check, as version 2 made it) opened by this eelab keeps its runs, is at version 3,
+// and stores a robot of another name. The version-2 database is made here: a store's tables put
+// back with psql to version 2's constraint and version number 2. (SQLite: tests/db/schema_test.cpp.)
+TEST(PostgresSchema, Version2DatabaseLosesTheRobotListKeepingItsRuns) {
+  const char* base = std::getenv("EELAB_TEST_PG_URL");
+  if (!base || !*base) GTEST_SKIP() << "EELAB_TEST_PG_URL is not set (scripts/test-postgres.sh sets it)";
+  const std::string db = "eelab_test_" + std::to_string(getpid()) + "_v2";
+  ASSERT_EQ(run_psql(base, "DROP DATABASE IF EXISTS " + db + " WITH (FORCE)").first, 0);
+  ASSERT_EQ(run_psql(base, "CREATE DATABASE " + db).first, 0);
+  const std::string url = with_database(base, db);
+  auto expect_version = [&](int v) {
+    const auto [rc, out] =
+        run_psql(url, "DO $$ BEGIN IF (SELECT version FROM eelab_schema) <> " + std::to_string(v) +
+                          " THEN RAISE EXCEPTION 'schema version is not " + std::to_string(v) + "'; END IF; END $$");
+    EXPECT_EQ(rc, 0) << out;
+  };
+  std::string snake_id;
+  {
+    auto store = open_store(url);
+    snake_id = store->create_run(new_run(snake_request(7))).id;
+  }
+  const auto [rc, out] = run_psql(url,
+                                  "BEGIN; ALTER TABLE runs DROP CONSTRAINT runs_robot_name; "
+                                  "ALTER TABLE runs ADD CONSTRAINT runs_robot_check CHECK (robot IN ('snake','rov')); "
+                                  "UPDATE eelab_schema SET version = 2; COMMIT;");
+  ASSERT_EQ(rc, 0) << out;
+  expect_version(2);
+  EXPECT_NE(run_psql(url, "UPDATE runs SET robot = 'eel'").first, 0) << "the version-2 CHECK did not refuse 'eel'";
+  {
+    auto store = open_store(url);
+    expect_version(3);
+    ASSERT_TRUE(store->get_run(snake_id));
+    EXPECT_EQ(store->get_run(snake_id)->robot, "snake");
+    EXPECT_EQ(store->get_run(snake_id)->summary.links, 7);
+    const auto eel = store->create_run(new_run(json{{"robot", "eel"}}));
+    EXPECT_EQ(store->get_run(eel.id)->robot, "eel");
+    EXPECT_EQ(store->list_runs({}).total, 2);
+    std::vector<std::string> problems;
+    EXPECT_TRUE(store->integrity_check(&problems)) << (problems.empty() ? "" : problems.front());
+  }
+  EXPECT_NE(run_psql(url, "UPDATE runs SET robot = ''").first, 0) << "the version-3 CHECK did not refuse ''";
+  EXPECT_EQ(run_psql(base, "DROP DATABASE IF EXISTS " + db + " WITH (FORCE)").first, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, StoreContract, ::testing::Values(Backend::sqlite, Backend::postgresql),
