@@ -112,6 +112,7 @@ add_library(eelab_server
   server/ws_session.cpp
   server/stream_message.cpp
   server/stream_service.cpp
+  server/run_watch.cpp
   server/sweep_results.cpp
   server/sweep_scheduler.cpp
   server/sweep_service.cpp
@@ -123,6 +124,7 @@ add_library(eelab_db
   db/errors.cpp
   db/records.cpp
   db/summary.cpp
+  db/store_events.cpp
   db/run_query.cpp
   db/open_store.cpp
   db/sqlite_store.cpp
@@ -143,7 +145,7 @@ option(EELAB_POSTGRES "Build the PostgreSQL store backend (libpqxx)" ON)
 if(EELAB_POSTGRES)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx libpq)
-  target_sources(eelab_db PRIVATE db/postgres_store.cpp db/postgres_store_reads.cpp db/internal/postgres_pool.cpp db/internal/postgres_rows.cpp
+  target_sources(eelab_db PRIVATE db/postgres_store.cpp db/postgres_store_reads.cpp db/internal/postgres_pool.cpp db/internal/postgres_listener.cpp db/internal/postgres_rows.cpp
     db/internal/postgres_schema.cpp)
   target_link_libraries(eelab_db PRIVATE PkgConfig::PQXX)
   target_compile_definitions(eelab_db PRIVATE EELAB_WITH_POSTGRES=1)

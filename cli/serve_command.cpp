@@ -95,7 +95,8 @@ int serve_command(const std::vector<std::string>& args) {
   server::WsLimits ws_limits;
   ws_limits.stall_timeout = std::chrono::seconds(config.stall_timeout_s);
   ws_limits.ping_interval = std::chrono::seconds(std::max(1, config.stall_timeout_s / 3));
-  server::StreamService streams(*store, manager, config, ws_limits);
+  server::RunWatch watch(*store, std::chrono::milliseconds(config.event_poll_ms));
+  server::StreamService streams(*store, manager, config, ws_limits, &watch);
   server::SweepService sweeps(*store, config, &cpu);
   server::OptimizationService optimizations(*store, config, &cpu);
 
@@ -112,6 +113,8 @@ int serve_command(const std::vector<std::string>& args) {
     g.paced = manager.paced_running();
     g.stream_clients = streams.clients();
     g.workers = config.workers;
+    g.store_events = watch.events();
+    g.watched_runs = watch.watched();
     for (const auto& s : store->list_sweeps())
       if (s.status == db::SweepState::queued || s.status == db::SweepState::running)
         g.sweeps.push_back({s.id, s.done, s.failed, s.total});

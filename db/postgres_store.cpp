@@ -80,6 +80,13 @@ std::future<T> as_future(F fn) {
 
 // -----------------------------------------------------------------------------------------------
 PostgresStore::PostgresStore(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+std::shared_ptr<void> PostgresStore::subscribe(StoreListener listener) {
+  auto token = impl_->events.subscribe(std::move(listener));
+  std::lock_guard lock(impl_->listener_mutex);
+  if (!impl_->listener) impl_->listener = std::make_unique<detail::pg::Listener>(impl_->url, impl_->events);
+  return token;
+}
 PostgresStore::~PostgresStore() = default;
 
 int PostgresStore::latest_schema_version() { return detail::postgres_latest_schema_version(); }

@@ -69,6 +69,9 @@ class PostgresStore final : public Store, public JobQueue {
   bool integrity_check(std::vector<std::string>* problems = nullptr) const override;
   void flush() override {}  // every write is committed before its future resolves
   std::string describe() const override;
+  // Through LISTEN/NOTIFY on a connection of its own (db/internal/postgres_listener.hpp): every
+  // process's committed changes, this one's included, a few milliseconds after their commit.
+  std::shared_ptr<void> subscribe(StoreListener listener) override;
 
   // The shared queue (db/job_queue.hpp).
   Store& store() override { return *this; }

@@ -108,10 +108,12 @@ class SqliteStore::Impl::FinishTask final : public Task {
       impl_.keep_unrecorded(d_.id, Unrecorded{d_.finished_at, unstored_result_message(d_.status, cause)});
       impl_.drop_progress(d_.id);
       promise_.set_exception(cause);
-    } else if (error_) {
+    } else if (error_ && !failure_written_) {
       promise_.set_exception(error_);
     } else {
-      promise_.set_value();
+      impl_.publish(StoreEvent::Kind::run, d_.id, failure_written_ ? "failed" : d_.status);
+      if (error_) promise_.set_exception(error_);
+      else promise_.set_value();
     }
   }
 
@@ -271,10 +273,13 @@ std::future<RunRecord> SqliteStore::submit_run(NewRun in) {
 }
 
 std::future<void> SqliteStore::mark_running(const std::string& id, Timestamp started_at) {
-  return impl_->enqueue<void>([id, at = format_utc(started_at)](Writer& w) {
-    w.mark_running.bind(1, at).bind(2, id).run();
-    if (w.conn.changes() == 0) w.refuse(id, "queued");
-  });
+  Impl* impl = impl_.get();
+  return impl_->enqueue<void>(
+      [id, at = format_utc(started_at)](Writer& w) {
+        w.mark_running.bind(1, at).bind(2, id).run();
+        if (w.conn.changes() == 0) w.refuse(id, "queued");
+      },
+      [impl, id] { impl->publish(StoreEvent::Kind::run, id, "running"); });
 }
 
 std::future<void> SqliteStore::finish_run(const std::string& id, FinishRun f) {
@@ -409,6 +414,12 @@ std::future<void> SqliteStore::update_sweep(const std::string& id, SweepUpdate u
     if (w.conn.changes() == 0) throw NotFoundError("sweep", id);
   };
   auto task = std::make_unique<TaskImpl<void, decltype(fn)>>(std::move(fn));
+  {
+    Impl* impl = impl_.get();
+    task->on_committed = [impl, id, status = std::string(u.status ? to_string(*u.status) : "running")] {
+      impl->publish(StoreEvent::Kind::sweep, id, status);
+    };
+  }
   if (u.status && *u.status != SweepState::queued && *u.status != SweepState::running) {
     // A sweep's final status is not lost with its write: kept, shown by reads, retried.
     Impl* impl = impl_.get();
@@ -446,6 +457,10 @@ WriterStats SqliteStore::writer_stats() const {
   WriterStats s = impl_->writes.stats();
   s.lost_results = impl_->lost_results;
   return s;
+}
+
+std::shared_ptr<void> SqliteStore::subscribe(StoreListener listener) {
+  return impl_->events.subscribe(std::move(listener));
 }
 
 int SqliteStore::schema_version() const { return impl_->schema_version; }

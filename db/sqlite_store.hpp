@@ -107,6 +107,8 @@ class SqliteStore final : public Store {
   bool integrity_check(std::vector<std::string>* problems = nullptr) const override;
   void flush() override;
   std::string describe() const override { return "SQLite " + path(); }
+  // In-process: published on the writer thread after each commit (one process owns the file).
+  std::shared_ptr<void> subscribe(StoreListener listener) override;
 
   // --- SQLite's own -----------------------------------------------------------------------
   void optimize();  // refreshes the planner's statistics (ANALYZE); also done at open and close

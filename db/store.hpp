@@ -25,6 +25,7 @@
 #include "db/errors.hpp"
 #include "db/records.hpp"
 #include "db/run_query.hpp"
+#include "db/store_events.hpp"
 
 namespace eelab::db {
 
@@ -74,6 +75,12 @@ class Store {
   // ValidationError when it is not JSON, NotFoundError when there is no such sweep.
   virtual std::future<void> put_sweep_report(const std::string& id, std::string report_json) = 0;
   virtual std::optional<std::string> get_sweep_report(const std::string& id) const = 0;
+
+  // --- events -----------------------------------------------------------------------------
+  // `listener` hears of every committed status change of a run (queued, running, terminal) and
+  // every change of a sweep's status or counts, this process's and, on a shared database,
+  // every other process's (db/store_events.hpp). Drop the token to unsubscribe, before the store.
+  virtual std::shared_ptr<void> subscribe(StoreListener listener) = 0;
 
   // --- maintenance ------------------------------------------------------------------------
   // The backend's own consistency checks; the problems found go to `problems`.

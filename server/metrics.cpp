@@ -90,6 +90,12 @@ std::string metrics_text(const ServerMetrics& m, const MetricsGauges& g) {
   gauge(out, "eelab_paced_sessions", "Live (paced) sessions now.", static_cast<double>(g.paced));
   gauge(out, "eelab_stream_clients", "Open WebSocket stream connections.", static_cast<double>(g.stream_clients));
   gauge(out, "eelab_workers", "The CPU budget (--workers) shared by runs and sweeps.", g.workers);
+  header(out, "eelab_store_events_total", "counter",
+         "Store events heard: run and sweep changes of this process and, on PostgreSQL, of every process "
+         "(LISTEN/NOTIFY).");
+  out += "eelab_store_events_total " + std::to_string(g.store_events) + "\n";
+  gauge(out, "eelab_streams_waiting", "Streams waiting on runs that other processes run (workers).",
+        static_cast<double>(g.watched_runs));
   gauge(out, "eelab_sweeps_active", "Sweeps queued or running.", static_cast<double>(g.sweeps.size()));
   header(out, "eelab_sweep_points", "gauge", "Points of each active sweep: done, failed and in all.");
   for (const auto& s : g.sweeps)

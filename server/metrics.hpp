@@ -50,6 +50,8 @@ struct MetricsGauges {
   std::size_t queued = 0, running = 0, paced = 0, stream_clients = 0;
   int workers = 0;
   std::vector<SweepProgress> sweeps;  // the queued and running ones
+  std::uint64_t store_events = 0;     // events the store delivered (server/run_watch.hpp)
+  std::size_t watched_runs = 0;       // streams waiting on runs run elsewhere
 };
 
 std::string metrics_text(const ServerMetrics& metrics, const MetricsGauges& gauges);

@@ -38,6 +38,9 @@ environment variable (EELAB_HOST, EELAB_PORT, ...); the command line wins.
   --max-pending-sweeps N  queued + running sweeps before 503 (32)
   --max-session-s S       a paced session is stopped after S seconds (3600)
   --max-paused-s S        a paused session is stopped after S seconds (600)
+  --event-poll-ms MS      streams of runs run elsewhere (workers) hear of changes through the
+                          store's events (PostgreSQL: LISTEN/NOTIFY) and re-read them every MS
+                          in case one was missed (5000)
   --stall-timeout-s S     a stream client that reads nothing for S seconds is closed with 1008 (10)
 )";
 
@@ -104,6 +107,7 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
       {"--blocking-threads", "EELAB_BLOCKING_THREADS", true},
       {"--allowed-hosts", "EELAB_ALLOWED_HOSTS", true},
       {"--allowed-origins", "EELAB_ALLOWED_ORIGINS", true},
+      {"--event-poll-ms", "EELAB_EVENT_POLL_MS", true},
   };
   // `name` is the flag, or the environment variable the value came from.
   auto apply = [&c](const std::string& flag, const std::string& v, const std::string& name) {
@@ -125,6 +129,7 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
     else if (flag == "--allowed-origins") c.allowed_origins = split_list(v);
     else if (flag == "--max-sessions") c.max_sessions = static_cast<int>(to_long(flag, v, 1, 100000));
     else if (flag == "--max-session-s") c.max_paced_lifetime_s = static_cast<int>(to_long(flag, v, 1, 86400 * 7));
+    else if (flag == "--event-poll-ms") c.event_poll_ms = static_cast<int>(to_long(flag, v, 50, 3'600'000));
     else if (flag == "--max-paused-s") c.max_paused_s = static_cast<int>(to_long(flag, v, 1, 86400));
     else if (flag == "--max-sweeps") c.max_sweeps = static_cast<int>(to_long(flag, v, 1, 64));
     else if (flag == "--max-pending-sweeps") c.max_pending_sweeps = static_cast<int>(to_long(flag, v, 1, 10000));

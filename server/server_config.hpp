@@ -24,6 +24,7 @@ struct ServerConfig {
   int max_sweeps = 1;           // sweeps running at once; later ones wait, queued
   int max_pending_sweeps = 32;  // queued + running sweeps before 503
   int max_paced_lifetime_s = 3600, max_paused_s = 600, stall_timeout_s = 10;
+  int event_poll_ms = 5000;  // the slow poll behind the store's events (server/run_watch.hpp)
   std::string auth_token_file;
   bool insecure = false;    // allow a non-loopback bind without a token
   bool auth_reads = false;  // also require the token for GET

@@ -63,8 +63,9 @@ std::optional<api::Problem> parse_stream_options(const HttpRequest& req, StreamO
   return p;
 }
 
-StreamService::StreamService(db::Store& store, RunManager& manager, const ServerConfig& config, WsLimits limits)
-    : store_(store), manager_(manager), config_(config), limits_(limits) {}
+StreamService::StreamService(db::Store& store, RunManager& manager, const ServerConfig& config, WsLimits limits,
+                             RunWatch* watch)
+    : store_(store), manager_(manager), config_(config), limits_(limits), watch_(watch) {}
 
 std::shared_ptr<void> StreamService::counted(std::shared_ptr<ConnectionSlot> slot) {
   clients_->fetch_add(1);
@@ -97,6 +98,42 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
   if (!rec) return refuse(problem_response(404, "Not found", "no run with id \"" + id + "\""));
 
   auto live = manager_.session(id);
+  if (!live && !db::is_terminal(rec->status) && watch_) {  // run elsewhere: wait on the store's events
+    UpgradeDecision d;
+    d.accept = [this, record = *rec, opts, limits = limits_](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
+                                                             std::shared_ptr<ConnectionSlot> slot) {
+      auto ws = std::make_shared<WsSession>(std::move(stream), limits, counted(std::move(slot)));
+      ws->options = opts;
+      auto token = std::make_shared<std::shared_ptr<void>>();
+      const bool mp = opts.msgpack;
+      ws->run(
+          std::move(req),
+          [this, record, token, mp, rate = opts.rate_hz](std::shared_ptr<WsSession> self) {
+            json hello = {{"type", "hello"},       {"run_id", record.id},
+                          {"robot", record.robot}, {"status", db::to_string(record.status)},
+                          {"last_seq", -1},        {"stream_rate_hz", rate}};
+            if (record.summary.links) hello["links"] = *record.summary.links;
+            self->push(encode_frame(hello, kAllFields, mp), mp, FrameKind::hello);
+            std::weak_ptr<WsSession> weak = self;
+            *token = watch_->watch(record.id, record.status, [weak, mp](const db::RunRecord& now) {
+              auto ws = weak.lock();
+              if (!ws) return;
+              if (db::is_terminal(now.status)) {
+                ws->deliver(encode_frame(summary_frame(now), kAllFields, mp), mp, FrameKind::summary);
+              } else {
+                json status = {{"type", "status"}, {"run_id", now.id}, {"status", db::to_string(now.status)}};
+                ws->deliver(encode_frame(status, kAllFields, mp), mp, FrameKind::event);
+              }
+            });
+          },
+          [](std::shared_ptr<WsSession> self, const std::string&) {
+            self->send_text(api::dump_json_text(
+                json{{"type", "error"}, {"detail", "the run is not run by this server: no control here"}}));
+          },
+          [token](WsSession*) { token->reset(); });
+    };
+    return d;
+  }
   if (!live && !db::is_terminal(rec->status)) {
     auto r = problem_response(
         409, "Run not started",
@@ -176,13 +213,15 @@ WsSession::Source StreamService::replay_source(db::RunRecord rec, std::shared_pt
       }
       if (next < nr) return true;
     }
-    const api::JsonText result =
-        rec.result_json && !rec.result_json->empty() ? api::parse_json_text(*rec.result_json) : api::JsonText{};
-    json summary = {
-        {"type", "summary"}, {"run_id", rec.id}, {"status", db::to_string(rec.status)}, {"result", result.value}};
-    ws.push(encode_frame(summary, kAllFields, mp), mp, FrameKind::summary);
+    ws.push(encode_frame(summary_frame(rec), kAllFields, mp), mp, FrameKind::summary);
     return false;
   };
+}
+
+json StreamService::summary_frame(const db::RunRecord& rec) {
+  const api::JsonText result =
+      rec.result_json && !rec.result_json->empty() ? api::parse_json_text(*rec.result_json) : api::JsonText{};
+  return {{"type", "summary"}, {"run_id", rec.id}, {"status", db::to_string(rec.status)}, {"result", result.value}};
 }
 
 void StreamService::on_message(const std::string& run_id, const std::shared_ptr<WsSession>& ws,

@@ -17,6 +17,7 @@
 #include "server/http_message.hpp"
 #include "server/http_session.hpp"
 #include "server/run_manager.hpp"
+#include "server/run_watch.hpp"
 #include "server/server_config.hpp"
 #include "server/ws_session.hpp"
 
@@ -27,7 +28,11 @@ std::optional<api::Problem> parse_stream_options(const HttpRequest& req, StreamO
 
 class StreamService {
  public:
-  StreamService(db::Store& store, RunManager& manager, const ServerConfig& config, WsLimits limits = {});
+  // `watch`: the streams of runs this process does not run (a worker's, another server's) wait
+  // on it: hello with the stored status, a {"type":"status"} frame at each change, the summary
+  // at the end. Without one such a run that has not ended is refused (409, Retry-After).
+  StreamService(db::Store& store, RunManager& manager, const ServerConfig& config, WsLimits limits = {},
+                RunWatch* watch = nullptr);
   // Decides an upgrade request (reads the store: call it off the io thread); the accept part
   // of the decision runs on the connection's strand (HttpSession).
   UpgradeDecision decide(HttpRequest& parsed);
@@ -37,6 +42,8 @@ class StreamService {
  private:
   void on_message(const std::string& run_id, const std::shared_ptr<WsSession>& ws, const std::string& text);
   // The replay of a finished run: hello, the stored samples after `since`, the summary.
+  // The summary frame of a finished run.
+  static nlohmann::json summary_frame(const db::RunRecord& rec);
   static WsSession::Source replay_source(db::RunRecord rec, std::shared_ptr<const db::SampleTable> samples,
                                          const StreamOptions& options);
 
@@ -48,6 +55,7 @@ class StreamService {
   RunManager& manager_;
   const ServerConfig& config_;
   WsLimits limits_;
+  RunWatch* watch_ = nullptr;
 };
 
 }  // namespace eelab::server

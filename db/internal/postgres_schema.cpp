@@ -127,8 +127,31 @@ ALTER TABLE runs DROP CONSTRAINT runs_robot_check;
 ALTER TABLE runs ADD CONSTRAINT runs_robot_name CHECK (octet_length(robot) BETWEEN 1 AND 64);
 )sql";
 
+// Version 4: store events (db/store_events.hpp). Every change of a run's status (an insert
+// included) and of a sweep's status or counts notifies eelab_events with a JSON payload, in the
+// transaction that makes it: delivered to the listeners when it commits, never for a rollback.
+// Triggers, so that every writer (servers, workers, `eelab sweep`, a later version) notifies.
+constexpr const char* kV4 = R"sql(
+CREATE FUNCTION eelab_notify_run() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+  PERFORM pg_notify('eelab_events', json_build_object('kind', 'run', 'id', NEW.id, 'status', NEW.status)::text);
+  RETURN NULL;
+END $$;
+CREATE FUNCTION eelab_notify_sweep() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+  PERFORM pg_notify('eelab_events', json_build_object('kind', 'sweep', 'id', NEW.id, 'status', NEW.status)::text);
+  RETURN NULL;
+END $$;
+CREATE TRIGGER runs_notify_insert AFTER INSERT ON runs FOR EACH ROW EXECUTE FUNCTION eelab_notify_run();
+CREATE TRIGGER runs_notify_status AFTER UPDATE OF status ON runs FOR EACH ROW
+  WHEN (OLD.status IS DISTINCT FROM NEW.status) EXECUTE FUNCTION eelab_notify_run();
+CREATE TRIGGER sweeps_notify AFTER UPDATE ON sweeps FOR EACH ROW
+  WHEN ((OLD.status, OLD.done, OLD.failed) IS DISTINCT FROM (NEW.status, NEW.done, NEW.failed))
+  EXECUTE FUNCTION eelab_notify_sweep();
+)sql";
+
 const std::vector<const char*>& migrations() {
-  static const std::vector<const char*> m = {kV1, kV2, kV3};
+  static const std::vector<const char*> m = {kV1, kV2, kV3, kV4};
   return m;
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "db/internal/codec.hpp"
+#include "db/internal/postgres_listener.hpp"
 #include "db/internal/postgres_pool.hpp"
 #include "db/internal/postgres_rows.hpp"
 #include "db/postgres_store.hpp"
@@ -58,7 +59,13 @@ struct PostgresStore::Impl {
   bool stopping = false;
   std::thread retry_thread;
 
+  // Store::subscribe: the listener starts with the first subscriber (a worker has none).
+  EventHub events;
+  std::mutex listener_mutex;
+  std::unique_ptr<detail::pg::Listener> listener;
+
   ~Impl() {
+    listener.reset();
     {
       std::lock_guard lock(unrecorded_mutex);
       stopping = true;

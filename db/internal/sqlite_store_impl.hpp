@@ -46,8 +46,12 @@ struct SqliteStore::Impl {
   }
 
   template <class R, class F>
-  std::future<R> enqueue(F fn) {
-    return writes.enqueue<R>(std::move(fn));
+  std::future<R> enqueue(F fn, std::function<void()> on_committed = {}) {
+    return writes.enqueue<R>(std::move(fn), std::move(on_committed));
+  }
+  EventHub events;  // Store::subscribe: published on the writer after each commit
+  void publish(StoreEvent::Kind kind, std::string id, std::string status) {
+    if (!events.empty()) events.publish(StoreEvent{kind, std::move(id), std::move(status)});
   }
   void push(std::unique_ptr<detail::Task> task) { writes.push(std::move(task)); }
   void keep_unrecorded(const std::string& id, detail::Unrecorded u) { writes.keep_unrecorded(id, std::move(u)); }

@@ -82,10 +82,13 @@ class TaskImpl final : public Task {
   // Called (on the writer) instead of losing the write when the store failed it: a
   // DatabaseError of its own, or its batch's BEGIN/COMMIT failing.
   std::function<void(std::exception_ptr)> on_store_error;
+  // Called (on the writer) once the write has committed, before its future resolves.
+  std::function<void()> on_committed;
 
   void deliver(std::exception_ptr batch_error) override {
     if (on_store_error && (batch_error || is_database_error(error_)))
       on_store_error(batch_error ? batch_error : error_);
+    if (on_committed && !error_ && !batch_error) on_committed();
     if (error_) promise_.set_exception(error_);
     else if (batch_error) promise_.set_exception(batch_error);
     else if constexpr (std::is_void_v<R>) promise_.set_value();
@@ -124,8 +127,9 @@ class WriteQueue {
   void start();
 
   template <class R, class F>
-  std::future<R> enqueue(F fn) {
+  std::future<R> enqueue(F fn, std::function<void()> on_committed = {}) {
     auto task = std::make_unique<TaskImpl<R, F>>(std::move(fn));
+    task->on_committed = std::move(on_committed);
     auto fut = task->future();
     push(std::move(task));
     return fut;

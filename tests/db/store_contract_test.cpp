@@ -16,6 +16,8 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
+#include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -623,6 +625,47 @@ TEST_P(StoreContract, ValidationErrorsNameTheFieldAndStoreNothing) {
   bad_sweep.total = -1;
   EXPECT_STORE_THROW(store->create_sweep(bad_sweep), ValidationError);
   EXPECT_TRUE(store->list_sweeps().empty());
+}
+
+// Store::subscribe: the committed status changes of a run and a sweep's counts reach a
+// subscriber (SQLite in-process after the commit; PostgreSQL through LISTEN/NOTIFY), and a
+// rolled-back (refused) change does not.
+TEST_P(StoreContract, SubscribersHearCommittedStatusChanges) {
+  std::mutex m;
+  std::condition_variable cv;
+  std::vector<std::string> heard;  // "run <id> <status>", "sweep <id> <status>"
+  auto token = store->subscribe([&](const StoreEvent& e) {
+    if (e.kind == StoreEvent::Kind::resync) return;
+    std::lock_guard lock(m);
+    heard.push_back(std::string(e.kind == StoreEvent::Kind::run ? "run " : "sweep ") + e.id + " " + e.status);
+    cv.notify_all();
+  });
+  if (GetParam() == Backend::postgresql) std::this_thread::sleep_for(std::chrono::milliseconds(300));  // LISTEN
+  const RunRecord run = make(snake_request());
+  store->mark_running(run.id).get();
+  EXPECT_STORE_THROW(store->mark_running(run.id), ConflictError);  // refused: nothing to hear
+  finish(run.id, result_of(4, 7, 20, 0.08));
+  NewSweep ns;
+  ns.spec_json = "{}";
+  ns.total = 2;
+  const SweepRecord sweep = store->create_sweep(ns);
+  SweepUpdate u;
+  u.done_add = 1;
+  store->update_sweep(sweep.id, u).get();
+  const std::string want_last = "sweep " + sweep.id;
+  std::unique_lock lock(m);
+  ASSERT_TRUE(cv.wait_for(lock, std::chrono::seconds(10), [&] {
+    return std::any_of(heard.begin(), heard.end(), [&](const std::string& h) { return h.rfind(want_last, 0) == 0; });
+  })) << "no sweep event";
+  std::vector<std::string> of_run;
+  for (const auto& h : heard)
+    if (h.rfind("run " + run.id, 0) == 0) of_run.push_back(h);
+  // SQLite publishes the changes of a run it runs (running, the end); PostgreSQL every status
+  // a row takes, the insert (queued) included.
+  std::vector<std::string> want = {"run " + run.id + " running", "run " + run.id + " completed"};
+  if (GetParam() == Backend::postgresql) want.insert(want.begin(), "run " + run.id + " queued");
+  EXPECT_EQ(of_run, want);
+  token.reset();
 }
 
 // Issue 12: runs.robot is text, not a fixed list (schema step 5 of SQLite, 3 of PostgreSQL).
@@ -1497,9 +1540,11 @@ TEST_P(StoreContract, SeveralThreadsWriteAndReadAtOnce) {
 }
 
 // Issue 12 on PostgreSQL: a database of schema version 2 (robot limited to snake and rov by
-// runs_robot_check, as version 2 made it) opened by this eelab keeps its runs, is at version 3,
-// and stores a robot of another name. The version-2 database is made here: a store's tables put
-// back with psql to version 2's constraint and version number 2. (SQLite: tests/db/schema_test.cpp.)
+// runs_robot_check, as version 2 made it) opened by this eelab keeps its runs, is at the latest
+// version (4: step 3 drops the list, step 4 adds the store events' triggers), and stores a robot
+// of another name. The version-2 database is made here: a store's tables put back with psql to
+// version 2's constraint, without step 4's triggers, and version number 2.
+// (SQLite: tests/db/schema_test.cpp.)
 TEST(PostgresSchema, Version2DatabaseLosesTheRobotListKeepingItsRuns) {
   const char* base = std::getenv("EELAB_TEST_PG_URL");
   if (!base || !*base) GTEST_SKIP() << "EELAB_TEST_PG_URL is not set (scripts/test-postgres.sh sets it)";
@@ -1518,16 +1563,19 @@ TEST(PostgresSchema, Version2DatabaseLosesTheRobotListKeepingItsRuns) {
     auto store = open_store(url);
     snake_id = store->create_run(new_run(snake_request(7))).id;
   }
-  const auto [rc, out] = run_psql(url,
-                                  "BEGIN; ALTER TABLE runs DROP CONSTRAINT runs_robot_name; "
-                                  "ALTER TABLE runs ADD CONSTRAINT runs_robot_check CHECK (robot IN ('snake','rov')); "
-                                  "UPDATE eelab_schema SET version = 2; COMMIT;");
+  const auto [rc, out] =
+      run_psql(url,
+               "BEGIN; DROP TRIGGER runs_notify_insert ON runs; DROP TRIGGER runs_notify_status ON runs; "
+               "DROP TRIGGER sweeps_notify ON sweeps; DROP FUNCTION eelab_notify_run(); "
+               "DROP FUNCTION eelab_notify_sweep(); ALTER TABLE runs DROP CONSTRAINT runs_robot_name; "
+               "ALTER TABLE runs ADD CONSTRAINT runs_robot_check CHECK (robot IN ('snake','rov')); "
+               "UPDATE eelab_schema SET version = 2; COMMIT;");
   ASSERT_EQ(rc, 0) << out;
   expect_version(2);
   EXPECT_NE(run_psql(url, "UPDATE runs SET robot = 'eel'").first, 0) << "the version-2 CHECK did not refuse 'eel'";
   {
     auto store = open_store(url);
-    expect_version(3);
+    expect_version(4);
     ASSERT_TRUE(store->get_run(snake_id));
     EXPECT_EQ(store->get_run(snake_id)->robot, "snake");
     EXPECT_EQ(store->get_run(snake_id)->summary.links, 7);

@@ -58,7 +58,7 @@ function pgTool(tool, args, what) {
   return r;
 }
 
-function psql(url, sql) {
+export function psql(url, sql) {
   const r = pgTool('psql', ['-X', '-q', '-v', 'ON_ERROR_STOP=1', '-d', url, '-c', sql], 'psql');
   if (r.status !== 0)
     throw new Error(`EELAB_TEST_PG_URL=${redactUrl(url)}: psql -c '${sql}' failed (${r.status ?? r.signal}): ${r.stderr}`);
