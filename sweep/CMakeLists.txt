@@ -15,10 +15,12 @@ add_library(eelab_sweep
   progress_text.cpp
   stats.cpp
   paper.cpp
-  paper_report.cpp
+  paper_findings_rov.cpp
+  paper_findings_snake.cpp
+  paper_findings_claims.cpp
   paper_report_format.cpp
-  paper_report_rov.cpp
-  paper_report_tables.cpp
-  paper_report_claims.cpp
+  paper_report_markdown.cpp
+  paper_report_markdown_claims.cpp
+  paper_report_json.cpp
   ${CMAKE_BINARY_DIR}/generated/paper_grids_builtin.cpp)
 target_link_libraries(eelab_sweep PUBLIC eelab_api Threads::Threads)

@@ -1,10 +1,7 @@
 #pragma once
-// The parts of `eelab paper`'s report (sweep/paper_report.cpp writes the Markdown and the JSON
-// from them), internal to sweep/: the runs of an outcome grouped by study (Data), the number
-// formats of the tables, and one section per file: the ROV (paper_report_rov.cpp), the snake
-// tables (paper_report_tables.cpp) and the paper's claims (paper_report_claims.cpp). Each section
-// computes its findings and writes its Markdown in one pass; the findings it returns
-// (RovFindings, TableStats, ClaimVerdicts) are what the summary and the JSON are made from.
+// The parts of `eelab paper`'s report, internal to sweep/: the runs of an outcome grouped by
+// study (Data) and the number and text formats (paper_report_format.cpp). The findings computed
+// from a Data are in sweep/paper_findings.hpp; the Markdown and JSON writers only format them.
 #include <cmath>
 #include <limits>
 #include <map>
@@ -93,54 +90,5 @@ std::string range_text(const nlohmann::json& range);
 std::string solver_text(const Outcome& o);
 // The clock time: "2026-12-12 16:08:12 UTC" for people (the markdown), RFC 3339 for the JSON.
 std::string utc_now(const char* format = "%Y-%m-%d %H:%M:%S UTC");
-
-// ROV (paper_report_rov.cpp)
-struct RovFindings {
-  const Run *emin = nullptr, *emax = nullptr, *lo = nullptr, *hi = nullptr;  // paper grid: extremes and ends
-  const Run *fine_emin = nullptr, *fine_emax = nullptr;
-  double factor_lo = kNaN, factor_hi = kNaN, ratio_ours = kNaN, ratio_paper = kNaN;
-  double min_cot_physical = kNaN;  // over both grids
-};
-
-RovFindings rov_findings(const Data& d);
-void rov_section(std::ostream& md, const Data& d, const RovFindings& f);
-
-// Snake tables (paper_report_tables.cpp)
-struct TableStats {
-  std::vector<double> abs_rel;  // every compared entry
-  std::map<std::string, std::vector<double>> by_quantity;
-  double worst = 0;
-  std::string worst_text;
-};
-
-void snake_tables(std::ostream& md, const Data& d, TableStats& ts);
-
-// Claims (paper_report_claims.cpp)
-struct ClaimVerdicts {
-  std::map<std::string, bool> v;                        // "3 printed", "3 physical", ...
-  std::map<std::string, std::size_t> printed_outliers;  // runs that fail a claim against the printed ROV value
-  double rest_max_cot = kNaN;                           // the highest snake COT without them
-};
-
-void claims(std::ostream& md, const Data& d, const RovFindings& rf, ClaimVerdicts& cv);
-
-// The rows of the summary of verdicts (markdown and JSON): the claim, which ROV reading it is
-// judged against (claims 3 and 5 compare with the ROV) and its key in ClaimVerdicts.
-struct ClaimLine {
-  const char* id;
-  const char* text;
-  const char* against;  // nullptr, "printed" or "physical"
-  const char* key;
-};
-inline constexpr ClaimLine kClaimLines[] = {
-    {"1", "(1) eel-like better for n > 10, lateral for n < 10", nullptr, "1"},
-    {"2", "(2) Es grows with n", nullptr, "2 energy"},
-    {"2", "(2) COT grows with n", nullptr, "2 cot"},
-    {"3", "(3) snake COT below the ROV's lowest", "printed", "3 printed"},
-    {"3", "(3) snake COT below the ROV's lowest", "physical", "3 physical"},
-    {"4", "(4) slower motion, lower COT (both robots)", nullptr, "4"},
-    {"5", "(5) snake energy below the ROV's", "printed", "5 printed"},
-    {"5", "(5) snake energy below the ROV's", "physical", "5 physical"},
-};
 
 }  // namespace eelab::sweep::paper::report
