@@ -106,6 +106,7 @@ add_library(eelab_server
   server/meta_handlers.cpp
   server/metrics.cpp
   server/run_export.cpp
+  server/run_recorder.cpp
   server/run_service.cpp
   server/run_summary.cpp
   server/live_session.cpp

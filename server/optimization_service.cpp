@@ -8,6 +8,7 @@
 #include "api/json_text.hpp"
 #include "api/version.hpp"
 #include "server/auth.hpp"
+#include "server/run_recorder.hpp"
 #include "optimize/optimization.hpp"
 #include "sim/simulate.hpp"
 
@@ -16,14 +17,6 @@ namespace eelab::server {
 using nlohmann::json;
 
 namespace {
-
-db::RunState state_of(const std::string& status) {
-  if (status == "completed") return db::RunState::completed;
-  if (status == "time_limit") return db::RunState::time_limit;
-  if (status == "diverged") return db::RunState::diverged;
-  if (status == "cancelled") return db::RunState::cancelled;
-  return db::RunState::failed;  // invalid, error
-}
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
@@ -106,7 +99,7 @@ void OptimizationService::store_evaluation(const std::string& id, const optimize
   nr.tags = {"optimization:" + id};
   const db::RunRecord run = store_.create_run(std::move(nr));
   db::FinishRun f;
-  f.status = state_of(e.status);
+  f.status = stored_state(e.status);
   f.message = e.message;
   if (!e.result.is_null()) f.result_json = e.result.dump();
   store_.finish_run(run.id, std::move(f));

@@ -9,6 +9,7 @@
 #include "api/run_result_json.hpp"
 #include "api/version.hpp"
 #include "server/run_export.hpp"
+#include "server/run_recorder.hpp"
 #include "server/run_summary.hpp"
 
 namespace eelab::server {
@@ -16,16 +17,6 @@ namespace eelab::server {
 using nlohmann::json;
 
 namespace {
-
-db::RunState state_of(RunStatus s) {
-  switch (s) {
-    case RunStatus::completed: return db::RunState::completed;
-    case RunStatus::time_limit: return db::RunState::time_limit;
-    case RunStatus::diverged: return db::RunState::diverged;
-    case RunStatus::cancelled: return db::RunState::cancelled;
-  }
-  return db::RunState::failed;
-}
 
 json version_document(const std::string& v) {
   const auto plus = v.find('+');
@@ -44,30 +35,6 @@ std::vector<std::pair<std::string, std::string>> query_pairs(const HttpRequest& 
   for (const auto& [k, v] : req.query)
     if (!skip.count(k)) out.emplace_back(k, v);
   return out;
-}
-
-// Records a run's end; returns the status it reads now. A store that cannot take it (full,
-// read-only, locked by another process) never throws into the worker: the store then records the
-// run failed, at once or once it can (db/store.hpp), and this logs what was lost.
-db::RunState record_finish(db::Store& store, const std::string& id, db::FinishRun f) {
-  const db::RunState wanted = f.status;
-  try {
-    try {
-      store.finish_run(id, std::move(f)).get();
-      return wanted;
-    } catch (const db::InputError& e) {  // a result the store refuses: the run fails, with the reason
-      db::FinishRun failed;
-      failed.status = db::RunState::failed;
-      failed.message = std::string("failed: the result could not be stored: ") + e.what();
-      store.finish_run(id, std::move(failed)).get();
-    }
-  } catch (const db::DatabaseError& e) {
-    std::fprintf(stderr, "eelab serve: run %s: its result could not be stored (%s); the run reads failed\n", id.c_str(),
-                 e.what());
-  } catch (const std::exception& e) {  // already finished, purged, the store closing
-    std::fprintf(stderr, "eelab serve: run %s: its end was not recorded: %s\n", id.c_str(), e.what());
-  }
-  return db::RunState::failed;
 }
 
 // 503 when the run queue is full; 429 when too many paced sessions run at once.
@@ -115,11 +82,7 @@ RunCallbacks RunService::callbacks() {
     }
   };
   cb.on_finish = [this](const std::string& id, const RunSpec& spec, const RunResult& result) {
-    db::FinishRun f;
-    f.status = state_of(result.status);
-    f.result_json = api::result_json(spec, result).dump();
-    f.message = result.message;
-    if (!result.samples.empty()) f.samples = db::SampleTable{api::sample_columns(), api::sample_values(result.samples)};
+    db::FinishRun f = finished_run(spec, result);
     const auto t0 = std::chrono::steady_clock::now();
     const db::RunState stored = record_finish(store_, id, std::move(f));  // durable before the run reads as finished
     metrics_.store_write_seconds.observe(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

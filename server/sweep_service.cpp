@@ -6,8 +6,8 @@
 
 #include "api/field_reader.hpp"
 #include "api/run_request_json.hpp"
-#include "api/run_result_json.hpp"
 #include "api/version.hpp"
+#include "server/run_recorder.hpp"
 #include "server/sweep_results.hpp"
 #include "sweep/grid.hpp"
 #include "sweep/paper.hpp"
@@ -18,14 +18,6 @@ using nlohmann::json;
 
 namespace {
 constexpr std::size_t kMaxServerSweepPoints = 20'000;  // one sweep's runs, each stored
-
-db::RunState state_of(const std::string& status) {
-  if (status == "completed") return db::RunState::completed;
-  if (status == "time_limit") return db::RunState::time_limit;
-  if (status == "diverged") return db::RunState::diverged;
-  if (status == "cancelled") return db::RunState::cancelled;
-  return db::RunState::failed;  // invalid, error
-}
 
 bool is_paper(const json& spec) { return spec.is_object() && spec.value("study", "") == "paper"; }
 
@@ -99,15 +91,8 @@ void SweepService::store_row(const std::string& sweep_id, const sweep::Point& p,
   nr.version = api::version_string();
   nr.sweep_id = sweep_id;
   const db::RunRecord run = store_.create_run(std::move(nr));
-  db::FinishRun f;
-  f.status = state_of(row.status);
-  f.message = row.message;
-  if (row.result) {
-    f.result_json = api::result_json(*p.spec, *row.result).dump();
-    if (!row.result->samples.empty())
-      f.samples = db::SampleTable{api::sample_columns(), api::sample_values(row.result->samples)};
-  }
-  store_.finish_run(run.id, std::move(f));
+  store_.finish_run(run.id,
+                    finished_run(stored_state(row.status), row.message, *p.spec, row.result ? &*row.result : nullptr));
   db::SweepUpdate u;
   u.done_add = 1;
   u.failed_add = sweep::row_failed(row.status) ? 1 : 0;
