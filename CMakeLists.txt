@@ -111,6 +111,7 @@ add_library(eelab_server
   server/run_summary.cpp
   server/live_session.cpp
   server/ws_session.cpp
+  server/stream_frame.cpp
   server/stream_message.cpp
   server/stream_service.cpp
   server/sweep_results.cpp

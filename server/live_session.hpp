@@ -4,7 +4,8 @@
 // workers fairly), or paced against the wall clock (realtime_factor sim seconds per second,
 // woken by a timer at each output sample — a waiting session holds no thread). It can be
 // paused, resumed, stopped and given new inputs between two slices, and fans its samples out to
-// subscribers: each frame is encoded once per (fields, encoding) and the bytes are shared.
+// subscribers: each frame is encoded once per (fields, encoding) and the bytes are shared
+// (the encoding: server/stream_frame.hpp).
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/steady_timer.hpp>
@@ -22,30 +23,11 @@
 
 #include "api/problem.hpp"
 #include "server/cpu_budget.hpp"
+#include "server/stream_frame.hpp"
 #include "sim/run_driver.hpp"
 #include "sim/simulate.hpp"
 
 namespace eelab::server {
-
-enum class FrameKind { hello, state, event, summary, lag };
-
-// Field groups of a state frame (seq, t and distance_m are always present).
-enum StreamField : unsigned {
-  kPose = 1,
-  kLinks = 2,
-  kJoints = 4,
-  kSpeed = 8,
-  kPower = 16,
-  kEnergy = 32,
-  kAllFields = 63
-};
-
-struct StreamOptions {
-  double rate_hz = 30;  // 1..240
-  unsigned fields = kAllFields;
-  bool msgpack = false;
-  std::optional<long> since;  // resume after this state seq
-};
 
 // A receiver of encoded frames (a WebSocket connection). deliver() must not block.
 class Subscriber {
@@ -55,8 +37,6 @@ class Subscriber {
   StreamOptions options;
   double last_sent_t = -1e300;
 };
-
-std::shared_ptr<const std::string> encode_frame(const nlohmann::json& frame, unsigned fields, bool msgpack);
 
 struct SessionLimits {
   std::chrono::seconds max_paced_lifetime{3600};  // a paced session is stopped after this
