@@ -2,8 +2,9 @@
 # when EELAB_BUILD_BENCH=ON and the benchmark package is found. Run them through
 # scripts/bench.sh (Release build in build-bench/, repetitions, median table).
 
+# One main() for all of them (bench/bench_main.cpp): each program defines register_benchmarks().
 function(eelab_bench name)
-  add_executable(${name} ${ARGN})
+  add_executable(${name} ${ARGN} bench_main.cpp)
   target_link_libraries(${name} PRIVATE eelab_sim benchmark::benchmark)
 endfunction()
 
@@ -21,7 +22,7 @@ add_custom_target(eelab_benchmarks DEPENDS eelab_bench_rhs eelab_bench_run eelab
 # compiled with -march=native but linked to the normal eelab_sim crashed (double free).
 option(EELAB_BENCH_NATIVE "Also build eelab_bench_rhs_native (-march=native)" OFF)
 if(EELAB_BENCH_NATIVE)
-  add_executable(eelab_bench_rhs_native bench_rhs.cpp
+  add_executable(eelab_bench_rhs_native bench_rhs.cpp bench_main.cpp
     ${CMAKE_SOURCE_DIR}/models/gait.cpp ${CMAKE_SOURCE_DIR}/models/snake_model.cpp
     ${CMAKE_SOURCE_DIR}/models/snake_newton_euler.cpp ${CMAKE_SOURCE_DIR}/sim/snake_system.cpp
     ${CMAKE_SOURCE_DIR}/sim/run_spec.cpp)

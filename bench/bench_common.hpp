@@ -16,6 +16,10 @@
 
 namespace eelab::bench {
 
+// Each benchmark program's own: registers the benchmarks it builds at run time (called by the
+// shared main(), bench/bench_main.cpp, before Google Benchmark reads its flags).
+void register_benchmarks();
+
 // The snake with n links and every other value a RunSpec default (lateral, α = 30°,
 // ω = 120°/s, δ = 40°, kp = 200, kd = 5).
 inline SnakeSpec snake_spec(int links) {

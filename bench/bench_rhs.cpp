@@ -181,6 +181,7 @@ BENCHMARK(BM_RhsClosedForm)->Apply(crossover_ns);
 BENCHMARK(BM_RhsArticulated)->Apply(crossover_ns);
 
 }  // namespace
-}  // namespace eelab::bench
 
-BENCHMARK_MAIN();
+void register_benchmarks() {}  // the BENCHMARK()s above register themselves
+
+}  // namespace eelab::bench

@@ -130,13 +130,7 @@ void register_all() {
 }
 
 }  // namespace
-}  // namespace eelab::bench
 
-int main(int argc, char** argv) {
-  eelab::bench::register_all();
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+void register_benchmarks() { register_all(); }
+
+}  // namespace eelab::bench
