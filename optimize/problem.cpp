@@ -6,6 +6,7 @@
 
 #include "api/field_path.hpp"
 #include "api/json_text.hpp"
+#include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "optimize/result_fields.hpp"
 #include "sweep/grid.hpp"
@@ -144,9 +145,10 @@ void read_vary(const json& vary, const json& base, const json& normalized, Probl
           ok = false;
         } else if (!normalized.contains(ptr) || !normalized[ptr].is_number()) {
           errors.add(where + ".path", f.path,
-                     normalized.contains(ptr) ? "not a numeric field of the request"
-                                              : "an unknown field for this base request (robot \"" +
-                                                    normalized.value("robot", std::string("snake")) + "\")");
+                     normalized.contains(ptr)
+                         ? "not a numeric field of the request"
+                         : "an unknown field for this base request (robot \"" +
+                               normalized.value("robot", std::string(api::robots().front()->name())) + "\")");
           ok = false;
         } else {
           f.integer = normalized[ptr].is_number_integer();

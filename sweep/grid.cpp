@@ -6,6 +6,7 @@
 
 #include "api/field_path.hpp"
 #include "api/json_text.hpp"
+#include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 
 namespace eelab::sweep {
@@ -102,7 +103,7 @@ Point point_with(std::size_t index, const json& base, Columns settings, DefaultR
   for (const auto& [path, value] : settings) {
     const std::string robot = request.is_object() && request.contains("robot") && request["robot"].is_string()
                                   ? request["robot"].get<std::string>()
-                                  : "snake";
+                                  : api::robots().front()->name();  // the default robot
     auto it = defaults.find(robot);
     if (it == defaults.end()) it = defaults.emplace(robot, api::default_request_for(request)).first;
     try {
