@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "api/run_request_json.hpp"
-#include "api/run_result_json.hpp"
 #include "cli/commands.hpp"
 #include "db/open_store.hpp"
+#include "server/run_recorder.hpp"
 #include "sim/simulate.hpp"
 
 namespace eelab::cli {
@@ -78,16 +78,6 @@ WorkerOptions parse(const std::vector<std::string>& args) {
   return o;
 }
 
-db::RunState state_of(RunStatus s) {
-  switch (s) {
-    case RunStatus::completed: return db::RunState::completed;
-    case RunStatus::time_limit: return db::RunState::time_limit;
-    case RunStatus::diverged: return db::RunState::diverged;
-    case RunStatus::cancelled: return db::RunState::cancelled;
-  }
-  return db::RunState::failed;
-}
-
 // One claimed run: simulated with a watcher that stops it when the run is cancelled on the
 // front end; its end stored (a conflict means the claim was lost: the result is dropped).
 void run_one(db::JobQueue& queue, const db::ClaimedRun& job) {
@@ -133,11 +123,8 @@ void run_one(db::JobQueue& queue, const db::ClaimedRun& job) {
       std::cerr << "eelab worker: run " << job.id << " was cancelled on the front end\n";
       return;
     }
-    f.status = state_of(result.status);
-    f.result_json = api::result_json(spec, result).dump();
-    f.message = result.message;
-    if (!result.samples.empty()) f.samples = db::SampleTable{api::sample_columns(), api::sample_values(result.samples)};
-  } catch (const std::exception& e) {  // a request this eelab cannot run (another version?)
+    f = server::finished_run(spec, result);  // the row a server's run stores
+  } catch (const std::exception& e) {        // a request this eelab cannot run (another version?)
     f = db::FinishRun{};
     f.status = db::RunState::failed;
     f.message = std::string("failed: the worker could not run it: ") + e.what();

@@ -1,8 +1,9 @@
 #pragma once
 // A finished run as the store's row: the status, message, result document and sample table of a
 // RunResult turned into a db::FinishRun, the one conversion that runs (server/run_service.cpp),
-// sweeps (server/sweep_service.cpp) and optimizations (server/optimization_service.cpp) share;
-// and recording it for a run whose end must never throw into a worker.
+// sweep rows (server/sweep_service.cpp) and `eelab worker` (cli/worker_command.cpp) share (an
+// optimization's evaluation, already a document, shares the status mapping); and recording it
+// for a run whose end must never throw into a worker.
 #include <string>
 
 #include "db/store.hpp"
