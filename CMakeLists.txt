@@ -109,10 +109,12 @@ add_library(eelab_server
   server/meta_handlers.cpp
   server/metrics.cpp
   server/run_export.cpp
+  server/run_recorder.cpp
   server/run_service.cpp
   server/run_summary.cpp
   server/live_session.cpp
   server/ws_session.cpp
+  server/stream_frame.cpp
   server/stream_message.cpp
   server/stream_service.cpp
   server/run_watch.cpp
