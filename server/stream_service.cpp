@@ -100,7 +100,7 @@ UpgradeDecision StreamService::decide(HttpRequest& parsed) {
   auto live = manager_.session(id);
   if (!live && !db::is_terminal(rec->status) && watch_) {  // run elsewhere: wait on the store's events
     UpgradeDecision d;
-    d.accept = [this, record = *rec, opts, limits = limits_](boost::beast::tcp_stream&& stream, UpgradeRequest&& req,
+    d.accept = [this, record = *rec, opts, limits = limits_](ServerStream&& stream, UpgradeRequest&& req,
                                                              std::shared_ptr<ConnectionSlot> slot) {
       auto ws = std::make_shared<WsSession>(std::move(stream), limits, counted(std::move(slot)));
       ws->options = opts;
