@@ -28,6 +28,7 @@
 #include "db/internal/validation.hpp"
 #include "db/open_store.hpp"
 #include "db/summary.hpp"
+#include "db/summary_columns.hpp"
 
 namespace eelab::db {
 
@@ -165,34 +166,29 @@ std::future<RunRecord> PostgresStore::submit_run(NewRun in) {
           if (rec.sweep_id && Params().add(*rec.sweep_id).exec(tx, "SELECT 1 FROM sweeps WHERE id = $1").empty())
             throw NotFoundError("sweep", *rec.sweep_id);
           const auto& m = rec.summary;
-          const auto inserted =
-              Params()
-                  .add(rec.id)
-                  .add(rec.robot)
-                  .add(rec.created_at)
-                  .add(rec.version)
-                  .add(rec.request_hash)
-                  .add(rec.idempotency_key)
-                  .add(rec.sweep_id)
-                  .add(tags_json)
-                  .add(rec.note)
-                  .add(m.links)
-                  .add(m.pattern)
-                  .add(m.alpha_deg)
-                  .add(m.omega_deg_s)
-                  .add(m.delta_deg)
-                  .add(m.gamma_deg)
-                  .add(m.tau_x_n)
-                  .add(m.solver_method)
-                  .add(m.rtol)
-                  .add(for_workers ? std::optional<std::int64_t>() : owner)
-                  .add(for_workers ? "pool" : "server")
-                  .exec(tx,
-                        "INSERT INTO runs (id, robot, status, created_at, version, request_hash, idempotency_key, "
-                        "sweep_id, tags, note, links, pattern, alpha_deg, omega_deg_s, delta_deg, gamma_deg, "
-                        "tau_x_n, solver_method, rtol, owner_key, runner) VALUES ($1, $2, 'queued', $3, $4, $5, $6, "
-                        "$7, $8, $9, $10, $11, $12, $13, $14, $15, $16, $17, $18, $19, $20) "
-                        "ON CONFLICT (idempotency_key) DO NOTHING RETURNING id");
+          Params p;
+          p.add(rec.id)
+              .add(rec.robot)
+              .add(rec.created_at)
+              .add(rec.version)
+              .add(rec.request_hash)
+              .add(rec.idempotency_key)
+              .add(rec.sweep_id)
+              .add(tags_json)
+              .add(rec.note);
+          for_each_summary_column(m, [&](const SummaryColumn& c, const auto& value) {
+            if (!c.from_result) p.add(value);
+          });
+          static const std::string insert = detail::pg::numbered(
+              "INSERT INTO runs (id, robot, status, created_at, version, request_hash, idempotency_key, sweep_id, "
+              "tags, note, " +
+              summary_column_list(Written::at_creation) +
+              ", owner_key, runner) VALUES (?, ?, 'queued', ?, ?, ?, ?, ?, ?, ?, " +
+              detail::placeholders(summary_column_count(Written::at_creation) + 2) +
+              ") ON CONFLICT (idempotency_key) DO NOTHING RETURNING id");
+          const auto inserted = p.add(for_workers ? std::optional<std::int64_t>() : owner)
+                                    .add(for_workers ? "pool" : "server")
+                                    .exec(tx, insert);
           if (inserted.empty()) {  // the key is taken (by a committed run)
             const auto existing =
                 Params().add(*rec.idempotency_key).exec(tx, "SELECT id FROM runs WHERE idempotency_key = $1");
@@ -270,24 +266,18 @@ std::future<void> PostgresStore::finish_run(const std::string& id, FinishRun f) 
   try {
     impl_->transact([&](pqxx::work& tx) {
       const auto& m = summary;
-      const auto r = Params()
-                         .add(status)
-                         .add(finished_at)
-                         .add(message)
-                         .add(m.distance_m)
-                         .add(m.time_s)
-                         .add(m.energy_j)
-                         .add(m.cot)
-                         .add(m.mean_power_w)
-                         .add(m.mean_speed_m_s)
-                         .add(m.energy_balance_residual)
-                         .add(id)
-                         .add(impl_->owner_key)
-                         .exec(tx,
-                               "UPDATE runs SET status = $1, finished_at = $2, message = $3, distance_m = $4, "
-                               "time_s = $5, energy_j = $6, cot = $7, mean_power_w = $8, mean_speed_m_s = $9, "
-                               "energy_balance_residual = $10 WHERE id = $11 AND status IN ('queued', 'running') "
-                               "AND (runner = 'server' OR $1 = 'cancelled' OR owner_key = $12) RETURNING id");
+      Params p;
+      p.add(status).add(finished_at).add(message);
+      for_each_summary_column(m, [&](const SummaryColumn& c, const auto& value) {
+        if (c.from_result) p.add(value);
+      });
+      // The status twice: the SET and the rule that a cancel may end a claimed run.
+      static const std::string finish = detail::pg::numbered(
+          "UPDATE runs SET status = ?, finished_at = ?, message = ?, " +
+          summary_column_list(Written::at_finish, " = ?") +
+          " WHERE id = ? AND status IN ('queued', 'running') AND (runner = 'server' OR ? = 'cancelled' OR "
+          "owner_key = ?) RETURNING id");
+      const auto r = p.add(id).add(status).add(impl_->owner_key).exec(tx, finish);
       if (r.empty()) Impl::refuse(tx, id, "queued or running (and, on the shared queue, claimed by this process)");
       Params().add(result).add(id).exec(tx, "UPDATE run_documents SET result = $1 WHERE run_id = $2");
       Impl::count_in_sweep(tx, id, status, finished_at);

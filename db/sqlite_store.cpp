@@ -31,6 +31,7 @@
 #include "db/internal/sqlite_writer.hpp"
 #include "db/internal/validation.hpp"
 #include "db/summary.hpp"
+#include "db/summary_columns.hpp"
 
 namespace eelab::db {
 
@@ -120,18 +121,12 @@ class SqliteStore::Impl::FinishTask final : public Task {
  private:
   void write_full(Writer& w) {
     const auto& m = d_.summary;
-    w.finish.bind(1, d_.status)
-        .bind(2, d_.finished_at)
-        .bind(3, d_.message)
-        .bind(4, m.distance_m)
-        .bind(5, m.time_s)
-        .bind(6, m.energy_j)
-        .bind(7, m.cot)
-        .bind(8, m.mean_power_w)
-        .bind(9, m.mean_speed_m_s)
-        .bind(10, m.energy_balance_residual)
-        .bind(11, d_.id)
-        .run();
+    w.finish.bind(1, d_.status).bind(2, d_.finished_at).bind(3, d_.message);
+    int k = 4;
+    for_each_summary_column(m, [&](const SummaryColumn& c, const auto& value) {
+      if (c.from_result) w.finish.bind(k++, value);
+    });
+    w.finish.bind(k, d_.id).run();
     if (w.conn.changes() == 0) w.refuse(d_.id, "queued or running");
     w.finish_doc.bind(1, d_.result).bind(2, d_.id).run();
     if (d_.samples) {
@@ -255,17 +250,12 @@ std::future<RunRecord> SqliteStore::submit_run(NewRun in) {
         .bind(6, rec.idempotency_key)
         .bind(7, rec.sweep_id)
         .bind(8, tags_json)
-        .bind(9, rec.note)
-        .bind(10, m.links)
-        .bind(11, m.pattern)
-        .bind(12, m.alpha_deg)
-        .bind(13, m.omega_deg_s)
-        .bind(14, m.delta_deg)
-        .bind(15, m.gamma_deg)
-        .bind(16, m.tau_x_n)
-        .bind(17, m.solver_method)
-        .bind(18, m.rtol)
-        .run();
+        .bind(9, rec.note);
+    int k = 10;
+    for_each_summary_column(m, [&](const SummaryColumn& c, const auto& value) {
+      if (!c.from_result) w.insert_run.bind(k++, value);
+    });
+    w.insert_run.run();
     w.insert_doc.bind(1, rec.id).bind(2, rec.request_json).bind(3, rec.normalized_request_json).run();
     w.write_tags(rec.id, rec.tags);
     return std::move(rec);

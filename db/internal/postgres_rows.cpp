@@ -2,10 +2,14 @@
 #include "db/internal/postgres_rows.hpp"
 
 #include <cstdio>
+#include <type_traits>
 
 #include "db/internal/validation.hpp"
 
 namespace eelab::db::detail::pg {
+
+using detail::kFirstSummaryColumn;
+using detail::kSampleRowsColumn;
 
 Params& Params::add(double v) {
   char buf[40];
@@ -69,24 +73,15 @@ RunRecord read_run(const pqxx::row& s, bool docs) {
   r.tags = parse_tags(s[10].c_str());
   r.note = s[11].c_str();
   r.message = s[12].c_str();
-  auto& m = r.summary;
-  m.links = opt_int(s[13]);
-  m.pattern = opt_text(s[14]);
-  m.alpha_deg = opt_real(s[15]);
-  m.omega_deg_s = opt_real(s[16]);
-  m.delta_deg = opt_real(s[17]);
-  m.gamma_deg = opt_real(s[18]);
-  m.tau_x_n = opt_real(s[19]);
-  m.solver_method = opt_text(s[20]);
-  m.rtol = opt_real(s[21]);
-  m.distance_m = opt_real(s[22]);
-  m.time_s = opt_real(s[23]);
-  m.energy_j = opt_real(s[24]);
-  m.cot = opt_real(s[25]);
-  m.mean_power_w = opt_real(s[26]);
-  m.mean_speed_m_s = opt_real(s[27]);
-  m.energy_balance_residual = opt_real(s[28]);
-  r.sample_rows = opt_int(s[29]).value_or(0);
+  int col = kFirstSummaryColumn;
+  for_each_summary_column(r.summary, [&](const SummaryColumn&, auto& value) {
+    using T = typename std::decay_t<decltype(value)>::value_type;
+    if constexpr (std::is_same_v<T, std::int64_t>) value = opt_int(s[col]);
+    else if constexpr (std::is_same_v<T, double>) value = opt_real(s[col]);
+    else value = opt_text(s[col]);
+    ++col;
+  });
+  r.sample_rows = opt_int(s[kSampleRowsColumn]).value_or(0);
   if (docs) {
     r.request_json = s[kDocColumn].c_str();
     r.normalized_request_json = s[kDocColumn + 1].c_str();

@@ -12,20 +12,16 @@
 #include <vector>
 
 #include "db/internal/sqlite.hpp"  // sql::Value, the query plan's parameters
+#include "db/internal/run_columns.hpp"
 #include "db/records.hpp"
 
 namespace eelab::db::detail::pg {
 
-inline constexpr const char* kRunColumns =
-    "r.id, r.robot, r.status, r.created_at, r.started_at, r.finished_at, r.version, r.request_hash, "
-    "r.idempotency_key, r.sweep_id, r.tags, r.note, r.message, "
-    "r.links, r.pattern, r.alpha_deg, r.omega_deg_s, r.delta_deg, r.gamma_deg, r.tau_x_n, r.solver_method, r.rtol, "
-    "r.distance_m, r.time_s, r.energy_j, r.cot, r.mean_power_w, r.mean_speed_m_s, r.energy_balance_residual, "
-    "(SELECT s.row_count FROM samples s WHERE s.run_id = r.id)";
-inline constexpr int kDocColumn = 30;
-inline constexpr const char* kDocColumns = ", d.request, d.normalized_request, d.result";
-inline constexpr const char* kDocJoin = " LEFT JOIN run_documents d ON d.run_id = r.id";
-inline constexpr const char* kSweepColumns = "id, created_at, updated_at, status, spec, total, done, failed, message";
+using detail::kDocColumn;
+using detail::kDocColumns;
+using detail::kDocJoin;
+using detail::kRunColumns;
+using detail::kSweepColumns;
 
 // Statement parameters as text (NULL as nullopt): PostgreSQL infers each one's type from the
 // column it meets; doubles are written with 17 significant digits, so they round-trip exactly.

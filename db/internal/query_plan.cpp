@@ -1,9 +1,11 @@
 #include "db/internal/query_plan.hpp"
 
 #include <cmath>
+#include <type_traits>
 #include <nlohmann/json.hpp>
 
 #include "db/internal/codec.hpp"
+#include "db/summary_columns.hpp"
 
 namespace eelab::db::detail {
 
@@ -30,26 +32,22 @@ std::string format_number(double v) {
 const std::vector<FieldInfo>& fields() {
   using T = FieldType;
   // name, type, nullable, sortable, range. The sortable ones each have an index (field, id).
-  static const std::vector<FieldInfo> kFields = {
-      {"id", T::text, false, true, false},
-      {"created_at", T::text, false, true, false},
-      {"started_at", T::text, true, true, false},
-      {"finished_at", T::text, true, true, false},
-      {"links", T::integer, true, true, true},
-      {"alpha_deg", T::real, true, true, true},
-      {"omega_deg_s", T::real, true, true, true},
-      {"delta_deg", T::real, true, true, true},
-      {"gamma_deg", T::real, true, true, true},
-      {"tau_x_n", T::real, true, true, true},
-      {"rtol", T::real, true, true, true},
-      {"distance_m", T::real, true, true, true},
-      {"time_s", T::real, true, true, true},
-      {"energy_j", T::real, true, true, true},
-      {"cot", T::real, true, true, true},
-      {"mean_power_w", T::real, true, true, true},
-      {"mean_speed_m_s", T::real, true, true, true},
-      {"energy_balance_residual", T::real, true, true, true},
-  };
+  // Then every ranged summary column (db/summary_columns.hpp), nullable.
+  static const std::vector<FieldInfo> kFields = [] {
+    std::vector<FieldInfo> f = {
+        {"id", T::text, false, true, false},
+        {"created_at", T::text, false, true, false},
+        {"started_at", T::text, true, true, false},
+        {"finished_at", T::text, true, true, false},
+    };
+    RunSummary types;  // only the members' types are read
+    for_each_summary_column(types, [&](const SummaryColumn& c, const auto& value) {
+      using V = typename std::decay_t<decltype(value)>::value_type;
+      const FieldType t = std::is_same_v<V, std::int64_t> ? T::integer : std::is_same_v<V, double> ? T::real : T::text;
+      if (c.ranged) f.push_back({c.name, t, true, true, true});
+    });
+    return f;
+  }();
   return kFields;
 }
 
@@ -256,29 +254,17 @@ Cursor cursor_after(const RunRecord& it, const ListPlan& plan, bool null_phase) 
   c.id = it.id;
   c.null_phase = null_phase;
   if (null_phase) return c;
-  const auto& m = it.summary;
   const std::string_view f = plan.sort->name;
-  auto real = [](const std::optional<double>& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
-  auto text = [](const std::optional<std::string>& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
-  if (f == "id") c.value = it.id;
-  else if (f == "created_at") c.value = it.created_at;
-  else if (f == "started_at") c.value = text(it.started_at);
-  else if (f == "finished_at") c.value = text(it.finished_at);
-  else if (f == "links") c.value = m.links ? sql::Value(*m.links) : sql::Value();
-  else if (f == "alpha_deg") c.value = real(m.alpha_deg);
-  else if (f == "omega_deg_s") c.value = real(m.omega_deg_s);
-  else if (f == "delta_deg") c.value = real(m.delta_deg);
-  else if (f == "gamma_deg") c.value = real(m.gamma_deg);
-  else if (f == "tau_x_n") c.value = real(m.tau_x_n);
-  else if (f == "rtol") c.value = real(m.rtol);
-  else if (f == "distance_m") c.value = real(m.distance_m);
-  else if (f == "time_s") c.value = real(m.time_s);
-  else if (f == "energy_j") c.value = real(m.energy_j);
-  else if (f == "cot") c.value = real(m.cot);
-  else if (f == "mean_power_w") c.value = real(m.mean_power_w);
-  else if (f == "mean_speed_m_s") c.value = real(m.mean_speed_m_s);
-  else if (f == "energy_balance_residual") c.value = real(m.energy_balance_residual);
-  else throw StoreError("internal: no cursor value for sort field " + std::string(f));
+  auto value = [](const auto& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
+  if (f == "id") return c.value = it.id, c;
+  if (f == "created_at") return c.value = it.created_at, c;
+  if (f == "started_at") return c.value = value(it.started_at), c;
+  if (f == "finished_at") return c.value = value(it.finished_at), c;
+  bool found = false;
+  for_each_summary_column(it.summary, [&](const SummaryColumn& col, const auto& v) {
+    if (col.name == f) c.value = value(v), found = true;
+  });
+  if (!found) throw StoreError("internal: no cursor value for sort field " + std::string(f));
   return c;
 }
 

@@ -1,6 +1,8 @@
 // Row mapping of the SQLite store (see db/internal/sqlite_rows.hpp): result rows to records.
 #include "db/internal/sqlite_rows.hpp"
 
+#include <type_traits>
+
 #include "db/internal/validation.hpp"
 
 namespace eelab::db::detail {
@@ -20,24 +22,15 @@ RunRecord read_run(const sql::Statement& s, bool docs) {
   r.tags = parse_tags(s.text(10));
   r.note = s.text(11);
   r.message = s.text(12);
-  auto& m = r.summary;
-  m.links = s.opt_int64(13);
-  m.pattern = s.opt_text(14);
-  m.alpha_deg = s.opt_real(15);
-  m.omega_deg_s = s.opt_real(16);
-  m.delta_deg = s.opt_real(17);
-  m.gamma_deg = s.opt_real(18);
-  m.tau_x_n = s.opt_real(19);
-  m.solver_method = s.opt_text(20);
-  m.rtol = s.opt_real(21);
-  m.distance_m = s.opt_real(22);
-  m.time_s = s.opt_real(23);
-  m.energy_j = s.opt_real(24);
-  m.cot = s.opt_real(25);
-  m.mean_power_w = s.opt_real(26);
-  m.mean_speed_m_s = s.opt_real(27);
-  m.energy_balance_residual = s.opt_real(28);
-  r.sample_rows = s.opt_int64(29).value_or(0);
+  int col = kFirstSummaryColumn;
+  for_each_summary_column(r.summary, [&](const SummaryColumn&, auto& value) {
+    using T = typename std::decay_t<decltype(value)>::value_type;
+    if constexpr (std::is_same_v<T, std::int64_t>) value = s.opt_int64(col);
+    else if constexpr (std::is_same_v<T, double>) value = s.opt_real(col);
+    else value = s.opt_text(col);
+    ++col;
+  });
+  r.sample_rows = s.opt_int64(kSampleRowsColumn).value_or(0);
   if (docs) {
     r.request_json = s.text(kDocColumn);
     r.normalized_request_json = s.text(kDocColumn + 1);

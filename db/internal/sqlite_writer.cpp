@@ -3,6 +3,7 @@
 #include "db/internal/sqlite_writer.hpp"
 
 #include "db/internal/sqlite_rows.hpp"
+#include "db/summary_columns.hpp"
 
 namespace eelab::db::detail {
 
@@ -25,18 +26,19 @@ Writer::Writer(sql::Connection& c)
       by_key(c, "SELECT id FROM runs WHERE idempotency_key = ?"), sweep_exists(c, "SELECT 1 FROM sweeps WHERE id = ?"),
       insert_run(c,
                  "INSERT INTO runs (id, robot, status, created_at, version, request_hash, idempotency_key, "
-                 "sweep_id, tags, note, links, pattern, alpha_deg, omega_deg_s, delta_deg, gamma_deg, tau_x_n, "
-                 "solver_method, rtol, seq) VALUES (?, ?, 'queued', ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                 "(SELECT coalesce(max(seq), 0) + 1 FROM runs))"),
+                 "sweep_id, tags, note, " +
+                     summary_column_list(Written::at_creation) +
+                     ", seq) VALUES (?, ?, 'queued', ?, ?, ?, ?, ?, ?, ?, " +
+                     placeholders(summary_column_count(Written::at_creation)) +
+                     ", (SELECT coalesce(max(seq), 0) + 1 FROM runs))"),
       insert_doc(c, "INSERT INTO run_documents (run_id, request, normalized_request) VALUES (?, ?, ?)"),
       insert_tag(c, "INSERT INTO run_tags (run_id, tag) VALUES (?, ?)"),
       delete_tags(c, "DELETE FROM run_tags WHERE run_id = ?"), set_tags(c, "UPDATE runs SET tags = ? WHERE id = ?"),
       set_note(c, "UPDATE runs SET note = ? WHERE id = ?"),
       mark_running(c, "UPDATE runs SET status = 'running', started_at = ? WHERE id = ? AND status = 'queued'"),
-      finish(c,
-             "UPDATE runs SET status = ?, finished_at = ?, message = ?, distance_m = ?, time_s = ?, energy_j = ?, "
-             "cot = ?, mean_power_w = ?, mean_speed_m_s = ?, energy_balance_residual = ? "
-             "WHERE id = ? AND status IN ('queued', 'running')"),
+      finish(c, "UPDATE runs SET status = ?, finished_at = ?, message = ?, " +
+                    summary_column_list(Written::at_finish, " = ?") +
+                    " WHERE id = ? AND status IN ('queued', 'running')"),
       finish_doc(c, "UPDATE run_documents SET result = ? WHERE run_id = ?"),
       put_samples(c, "INSERT OR REPLACE INTO samples (run_id, columns, row_count, data) VALUES (?, ?, ?, ?)"),
       delete_run(c, "DELETE FROM runs WHERE id = ?"),

@@ -1,8 +1,13 @@
 // Opening files: new, empty, older schema, newer schema, not SQLite, corrupt, foreign.
 #include <gtest/gtest.h>
 
+#include <map>
+#include <set>
+#include <type_traits>
+
 #include "db/internal/schema.hpp"
 #include "db/internal/sqlite.hpp"
+#include "db/summary_columns.hpp"
 #include "db_test_util.hpp"
 
 namespace eelab::db::test {
@@ -77,6 +82,39 @@ TEST(Schema, NewFileGetsLatestVersionInWalMode) {
     }
   }
   EXPECT_GE(count_objects(path, "index"), 20);
+}
+
+// db/summary_columns.hpp is the one list of summary columns the stores' SQL, the filters and the
+// summary JSON iterate; the migrations spell the columns out (they are fixed history). So the
+// migrated schema must have exactly those columns, each with the SQL type of its member, and
+// nothing else besides the record's own columns (a column added to the schema but not to the
+// table, or the other way round, fails here).
+TEST(Schema, TheSummaryColumnTableIsTheSchemasSummaryColumns) {
+  TempDir dir;
+  const auto path = dir.file("runs.db");
+  { SqliteStore::open(path); }
+  std::map<std::string, std::string> declared;  // name -> declared type
+  {
+    sql::Connection c(path, SQLITE_OPEN_READWRITE);
+    sql::Statement s(c, "SELECT name, type FROM pragma_table_info('runs')");
+    sql::Reset r(s);
+    while (s.step()) declared[s.text(0)] = s.text(1);
+  }
+  const RunSummary types;  // only the members' types are read
+  for_each_summary_column(types, [&](const SummaryColumn& col, const auto& value) {
+    using V = typename std::decay_t<decltype(value)>::value_type;
+    const std::string want = std::is_same_v<V, std::int64_t> ? "INTEGER" : std::is_same_v<V, double> ? "REAL" : "TEXT";
+    const auto it = declared.find(std::string(col.name));
+    ASSERT_NE(it, declared.end()) << col.name << " is in db/summary_columns.hpp but not in the schema";
+    EXPECT_EQ(it->second, want) << col.name;
+    declared.erase(it);
+  });
+  const std::set<std::string> own = {
+      "id",           "robot",           "status",   "created_at", "started_at", "finished_at", "version",
+      "request_hash", "idempotency_key", "sweep_id", "tags",       "note",       "message",     "seq"};
+  std::set<std::string> rest;
+  for (const auto& [name, type] : declared) rest.insert(name);
+  EXPECT_EQ(rest, own) << "a column of runs that is neither the record's own nor in db/summary_columns.hpp";
 }
 
 TEST(Schema, EmptyFileIsMigrated) {
