@@ -24,7 +24,7 @@ struct RangeFilter {
 
 struct RunQuery {
   // Exact matches.
-  std::optional<std::string> robot;   // "snake" | "rov"
+  std::optional<std::string> robot;   // a robot name (the server accepts registered ones only)
   std::optional<std::string> status;  // a RunState name
   std::optional<std::int64_t> links;
   std::optional<std::string> pattern;        // "lateral" | "eel" | "custom"

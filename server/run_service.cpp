@@ -5,6 +5,7 @@
 #include <set>
 
 #include "api/json_writer.hpp"
+#include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
 #include "api/version.hpp"
@@ -35,6 +36,17 @@ std::vector<std::pair<std::string, std::string>> query_pairs(const HttpRequest& 
   for (const auto& [k, v] : req.query)
     if (!skip.count(k)) out.emplace_back(k, v);
   return out;
+}
+
+// The list query of a request; its robot must be a registered one (the store keeps any name).
+db::RunQuery run_query(const HttpRequest& req, const std::set<std::string>& skip = {}) {
+  db::RunQuery q = db::parse_run_query(query_pairs(req, skip));
+  if (q.robot && !api::find_robot(*q.robot)) {
+    std::string names;
+    for (const auto& n : api::robot_names()) names += (names.empty() ? "" : ", ") + n;
+    throw db::QueryError("robot", *q.robot, "one of " + names);
+  }
+  return q;
 }
 
 // 503 when the run queue is full; 429 when too many paced sessions run at once.
@@ -221,7 +233,7 @@ void RunService::forget(const std::string& id) {
 }
 
 HttpResponse RunService::list(HttpRequest& req) {
-  const db::RunQuery q = db::parse_run_query(query_pairs(req));
+  const db::RunQuery q = run_query(req);
   const db::RunPage page = store_.list_runs(q);
   // Written as text (server/run_summary.hpp): the same bytes as dumping the tree, a fraction of
   // the time. Keys in dump()'s order.
@@ -249,7 +261,7 @@ HttpResponse RunService::export_runs(HttpRequest& req) {
   for (const char* k : {"limit", "cursor", "include"})
     if (req.query.count(k))
       return invalid(k, req.query.at(k), "not accepted by export (it returns every matching run)");
-  db::RunQuery q = db::parse_run_query(query_pairs(req, {"format"}));
+  db::RunQuery q = run_query(req, {"format"});
   q.limit = db::kMaxListLimit;
   q.include_documents = true;
   HttpResponse resp;

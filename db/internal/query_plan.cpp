@@ -126,7 +126,9 @@ ListPlan plan_list(const RunQuery& q, TextSearch text_search) {
   };
 
   if (q.robot) {
-    if (*q.robot != "snake" && *q.robot != "rov") throw QueryError("robot", *q.robot, "one of snake, rov");
+    // Which robots exist is the registry's (the server checks the filter against it); the store
+    // keeps any name of 1 to 64 bytes, so a longer or empty one matches nothing and is refused.
+    if (q.robot->empty() || q.robot->size() > 64) throw QueryError("robot", *q.robot, "a robot name, 1 to 64 bytes");
     add("r.robot = ?", *q.robot);
   }
   if (q.status) {

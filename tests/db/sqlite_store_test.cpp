@@ -555,7 +555,7 @@ TEST_F(SqliteStoreTest, QueryErrorsCarryFieldValueAndLimit) {
   q.status = "done";
   EXPECT_EQ(error_of(q).value().field(), "status");
   q = {};
-  q.robot = "auv";
+  q.robot = std::string(65, 'r');  // longer than any robot name the store keeps
   EXPECT_EQ(error_of(q).value().field(), "robot");
   EXPECT_THROW(store->list_sweeps(0), QueryError);
   EXPECT_EQ(store->list_runs({}).total, 4);  // and nothing was dropped

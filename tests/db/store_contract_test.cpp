@@ -1455,7 +1455,7 @@ TEST_P(StoreContract, QueryErrorsCarryFieldValueAndLimit) {
   q.status = "done";
   EXPECT_EQ(error(q).value().field(), "status");
   q = {};
-  q.robot = "auv";
+  q.robot = std::string(65, 'r');  // longer than any robot name the store keeps
   EXPECT_EQ(error(q).value().field(), "robot");
   q = {};
   q.text = "line\nbreak";

@@ -301,6 +301,13 @@ describe('eelab serve, through Prism', () => {
     const first = await api.get(`${RUNS}?tag=${corpus.tag}&sort=-cot&limit=2`);
     const wrong = await api.get(`${RUNS}?tag=${corpus.tag}&sort=cot&cursor=${encodeURIComponent(first.json.next_cursor)}`);
     assert.equal(assertProblem(wrong, 422).errors[0].field, 'cursor');
+    // The robot filter takes a registered robot (GET /api/v1/robots); anything else is a 422
+    // naming the field, the value and the registry's names (the store itself keeps any name).
+    const robots = await api.get('/api/v1/robots');
+    const names = robots.json.robots.map((r) => r.name);
+    assert.ok(names.length >= 2, JSON.stringify(names));
+    const unknown = assertProblem(await loose.get(`${RUNS}?robot=auv`), 422).errors[0];
+    assert.deepEqual([unknown.field, unknown.value, unknown.limit], ['robot', 'auv', `one of ${names.join(', ')}`]);
   });
 
   test('export: CSV (one header row, RFC 4180) and JSON Lines, one row per run = total', async () => {
