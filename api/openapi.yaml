@@ -1015,6 +1015,16 @@ components:
             path: {type: string}
             offset: {type: integer}
             fill: {type: number}
+        symbol:
+          description: "The short name of plots and the event log (\"α\"); a vector: one per element"
+          oneOf: [{type: string}, {type: array, items: {type: string}}]
+        sweep:
+          description: "The values a new sweep axis over the field starts with ({from, to, count} or {list}; first: on a new sweep form); a vector: one per element, null where it is not an axis"
+        base:
+          description: "A base field of the sweep form: true, or {choices} offering only some of a choice's values"
+        live:
+          description: "Its slider in the live view, for a field a running session's PATCH /inputs takes: {min, max, step, id, blend_s, label}; a vector: one per element, null where none"
+        axis: {type: string, description: "The sweep axis's short name when not the path"}
     RunStatus:
       type: string
       enum: [queued, running, completed, time_limit, diverged, failed, cancelled]

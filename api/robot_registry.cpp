@@ -67,6 +67,12 @@ json field_json(const RobotField& f, const json& preset) {
     j["legend"] = f.legend;
   }
   if (f.when) j["when"] = {{"path", f.when->first}, {"equals", f.when->second}};
+  for (const auto& [name, value] : {std::pair<const char*, const json*>{"symbol", &f.symbol},
+                                    {"sweep", &f.sweep},
+                                    {"base", &f.base},
+                                    {"live", &f.live}})
+    if (!value->is_null()) j[name] = *value;
+  if (!f.axis.empty()) j["axis"] = f.axis;
   if (f.length_from)
     j["length_from"] = {
         {"path", f.length_from->path}, {"offset", f.length_from->offset}, {"fill", f.length_from->fill}};
@@ -74,6 +80,21 @@ json field_json(const RobotField& f, const json& preset) {
 }
 
 }  // namespace
+
+json sweep_range(double from, double to, int count, bool first) {
+  json j = {{"from", from}, {"to", to}, {"count", count}};
+  if (first) j["first"] = true;
+  return j;
+}
+
+json sweep_list(const std::string& values) { return {{"list", values}}; }
+
+json slider(double min, double max, double step, const std::string& id, double blend_s, const std::string& label) {
+  json j = {{"min", min}, {"max", max}, {"step", step}, {"id", id}};
+  if (blend_s >= 0) j["blend_s"] = blend_s;
+  if (!label.empty()) j["label"] = label;
+  return j;
+}
 
 json robots_json() {
   json list = json::array();

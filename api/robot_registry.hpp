@@ -41,7 +41,24 @@ struct RobotField {
   };
   std::optional<LengthFrom> length_from{};
   bool form = true;  // on the new-run form (else advanced)
+  // What the dashboard's other views need (web/js/robots.js); null when the field has none, and
+  // for a vector an array with one entry per element (null where none):
+  //   symbol  the short name of plots, legends and the event log: "α"
+  //   sweep   the values a new sweep axis over it starts with: {from, to, count} or {list}, and
+  //           first: true on the axes a new sweep form starts with (null: not a sweep axis)
+  //   base    a base field of the sweep form: true, or {choices} to offer only some values
+  //   live    its slider in the live view, for a field a running session's PATCH /inputs takes:
+  //           {min, max, step, id, blend_s (optional), label (when not the field's)}
+  nlohmann::json symbol{}, sweep{}, base{}, live{};
+  std::string axis{};  // the sweep axis's short name when not `path` ("links")
 };
+
+// The dashboard hints of a RobotField, as the descriptors write them.
+nlohmann::json sweep_range(double from, double to, int count, bool first = false);  // {from, to, count[, first]}
+nlohmann::json sweep_list(const std::string& values);                               // {list: "5, 10, 20"}
+// {min, max, step, id[, blend_s][, label]}; blend_s < 0: none.
+nlohmann::json slider(double min, double max, double step, const std::string& id, double blend_s = -1,
+                      const std::string& label = "");
 
 struct RobotDescriptor {
   RobotKind kind;

@@ -65,4 +65,49 @@ describe('GET /api/v1/robots', () => {
       }
     }
   });
+
+  test("the dashboard hints (symbol, sweep, base, live) lie inside each field's own limits", async () => {
+    const { robots } = (await direct.get('/api/v1/robots')).json;
+    const inside = (f, v, what) => {
+      if (typeof f.minimum === 'number') assert.ok(f.exclusive_minimum ? v > f.minimum : v >= f.minimum, `${what} ${v} >= ${f.minimum}`);
+      if (typeof f.maximum === 'number') assert.ok(f.exclusive_maximum ? v < f.maximum : v <= f.maximum, `${what} ${v} <= ${f.maximum}`);
+    };
+    const ids = new Set();
+    let sliders = 0, axes = 0;
+    for (const robot of robots) {
+      for (const f of robot.fields) {
+        const n = f.type === 'vector' ? f.parts.length : 1;
+        const each = (v) => (f.type === 'vector' ? (assert.equal(v.length, n, `${f.path}: one per element`), v) : [v]);
+        if (f.symbol !== undefined) each(f.symbol).forEach((x) => assert.equal(typeof x, 'string'));
+        if (f.sweep !== undefined) {
+          for (const s of each(f.sweep).filter(Boolean)) {
+            axes++;
+            const what = `${robot.name} ${f.path} sweep`;
+            if ('list' in s) {
+              for (const v of s.list.split(',').map((x) => x.trim())) {
+                if (f.type === 'choice') assert.ok(f.choices.some((c) => c.value === v), `${what}: ${v} is a choice`);
+                else inside(f, Number(v), what);
+              }
+            } else {
+              inside(f, s.from, what); inside(f, s.to, what);
+              assert.ok(Number.isInteger(s.count) && s.count >= 2, `${what}: count`);
+            }
+          }
+        }
+        if (f.base !== undefined && f.base !== true) for (const c of f.base.choices) assert.ok(f.choices.some((x) => x.value === c), `${f.path} base ${c}`);
+        if (f.live !== undefined) {
+          for (const l of each(f.live).filter(Boolean)) {
+            sliders++;
+            inside(f, l.min, `${f.path} slider`); inside(f, l.max, `${f.path} slider`);
+            assert.ok(l.step > 0 && l.min < l.max, `${f.path} slider range`);
+            assert.ok(!ids.has(l.id), `slider id ${l.id} is unique`);
+            ids.add(l.id);
+          }
+        }
+      }
+    }
+    // The snake's four gait sliders and the ROV's τx; the sweep form's axes.
+    assert.deepEqual([...ids].sort(), ['alpha', 'delta', 'gamma', 'omega', 'taux']);
+    assert.ok(sliders === 5 && axes >= 10, `${sliders} sliders, ${axes} axes`);
+  });
 });
