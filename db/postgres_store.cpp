@@ -3,8 +3,10 @@
 // failure record in place of a result that cannot be stored, and the shared queue of
 // `eelab worker` (claim_run, is_cancelled, requeue_orphans). The store's state is
 // db/internal/postgres_store_impl.hpp; the reads are db/postgres_store_reads.cpp.
-// (About 460 lines, over issue 12's ~450: each write keeps its validation next to its SQL; the
-// shared queue's three methods could go to a file of their own if it grows.)
+// (About 530 lines, over issue 12's ~450: each write keeps its validation next to its SQL, and
+// the store events' NOTIFY (issue 15) and the summary-column binds came after the split. The
+// next split is along the sections below: the sweeps and the shared queue (about 150 lines) to
+// files of their own, with the anonymous helpers they share in db/internal/.)
 #include "db/postgres_store.hpp"
 
 #include <atomic>

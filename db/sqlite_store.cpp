@@ -3,6 +3,8 @@
 // for the writer (db/internal/sqlite_writer), among them finish_run's, which records a run
 // failed in place of a result that cannot be stored. The store's state is
 // db/internal/sqlite_store_impl.hpp; the reads are db/sqlite_store_reads.cpp.
+// (About 460 lines, at issue 12's ~450: each write is its validation and its writer task side by
+// side; the sweeps' writes are the next to go to a file of their own if it grows.)
 #include "db/sqlite_store.hpp"
 
 #include <fcntl.h>
