@@ -1,6 +1,6 @@
 // The closed-form snake model of models/snake_model.hpp (equations and units there). About 460
 // lines, at issue 12's ~450: one model, its O(n) structured products and Cholesky solve kept next
-// to the accelerations that use them (a hot loop; moving them behind a call boundary costs).
+// to the accelerations that use them (one concept: the model's right-hand side).
 #include "models/snake_model.hpp"
 
 #include <cmath>
