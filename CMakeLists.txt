@@ -151,7 +151,7 @@ option(EELAB_POSTGRES "Build the PostgreSQL store backend (libpqxx)" ON)
 if(EELAB_POSTGRES)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx libpq)
-  target_sources(eelab_db PRIVATE db/postgres_store.cpp db/postgres_store_reads.cpp db/internal/postgres_pool.cpp db/internal/postgres_listener.cpp db/internal/postgres_rows.cpp
+  target_sources(eelab_db PRIVATE db/postgres_store.cpp db/postgres_store_sweeps.cpp db/postgres_job_queue.cpp db/postgres_store_reads.cpp db/internal/postgres_pool.cpp db/internal/postgres_listener.cpp db/internal/postgres_rows.cpp
     db/internal/postgres_schema.cpp)
   target_link_libraries(eelab_db PRIVATE PkgConfig::PQXX)
   target_compile_definitions(eelab_db PRIVATE EELAB_WITH_POSTGRES=1)

@@ -1,12 +1,8 @@
 // The PostgreSQL store (db/postgres_store.hpp), its opening and its writes: connecting,
 // migrating and taking the owner lock, each write's validation and its transaction, finish_run's
-// failure record in place of a result that cannot be stored, and the shared queue of
-// `eelab worker` (claim_run, is_cancelled, requeue_orphans). The store's state is
-// db/internal/postgres_store_impl.hpp; the reads are db/postgres_store_reads.cpp.
-// (About 530 lines, over issue 12's ~450: each write keeps its validation next to its SQL, and
-// the store events' NOTIFY (issue 15) and the summary-column binds came after the split. The
-// next split is along the sections below: the sweeps and the shared queue (about 150 lines) to
-// files of their own, with the anonymous helpers they share in db/internal/.)
+// failure record in place of a result that cannot be stored. The sweeps' writes are
+// db/postgres_store_sweeps.cpp, the shared queue of `eelab worker` db/postgres_job_queue.cpp,
+// the reads db/postgres_store_reads.cpp; the store's state is db/internal/postgres_store_impl.hpp.
 #include "db/postgres_store.hpp"
 
 #include <atomic>
@@ -26,6 +22,7 @@
 #include "db/internal/postgres_rows.hpp"
 #include "db/internal/postgres_schema.hpp"
 #include "db/internal/postgres_store_impl.hpp"
+#include "db/internal/postgres_write.hpp"
 #include "db/internal/query_plan.hpp"
 #include "db/internal/validation.hpp"
 #include "db/open_store.hpp"
@@ -40,42 +37,13 @@ using detail::check_samples;
 using detail::check_text;
 using detail::checked_tags;
 using detail::parse_document;
+using detail::pg::as_future;
+using detail::pg::check_no_nul;
 using detail::pg::Params;
+using detail::pg::ready_void;
 using detail::pg::Unrecorded;
 using detail::pg::UnrecordedSweep;
 using nlohmann::json;
-
-// PostgreSQL text cannot hold NUL characters; SQLite's can. Refused here as bad input.
-void check_no_nul(const std::string& field, const std::string& value) {
-  if (value.find('\0') != std::string::npos) throw ValidationError(field, "", "no NUL characters (U+0000)");
-}
-
-template <class T>
-std::future<T> ready(T value) {
-  std::promise<T> p;
-  p.set_value(std::move(value));
-  return p.get_future();
-}
-std::future<void> ready_void() {
-  std::promise<void> p;
-  p.set_value();
-  return p.get_future();
-}
-template <class T, class F>
-std::future<T> as_future(F fn) {
-  std::promise<T> p;
-  try {
-    if constexpr (std::is_void_v<T>) {
-      fn();
-      p.set_value();
-    } else {
-      p.set_value(fn());
-    }
-  } catch (...) {
-    p.set_exception(std::current_exception());
-  }
-  return p.get_future();
-}
 
 }  // namespace
 
@@ -380,154 +348,6 @@ CancelledCounts PostgresStore::mark_unfinished_as_cancelled(Timestamp now) {
                     "UPDATE sweeps SET status = 'cancelled', updated_at = $1, message = $2 "
                     "WHERE status IN ('queued', 'running') AND owner_key = $3 RETURNING id")
               .size());
-    }
-    return n;
-  });
-}
-
-// --- sweeps ------------------------------------------------------------------------------------
-SweepRecord PostgresStore::create_sweep(NewSweep in) {
-  parse_document("spec", in.spec_json);
-  check_no_nul("spec", in.spec_json);
-  if (in.total < 0) throw ValidationError("total", std::to_string(in.total), ">= 0");
-  SweepRecord rec;
-  const Timestamp created = in.created_at.value_or(std::chrono::system_clock::now());
-  rec.id = impl_->ids.next(created);
-  rec.created_at = rec.updated_at = format_utc(created);
-  rec.status = in.status;
-  rec.spec_json = std::move(in.spec_json);
-  rec.total = in.total;
-  impl_->transact([&](pqxx::work& tx) {
-    Params()
-        .add(rec.id)
-        .add(rec.created_at)
-        .add(rec.updated_at)
-        .add(to_string(rec.status))
-        .add(rec.spec_json)
-        .add(rec.total)
-        .add(impl_->owner_key)
-        .exec(tx,
-              "INSERT INTO sweeps (id, created_at, updated_at, status, spec, total, done, failed, owner_key) "
-              "VALUES ($1, $2, $3, $4, $5, $6, 0, 0, $7)");
-  });
-  return rec;
-}
-
-std::future<void> PostgresStore::update_sweep(const std::string& id, SweepUpdate u) {
-  if (u.done && *u.done < 0) throw ValidationError("done", std::to_string(*u.done), ">= 0");
-  if (u.failed && *u.failed < 0) throw ValidationError("failed", std::to_string(*u.failed), ">= 0");
-  if (u.message) check_no_nul("message", *u.message);
-  const std::string at = format_utc(std::chrono::system_clock::now());
-  const std::optional<std::string> status = u.status ? std::optional<std::string>(to_string(*u.status)) : std::nullopt;
-  try {
-    impl_->transact([&](pqxx::work& tx) {
-      const auto r = Params()
-                         .add(status)
-                         .add(u.done)
-                         .add(u.done_add)
-                         .add(u.failed)
-                         .add(u.failed_add)
-                         .add(u.message)
-                         .add(at)
-                         .add(id)
-                         .exec(tx,
-                               "UPDATE sweeps SET status = coalesce($1, status), done = coalesce($2, done) + $3, "
-                               "failed = coalesce($4, failed) + $5, message = coalesce($6, message), updated_at = $7 "
-                               "WHERE id = $8 RETURNING id");
-      if (r.empty()) throw NotFoundError("sweep", id);
-    });
-  } catch (const DatabaseError&) {
-    if (u.status && *u.status != SweepState::queued && *u.status != SweepState::running) {
-      {
-        std::lock_guard lock(impl_->unrecorded_mutex);
-        impl_->unrecorded_sweeps[id] = UnrecordedSweep{*status, at, u.message};
-      }
-      impl_->retry_wake.notify_all();
-    }
-    std::promise<void> p;
-    p.set_exception(std::current_exception());
-    return p.get_future();
-  } catch (...) {
-    std::promise<void> p;
-    p.set_exception(std::current_exception());
-    return p.get_future();
-  }
-  return ready_void();
-}
-
-std::future<void> PostgresStore::put_sweep_report(const std::string& id, std::string report_json) {
-  parse_document("report", report_json);
-  check_no_nul("report", report_json);
-  return as_future<void>([&] {
-    impl_->transact([&](pqxx::work& tx) {
-      if (Params().add(id).exec(tx, "SELECT 1 FROM sweeps WHERE id = $1").empty()) throw NotFoundError("sweep", id);
-      Params()
-          .add(id)
-          .add(report_json)
-          .exec(tx,
-                "INSERT INTO sweep_reports (sweep_id, report) VALUES ($1, $2) "
-                "ON CONFLICT (sweep_id) DO UPDATE SET report = EXCLUDED.report");
-    });
-  });
-}
-
-// --- the shared queue ----------------------------------------------------------------------------
-std::optional<ClaimedRun> PostgresStore::claim_run() {
-  const std::string now = format_utc(std::chrono::system_clock::now());
-  return impl_->transact([&](pqxx::work& tx) -> std::optional<ClaimedRun> {
-    const auto rows =
-        Params()
-            .add(now)
-            .add(impl_->owner_key)
-            .exec(
-                tx,
-                "UPDATE runs r SET status = 'running', started_at = $1, owner_key = $2, attempts = r.attempts + 1 "
-                "WHERE r.id = (SELECT q.id FROM runs q WHERE q.status = 'queued' AND q.runner = 'pool' "
-                "ORDER BY q.created_at, q.id FOR UPDATE SKIP LOCKED LIMIT 1) "
-                "RETURNING r.id, r.attempts, (SELECT d.normalized_request FROM run_documents d WHERE d.run_id = r.id)");
-    if (rows.empty()) return std::nullopt;
-    ClaimedRun c;
-    c.id = rows[0][0].c_str();
-    c.attempt = rows[0][1].as<int>();
-    c.normalized_request_json = rows[0][2].c_str();
-    return c;
-  });
-}
-
-bool PostgresStore::is_cancelled(const std::string& id) {
-  return impl_->read([&](pqxx::work& tx) {
-    const auto rows = Params().add(id).exec(tx, "SELECT status FROM runs WHERE id = $1");
-    return rows.empty() || std::string(rows[0][0].c_str()) == "cancelled";
-  });
-}
-
-std::int64_t PostgresStore::requeue_orphans() {
-  const std::string now = format_utc(std::chrono::system_clock::now());
-  return impl_->transact([&](pqxx::work& tx) {
-    std::int64_t n = 0;
-    for (const auto& row :
-         tx.exec("SELECT DISTINCT owner_key FROM runs WHERE status = 'running' AND runner = 'pool'")) {
-      if (row[0].is_null()) continue;
-      const auto key = row[0].as<std::int64_t>();
-      if (key == impl_->owner_key) continue;
-      if (!tx.exec_params1("SELECT pg_try_advisory_xact_lock($1)", key)[0].as<bool>()) continue;  // alive
-      n += static_cast<std::int64_t>(
-          Params()
-              .add(key)
-              .exec(tx,
-                    "UPDATE runs SET status = 'queued', started_at = NULL, owner_key = NULL "
-                    "WHERE status = 'running' AND runner = 'pool' AND owner_key = $1 AND attempts < 2 "
-                    "RETURNING id")
-              .size());
-      const auto failed = Params()
-                              .add(now)
-                              .add("failed: its worker ended while running it, on both attempts")
-                              .add(key)
-                              .exec(tx,
-                                    "UPDATE runs SET status = 'failed', finished_at = $1, message = $2 "
-                                    "WHERE status = 'running' AND runner = 'pool' AND owner_key = $3 RETURNING id");
-      for (const auto& f : failed) Impl::count_in_sweep(tx, f[0].c_str(), "failed", now);
-      n += static_cast<std::int64_t>(failed.size());
     }
     return n;
   });
