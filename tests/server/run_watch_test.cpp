@@ -31,6 +31,10 @@ struct Seen {
     std::unique_lock lock(m);
     return cv.wait_for(lock, limit, [&] { return statuses.size() >= n; });
   }
+  bool wait_for_end(std::chrono::milliseconds limit) {  // until the last status seen is terminal
+    std::unique_lock lock(m);
+    return cv.wait_for(lock, limit, [&] { return !statuses.empty() && eelab::db::is_terminal(statuses.back()); });
+  }
 };
 
 eelab::db::FinishRun completed() {
@@ -82,8 +86,11 @@ TEST(RunWatch, TheSlowPollFindsAChangeNoEventAnnounced) {
   auto token = watch.watch(run.id, RunState::queued, [&](const eelab::db::RunRecord& r) { seen.add(r.status); });
   writer.mark_running(run.id).get();
   writer.finish_run(run.id, completed()).get();
-  ASSERT_TRUE(seen.wait_for_size(1, 10s)) << "the poll (every 200 ms) did not find the end";
-  EXPECT_EQ(seen.statuses.back(), RunState::completed);
+  // The watch reads the run once when it starts, which may fall between the two writes (then it
+  // reports running first); the end itself can only come from the poll.
+  ASSERT_TRUE(seen.wait_for_end(10s)) << "the poll (every 200 ms) did not find the end";
+  const std::vector<RunState> both{RunState::running, RunState::completed}, end{RunState::completed};
+  EXPECT_TRUE(seen.statuses == both || seen.statuses == end) << seen.statuses.size() << " statuses";
   EXPECT_EQ(watch.events(), 0u) << "no event came from the other store object";
 }
 
