@@ -4,22 +4,14 @@
 #include "db/postgres_store.hpp"
 
 #include <chrono>
-#include <mutex>
 #include <pqxx/pqxx>
 
 #include "db/internal/postgres_rows.hpp"
 #include "db/internal/postgres_store_impl.hpp"
-#include "db/internal/postgres_write.hpp"
-#include "db/internal/validation.hpp"
 
 namespace eelab::db {
 
-using detail::parse_document;
-using detail::pg::as_future;
-using detail::pg::check_no_nul;
 using detail::pg::Params;
-using detail::pg::ready_void;
-using detail::pg::UnrecordedSweep;
 
 std::optional<ClaimedRun> PostgresStore::claim_run() {
   const std::string now = format_utc(std::chrono::system_clock::now());
