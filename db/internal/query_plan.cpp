@@ -258,13 +258,17 @@ Cursor cursor_after(const RunRecord& it, const ListPlan& plan, bool null_phase) 
   if (null_phase) return c;
   const std::string_view f = plan.sort->name;
   auto value = [](const auto& v) -> sql::Value { return v ? sql::Value(*v) : sql::Value(); };
-  if (f == "id") return c.value = it.id, c;
-  if (f == "created_at") return c.value = it.created_at, c;
-  if (f == "started_at") return c.value = value(it.started_at), c;
-  if (f == "finished_at") return c.value = value(it.finished_at), c;
-  bool found = false;
+  bool found = true;
+  if (f == "id") c.value = it.id;
+  else if (f == "created_at") c.value = it.created_at;
+  else if (f == "started_at") c.value = value(it.started_at);
+  else if (f == "finished_at") c.value = value(it.finished_at);
+  else found = false;
   for_each_summary_column(it.summary, [&](const SummaryColumn& col, const auto& v) {
-    if (col.name == f) c.value = value(v), found = true;
+    if (!found && col.name == f) {
+      c.value = value(v);
+      found = true;
+    }
   });
   if (!found) throw StoreError("internal: no cursor value for sort field " + std::string(f));
   return c;
