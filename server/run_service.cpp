@@ -5,6 +5,7 @@
 #include <set>
 
 #include "api/json_writer.hpp"
+#include "api/presets.hpp"
 #include "api/robot_registry.hpp"
 #include "api/run_request_json.hpp"
 #include "api/run_result_json.hpp"
@@ -41,11 +42,7 @@ std::vector<std::pair<std::string, std::string>> query_pairs(const HttpRequest& 
 // The list query of a request; its robot must be a registered one (the store keeps any name).
 db::RunQuery run_query(const HttpRequest& req, const std::set<std::string>& skip = {}) {
   db::RunQuery q = db::parse_run_query(query_pairs(req, skip));
-  if (q.robot && !api::find_robot(*q.robot)) {
-    std::string names;
-    for (const auto& n : api::robot_names()) names += (names.empty() ? "" : ", ") + n;
-    throw db::QueryError("robot", *q.robot, "one of " + names);
-  }
+  if (q.robot && !api::find_robot(*q.robot)) throw db::QueryError("robot", *q.robot, "one of " + api::preset_list());
   return q;
 }
 

@@ -18,6 +18,7 @@ import { after, before, describe, test } from 'node:test';
 import WebSocket from 'ws';
 
 import { EELAB_BIN, LOOPBACK, REPO, makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
+import { waitFor } from '../integration/lib/util.mjs';
 
 const TOKEN = 'tls-test-token-0123456789';
 const HEADER_TIMEOUT_S = 10; // ServerConfig::header_timeout (server/server_config.hpp)
@@ -50,6 +51,12 @@ function request(method, p, { body, headers = {}, timeoutMs = 20000 } = {}) {
     req.end(body);
   });
 }
+
+// The run once it has finished (GET over HTTPS every 50 ms, at most 10 s).
+const finished = (id) => waitFor(async () => {
+  const run = JSON.parse((await request('GET', `/api/v1/runs/${id}`)).text);
+  return run.finished_at ? run : null;
+}, { timeoutMs: 10000, what: `run ${id} to finish` });
 
 const alive = () => server.child.exitCode === null && server.child.signalCode === null;
 
@@ -126,12 +133,7 @@ describe('HTTPS and WSS on the TLS port', () => {
       headers: { ...json, authorization: `Bearer ${TOKEN}` } });
     assert.equal(made.status, 201, made.text);
     const { id } = JSON.parse(made.text);
-    let run;
-    for (let i = 0; i < 200; ++i) {
-      run = JSON.parse((await request('GET', `/api/v1/runs/${id}`)).text);
-      if (run.finished_at) break;
-      await sleep(50);
-    }
+    const run = await finished(id);
     assert.equal(run.id, id);
     assert.equal(run.status, 'completed', JSON.stringify(run));
   });
@@ -167,12 +169,7 @@ describe('HTTPS and WSS on the TLS port', () => {
       headers: { 'content-type': 'application/json', authorization: `Bearer ${TOKEN}` } });
     assert.equal(made.status, 201, made.text);
     const { id } = JSON.parse(made.text);
-    let run;
-    for (let i = 0; i < 200; ++i) {
-      run = JSON.parse((await request('GET', `/api/v1/runs/${id}`)).text);
-      if (run.finished_at) break;
-      await sleep(50);
-    }
+    const run = await finished(id);
     assert.equal(run.status, 'completed');
     // The independent count: the stored samples, read over HTTPS.
     const samples = JSON.parse((await request('GET', `/api/v1/runs/${id}/samples`)).text).rows.length;
