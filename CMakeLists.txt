@@ -110,6 +110,7 @@ add_library(eelab_server
   server/metrics.cpp
   server/run_export.cpp
   server/run_recorder.cpp
+  server/list_page_cache.cpp
   server/run_service.cpp
   server/run_summary.cpp
   server/live_session.cpp

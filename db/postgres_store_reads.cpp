@@ -39,8 +39,9 @@ std::optional<RunRecord> PostgresStore::get_run(const std::string& id) const {
 
 RunPage PostgresStore::list_runs(const RunQuery& query) const {
   const detail::ListPlan plan = detail::plan_list(query, detail::TextSearch::ilike);
-  const std::string select = std::string("SELECT ") + kRunColumns + (query.include_documents ? kDocColumns : "") +
-                             " FROM runs r" + (query.include_documents ? kDocJoin : "");
+  const std::string select = std::string("SELECT ") + detail::kListColumns +
+                             (query.include_documents ? kDocColumns : "") + " FROM runs r" +
+                             (query.include_documents ? kDocJoin : "");
   const bool resume_in_null_phase = plan.cursor && plan.cursor->null_phase;
   std::vector<std::string> conditions = plan.conditions;
   std::vector<sql::Value> binds = plan.binds;

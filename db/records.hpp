@@ -104,7 +104,7 @@ struct RunRecord {
   std::string note;
   std::string message;
   RunSummary summary;
-  std::int64_t sample_rows = 0;  // rows of the stored time series (0: none)
+  std::int64_t sample_rows = 0;  // rows of the stored time series (0: none); get_run() only, 0 in list pages
   // The documents: always filled by get_run(), by list_runs() only when asked.
   std::string request_json;
   std::string normalized_request_json;

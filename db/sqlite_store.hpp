@@ -93,6 +93,7 @@ class SqliteStore final : public Store {
   void update_progress(const std::string& id, const RunProgress& progress) override;
   std::optional<RunRecord> get_run(const std::string& id) const override;
   RunPage list_runs(const RunQuery& query) const override;
+  std::optional<std::uint64_t> list_version() const override;  // from SQLite's PRAGMA data_version
   std::optional<SampleTable> get_samples(const std::string& id) const override;
   RunRecord patch_run(const std::string& id, const RunPatch& patch) override;
   bool delete_run(const std::string& id) override;

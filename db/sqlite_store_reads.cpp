@@ -41,7 +41,7 @@ std::optional<RunRecord> SqliteStore::get_run(const std::string& id) const {
 RunPage SqliteStore::list_runs(const RunQuery& query) const {
   const detail::ListPlan plan = detail::plan_list(query);
   const std::string select_columns =
-      std::string("SELECT ") + kRunColumns + (query.include_documents ? kDocColumns : "");
+      std::string("SELECT ") + detail::kListColumns + (query.include_documents ? kDocColumns : "");
 
   RunPage page;
   const bool resume_in_null_phase = plan.cursor && plan.cursor->null_phase;
@@ -112,6 +112,24 @@ RunPage SqliteStore::list_runs(const RunQuery& query) const {
   }
   for (auto& item : page.items) impl_->attach_progress(item);
   return page;
+}
+
+// PRAGMA data_version changes, for one connection, whenever another connection has committed
+// (this store's writer, another process). Each reader keeps the last value it saw, and a reader
+// that sees a new one moves the store's generation on. So a commit moves the generation before
+// any later list_version() returns (on the reader that sees it first), and a page read on a
+// snapshot older than that commit is keyed by a generation taken before the move: keys of
+// stale pages are never handed out again. A new connection moves it on too (it has seen nothing).
+std::optional<std::uint64_t> SqliteStore::list_version() const {
+  auto r = impl_->reader();
+  auto& s = r->data_version;
+  sql::Reset reset(s);
+  const std::int64_t seen = s.step() ? s.int64(0) : -1;
+  if (seen != r->seen_data_version || seen < 0) {
+    r->seen_data_version = seen;
+    return ++impl_->list_generation;
+  }
+  return impl_->list_generation.load();
 }
 
 std::optional<SampleTable> SqliteStore::get_samples(const std::string& id) const {

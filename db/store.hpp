@@ -53,6 +53,12 @@ class Store {
 
   virtual std::optional<RunRecord> get_run(const std::string& id) const = 0;
   virtual RunPage list_runs(const RunQuery& query) const = 0;  // QueryError on bad input
+  // A number that changes whenever a committed write (of this process or any other) could change
+  // what list_runs() returns, for caching pages: a page read after the number was taken may be
+  // kept under it. It may also change when nothing did. nullopt when the backend has no cheap one
+  // (then nothing may be cached). What is only in memory (the progress of running runs, a failure
+  // not yet written) is not covered: pages holding queued or running runs must not be kept.
+  virtual std::optional<std::uint64_t> list_version() const { return std::nullopt; }
   virtual std::optional<SampleTable> get_samples(const std::string& id) const = 0;
   // Replaces the tags and/or the note; returns the run as committed. NotFoundError if none.
   virtual RunRecord patch_run(const std::string& id, const RunPatch& patch) = 0;

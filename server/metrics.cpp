@@ -109,6 +109,12 @@ std::string metrics_text(const ServerMetrics& m, const MetricsGauges& g) {
   for (std::size_t i = 0; i < m.responses.size(); ++i)
     out += "eelab_http_responses_total{code=\"" + std::to_string(i + 1) + "xx\"} " +
            std::to_string(m.responses[i].load(std::memory_order_relaxed)) + "\n";
+  header(out, "eelab_list_pages_total", "counter",
+         "Run-list pages answered from the kept pages or read from the store.");
+  out += "eelab_list_pages_total{source=\"cache\"} " +
+         std::to_string(m.list_pages_cached.load(std::memory_order_relaxed)) + "\n";
+  out += "eelab_list_pages_total{source=\"store\"} " +
+         std::to_string(m.list_pages_read.load(std::memory_order_relaxed)) + "\n";
   return out;
 }
 

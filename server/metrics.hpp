@@ -10,6 +10,8 @@
 //   eelab_run_simulated_seconds            histogram: simulated time of a run
 //   eelab_store_write_seconds              histogram: a finished run's write to the store
 //   eelab_http_responses_total{code}       answers by status class ("2xx", "4xx", ...)
+//   eelab_list_pages_total{source}         run-list pages answered from the kept pages ("cache")
+//                                          or read from the store ("store")
 
 #include <array>
 #include <atomic>
@@ -36,6 +38,7 @@ struct ServerMetrics {
   ServerMetrics();
   std::array<std::atomic<std::uint64_t>, 5> finished{};   // completed, time_limit, diverged, cancelled, failed
   std::array<std::atomic<std::uint64_t>, 5> responses{};  // 1xx .. 5xx
+  std::atomic<std::uint64_t> list_pages_cached{0}, list_pages_read{0};  // GET /api/v1/runs
   Histogram run_wall_seconds, run_simulated_seconds, store_write_seconds;
 
   void count_finished(const std::string& status);

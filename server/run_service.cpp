@@ -1,5 +1,6 @@
 #include "server/run_service.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <future>
 #include <set>
@@ -79,7 +80,13 @@ HttpResponse problem_for_current_exception() {
   }
 }
 
-RunService::RunService(db::Store& store, const ServerConfig& config) : store_(store), config_(config) {}
+// Finished runs' documents change only by PATCH or DELETE, which this service sees when it is the
+// store's only writer (SQLite: one process per file). A PostgreSQL store is shared: another front
+// end may PATCH or DELETE a run, so its documents are read every time. A store without a
+// list_version() is such a shared one (db/store.hpp).
+RunService::RunService(db::Store& store, const ServerConfig& config)
+    : store_(store), config_(config), cache_documents_(store.list_version().has_value()),
+      pages_(static_cast<std::size_t>(config.list_cache_mb) << 20) {}
 
 RunCallbacks RunService::callbacks() {
   RunCallbacks cb;
@@ -206,7 +213,7 @@ HttpResponse RunService::get(HttpRequest& req) {
   HttpResponse resp;
   resp.set_header("Cache-Control", "no-cache");
   // A finished run's document changes only by PATCH or DELETE: serve it from the cache.
-  {
+  if (cache_documents_) {
     std::lock_guard lock(cache_mutex_);
     if (auto it = doc_cache_.find(id); it != doc_cache_.end()) {
       resp.body = it->second;
@@ -216,7 +223,7 @@ HttpResponse RunService::get(HttpRequest& req) {
   const auto rec = store_.get_run(id);
   if (!rec) return problem_response(404, "Not found", "no run with id \"" + id + "\"");
   resp.body = run_document(*rec).dump();
-  if (db::is_terminal(rec->status)) {
+  if (cache_documents_ && db::is_terminal(rec->status)) {
     std::lock_guard lock(cache_mutex_);
     if (doc_cache_.size() >= kDocCacheEntries) doc_cache_.clear();  // bounded; refills on demand
     doc_cache_.emplace(id, resp.body);
@@ -231,10 +238,22 @@ void RunService::forget(const std::string& id) {
 
 HttpResponse RunService::list(HttpRequest& req) {
   const db::RunQuery q = run_query(req);
+  HttpResponse resp;
+  // A page is kept while the store has not changed (server/list_page_cache.hpp); the version is
+  // taken before the page is read.
+  const std::optional<std::uint64_t> version = store_.list_version();
+  const std::string key = version ? ListPageCache::key_of(req.query) : std::string();
+  if (version) {
+    if (auto body = pages_.find(key, *version)) {
+      metrics_.list_pages_cached.fetch_add(1, std::memory_order_relaxed);
+      resp.body = std::move(*body);
+      return resp;
+    }
+  }
   const db::RunPage page = store_.list_runs(q);
+  metrics_.list_pages_read.fetch_add(1, std::memory_order_relaxed);
   // Written as text (server/run_summary.hpp): the same bytes as dumping the tree, a fraction of
   // the time. Keys in dump()'s order.
-  HttpResponse resp;
   resp.body.reserve(700 * page.items.size() + 100);
   api::JsonWriter w(resp.body);
   w.begin_object();
@@ -249,6 +268,9 @@ HttpResponse RunService::list(HttpRequest& req) {
   w.key("total");
   w.value(static_cast<std::int64_t>(page.total));
   w.end_object();
+  const bool settled = std::all_of(page.items.begin(), page.items.end(),
+                                   [](const db::RunRecord& r) { return db::is_terminal(r.status); });
+  if (version && settled) pages_.put(key, *version, resp.body);
   return resp;
 }
 

@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "db/store.hpp"
+#include "server/list_page_cache.hpp"
 #include "server/metrics.hpp"
 #include "server/router.hpp"
 #include "server/run_manager.hpp"
@@ -49,8 +50,10 @@ class RunService {
   RunManager* manager_ = nullptr;
   ServerMetrics metrics_;
   static constexpr std::size_t kDocCacheEntries = 10'000;
+  const bool cache_documents_;  // false on a shared store (see the constructor)
   std::mutex cache_mutex_;
   std::unordered_map<std::string, std::string> doc_cache_;  // finished runs' documents
+  ListPageCache pages_;                                     // written list pages (--list-cache-mb)
 };
 
 // Maps the store's exceptions (and api::ProblemError) to problem responses; rethrows others.

@@ -46,6 +46,8 @@ environment variable (EELAB_HOST, EELAB_PORT, ...); the command line wins.
                           store's events (PostgreSQL: LISTEN/NOTIFY) and re-read them every MS
                           in case one was missed (5000)
   --stall-timeout-s S     a stream client that reads nothing for S seconds is closed with 1008 (10)
+  --list-cache-mb MB      memory for written run-list pages, kept while the SQLite store has not
+                          changed (32; 0: every page is read from the store)
 )";
 
 namespace {
@@ -114,6 +116,7 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
       {"--allowed-hosts", "EELAB_ALLOWED_HOSTS", true},
       {"--allowed-origins", "EELAB_ALLOWED_ORIGINS", true},
       {"--event-poll-ms", "EELAB_EVENT_POLL_MS", true},
+      {"--list-cache-mb", "EELAB_LIST_CACHE_MB", true},
   };
   // `name` is the flag, or the environment variable the value came from.
   auto apply = [&c](const std::string& flag, const std::string& v, const std::string& name) {
@@ -138,6 +141,7 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
     else if (flag == "--max-sessions") c.max_sessions = static_cast<int>(to_long(flag, v, 1, 100000));
     else if (flag == "--max-session-s") c.max_paced_lifetime_s = static_cast<int>(to_long(flag, v, 1, 86400 * 7));
     else if (flag == "--event-poll-ms") c.event_poll_ms = static_cast<int>(to_long(flag, v, 50, 3'600'000));
+    else if (flag == "--list-cache-mb") c.list_cache_mb = static_cast<int>(to_long(flag, v, 0, 4096));
     else if (flag == "--max-paused-s") c.max_paused_s = static_cast<int>(to_long(flag, v, 1, 86400));
     else if (flag == "--max-sweeps") c.max_sweeps = static_cast<int>(to_long(flag, v, 1, 64));
     else if (flag == "--max-pending-sweeps") c.max_pending_sweeps = static_cast<int>(to_long(flag, v, 1, 10000));

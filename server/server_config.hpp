@@ -25,6 +25,7 @@ struct ServerConfig {
   int max_pending_sweeps = 32;  // queued + running sweeps before 503
   int max_paced_lifetime_s = 3600, max_paused_s = 600, stall_timeout_s = 10;
   int event_poll_ms = 5000;  // the slow poll behind the store's events (server/run_watch.hpp)
+  int list_cache_mb = 32;    // written run-list pages kept (server/list_page_cache.hpp); 0: none
   std::string auth_token_file;
   // Waives the refusals of a non-loopback bind: without a token, and with a token but no TLS
   // (the token then crosses the network in clear text).

@@ -13,10 +13,15 @@ namespace eelab::db::detail {
 inline constexpr int kFirstSummaryColumn = 13;  // after r.message
 inline constexpr int kSampleRowsColumn = kFirstSummaryColumn + static_cast<int>(kSummaryColumns.size());
 inline constexpr int kDocColumn = kSampleRowsColumn + 1;  // first column after kRunColumns
-inline const std::string kRunColumns =
+inline const std::string kRunColumnsBeforeSamples =
     "r.id, r.robot, r.status, r.created_at, r.started_at, r.finished_at, r.version, r.request_hash, "
     "r.idempotency_key, r.sweep_id, r.tags, r.note, r.message, " +
-    summary_column_list(Written::any, "", "r.") + ", (SELECT s.row_count FROM samples s WHERE s.run_id = r.id)";
+    summary_column_list(Written::any, "", "r.");
+inline const std::string kRunColumns =
+    kRunColumnsBeforeSamples + ", (SELECT s.row_count FROM samples s WHERE s.run_id = r.id)";
+// The list pages' columns: the same with NULL for the sample count, which no page shows (a lookup
+// in `samples` per row spared); list_runs() leaves RunRecord::sample_rows 0.
+inline const std::string kListColumns = kRunColumnsBeforeSamples + ", NULL";
 // "?, ?, …": n placeholders.
 inline std::string placeholders(int n) {
   std::string out;

@@ -15,6 +15,7 @@ Reader::Reader(const std::string& path, std::chrono::milliseconds busy) : conn(p
   list_sweeps = sql::Statement(
       conn, std::string("SELECT ") + kSweepColumns + " FROM sweeps ORDER BY created_at DESC, id DESC LIMIT ?");
   get_report = sql::Statement(conn, "SELECT report FROM sweep_reports WHERE sweep_id = ?");
+  data_version = sql::Statement(conn, "PRAGMA data_version");
 }
 
 sql::Statement& Reader::cached(const std::string& text) {

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <cstddef>
 #include <memory>
 #include <mutex>
@@ -23,6 +24,8 @@ struct Reader {
   sql::Connection conn;
   sql::Statement get_run, get_samples, get_sweep, list_sweeps, get_report;
   std::unordered_map<std::string, sql::Statement> cache;  // list queries by SQL text
+  sql::Statement data_version;                            // PRAGMA data_version (SqliteStore::list_version)
+  std::int64_t seen_data_version = -1;                    // its value at this connection's last list_version()
 
   Reader(const std::string& path, std::chrono::milliseconds busy);
   sql::Statement& cached(const std::string& text);

@@ -35,6 +35,7 @@ struct SqliteStore::Impl {
   mutable std::mutex progress_mutex;
   std::unordered_map<std::string, RunProgress> progress;
   std::atomic<std::uint64_t> lost_results{0};
+  std::atomic<std::uint64_t> list_generation{0};  // SqliteStore::list_version
 
   class FinishTask;  // finish_run's write (below)
 

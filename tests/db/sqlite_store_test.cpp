@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <thread>
 
 #include "db/internal/sqlite.hpp"
@@ -679,6 +681,94 @@ TEST_F(SqliteStoreTest, IntegrityCheckReportsProblems) {
   }
   EXPECT_TRUE(store->integrity_check(&problems)) << problems.front();
   (void)run;
+}
+
+// list_version() (db/store.hpp): stable while nothing is written, moved by every kind of
+// committed write, by this store's writer and by another connection to the file (as another
+// process would write it: a plain SQLite connection here).
+TEST_F(SqliteStoreTest, ListVersionMovesOnEveryCommit) {
+  auto version = [&] {
+    const auto v = store->list_version();
+    EXPECT_TRUE(v);
+    return v.value_or(0);
+  };
+  std::uint64_t v = version();
+  EXPECT_EQ(version(), v) << "nothing was written";
+  auto expect_moved = [&](const char* what) {
+    const std::uint64_t now = version();
+    EXPECT_GT(now, v) << what;
+    EXPECT_EQ(version(), now) << "nothing was written after " << what;
+    v = now;
+  };
+  const auto run = store->create_run(new_run(snake_request()));
+  expect_moved("create_run");
+  store->mark_running(run.id).get();
+  expect_moved("mark_running");
+  FinishRun fin;
+  fin.result_json = result_doc(4, 7, 20, 0.08, 2.7, 0.5, 1e-8).dump();
+  store->finish_run(run.id, fin).get();
+  expect_moved("finish_run");
+  RunPatch p;
+  p.tags = std::vector<std::string>{"new"};
+  store->patch_run(run.id, p);
+  expect_moved("patch_run");
+  {
+    sql::Connection other(path, SQLITE_OPEN_READWRITE);
+    other.exec("UPDATE runs SET note = 'written by hand'");
+  }
+  expect_moved("another connection's UPDATE");
+  EXPECT_TRUE(store->delete_run(run.id));
+  expect_moved("delete_run");
+}
+
+// The order list_version() promises: a page read after the version was taken may be kept under
+// it, and such a kept page is never older than a write committed before a later request began.
+// Writers commit runs while readers take the version, then read the page (or take the one kept
+// under that version): each page must count every run committed before the request started.
+// With the version taken after the read, or a reader that did not move the generation when its
+// connection saw a commit, stale pages are served and this fails.
+TEST_F(SqliteStoreTest, PagesKeptUnderListVersionAreNeverStale) {
+  std::atomic<std::int64_t> committed{0};
+  std::atomic<bool> done{false};
+  std::mutex kept_mutex;
+  std::map<std::uint64_t, std::int64_t> kept;  // version -> the page's total
+  std::atomic<int> stale{0}, hits{0};
+  std::thread writer([&] {
+    for (int i = 0; i < 150; ++i) {
+      store->create_run(new_run(snake_request()));
+      committed.fetch_add(1);
+    }
+    done = true;
+  });
+  auto reader = [&] {
+    RunQuery q;
+    q.limit = 5;
+    while (!done) {
+      const std::int64_t before = committed.load();
+      const std::uint64_t v = store->list_version().value();
+      std::int64_t total = -1;
+      {
+        std::lock_guard lock(kept_mutex);
+        if (auto it = kept.find(v); it != kept.end()) {
+          total = it->second;
+          hits.fetch_add(1);
+        }
+      }
+      if (total < 0) {
+        total = store->list_runs(q).total;
+        std::lock_guard lock(kept_mutex);
+        kept.emplace(v, total);
+      }
+      if (total < before) stale.fetch_add(1);
+    }
+  };
+  std::thread r1(reader), r2(reader), r3(reader);
+  writer.join();
+  r1.join();
+  r2.join();
+  r3.join();
+  EXPECT_EQ(stale.load(), 0);
+  EXPECT_GT(hits.load(), 0) << "the versions never repeated: nothing was ever served from the kept pages";
 }
 
 TEST(Summary, DocumentsOfOtherVersionsStillSummarize) {

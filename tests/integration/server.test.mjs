@@ -23,7 +23,7 @@ import { assertProblem, directClient, loadSpec, prismClient, SpecValidator } fro
 import { parseCsv, csvObjects } from './lib/csv.mjs';
 import { closeAgents, request } from './lib/http.mjs';
 import {
-  EELAB_BIN, REPO, eelabVersion, integrityCheck, makeTemp, rmTemp, simulateCli, skipOnPostgres, sleep, sqliteJson,
+  EELAB_BIN, REPO, eelabVersion, integrityCheck, makeTemp, rmTemp, simulateCli, skipOnPostgres, sleep, sqliteJson, sqliteWrite,
   startPrism, startServer,
 } from './lib/procs.mjs';
 import { randomTag, referenceSort, TERMINAL, waitFor, waitRun } from './lib/util.mjs';
@@ -858,6 +858,40 @@ describe('pagination over 10 000 runs (seeded with eelab_db_seed)',
     assert.equal(new Set(records.slice(1).map((r) => r[idCol])).size, total, 'each run once');
     const jl = await direct.get(`${RUNS}/export?format=jsonl`);
     assert.equal(jl.text.split('\n').filter(Boolean).length, total);
+  });
+
+  // The server keeps written pages while the store has not changed (server/list_page_cache.hpp):
+  // a page asked again must show at once whatever was committed since, by this server or by
+  // another process writing the file.
+  test('a page asked again shows at once what was written since: PATCH, a new run, DELETE, the sqlite3 CLI', async () => {
+    const url = `${RUNS}?limit=20`;
+    const page = async () => {
+      const r = await direct.get(url);
+      assert.equal(r.status, 200, r.text.slice(0, 300));
+      return r.json;
+    };
+    const item = (p, id) => p.items.find((i) => i.id === id);
+    const p0 = await page();
+    assert.deepEqual(await page(), p0, 'the same page while nothing was written');
+    const [a, b] = p0.items.map((i) => i.id);
+
+    assert.equal((await api.patch(`${RUNS}/${a}`, { note: 'patched' })).status, 200);
+    assert.equal(item(await page(), a).note, 'patched', 'PATCH');
+
+    sqliteWrite(db, `UPDATE runs SET note = 'by another process' WHERE id = '${b}'`);
+    assert.equal(item(await page(), b).note, 'by another process', 'a write by another process');
+
+    const made = await create(api, TINY);
+    await waitRun(api, made.id);
+    const p1 = await page();
+    assert.equal(p1.total, p0.total + 1, 'a new run');
+    assert.equal(p1.items[0].id, made.id);
+    assert.equal(p1.items[0].status, 'completed');
+
+    assert.equal((await api.delete(`${RUNS}/${made.id}?purge=true`)).status, 204);
+    const p2 = await page();
+    assert.equal(p2.total, p0.total, 'DELETE');
+    assert.equal(item(p2, made.id), undefined);
   });
 
   test('SIGTERM: exit 0, integrity ok', async () => {

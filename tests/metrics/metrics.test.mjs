@@ -8,7 +8,7 @@ import path from 'node:path';
 import { after, before, test } from 'node:test';
 import WebSocket from 'ws';
 
-import { makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
+import { makeTemp, ON_POSTGRES, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
 
 let dir, server;
 before(async () => {
@@ -102,4 +102,39 @@ test('deploy/prometheus/prometheus.yml is a valid scrape configuration of /metri
   const config = path.join(path.dirname(new URL(import.meta.url).pathname), '../../deploy/prometheus/prometheus.yml');
   const r = spawnSync('promtool', ['check', 'config', config], { encoding: 'utf8' });
   assert.equal(r.status, 0, `${r.stdout}${r.stderr}`);
+});
+
+// The run list's kept pages (server/list_page_cache.hpp): on SQLite the same page asked twice is
+// read from the store once, and a write in between makes the next one a store read again. The
+// PostgreSQL store has no list_version (db/store.hpp), so there every page is read.
+test('eelab_list_pages_total: a page asked again comes from the cache until the store changes', async () => {
+  const tag = `pages-${process.pid}-${Date.now()}`;
+  const r = await post('/api/v1/runs', { robot: 'rov', stop: { distance_m: 0.01 } });
+  assert.equal(r.status, 201);
+  const { id } = await r.json();
+  assert.equal((await waitFinished(id)).status, 'completed');
+  const patch = (body) => fetch(`${server.base}/api/v1/runs/${id}`, {
+    method: 'PATCH', headers: { 'content-type': 'application/json' }, body: JSON.stringify(body),
+  });
+  assert.equal((await patch({ tags: [tag] })).status, 200);
+  const count = async () => {
+    const m = await metrics();
+    return { cache: value(m, 'eelab_list_pages_total{source="cache"}'), store: value(m, 'eelab_list_pages_total{source="store"}') };
+  };
+  const list = async () => {
+    const res = await fetch(`${server.base}/api/v1/runs?tag=${tag}`);
+    assert.equal(res.status, 200);
+    return res.json();
+  };
+  const c0 = await count();
+  const first = await list();
+  const second = await list();
+  assert.deepEqual(second, first);
+  const c1 = await count();
+  assert.deepEqual([c1.store - c0.store, c1.cache - c0.cache], ON_POSTGRES ? [2, 0] : [1, 1],
+    'one read, one answer from the cache (SQLite); two reads (PostgreSQL)');
+  assert.equal((await patch({ note: 'changed' })).status, 200);
+  assert.equal((await list()).items[0].note, 'changed');
+  const c2 = await count();
+  assert.deepEqual([c2.store - c1.store, c2.cache - c1.cache], [1, 0], 'read from the store after the write');
 });

@@ -1,2 +1,2 @@
-eelab_test(server_test robot_registry_test.cpp router_test.cpp static_files_test.cpp auth_test.cpp server_config_test.cpp tls_context_test.cpp origin_check_test.cpp run_manager_test.cpp live_session_test.cpp sweep_results_test.cpp run_export_test.cpp run_summary_test.cpp metrics_test.cpp run_watch_test.cpp run_recorder_test.cpp)
+eelab_test(server_test robot_registry_test.cpp router_test.cpp static_files_test.cpp auth_test.cpp server_config_test.cpp tls_context_test.cpp origin_check_test.cpp run_manager_test.cpp live_session_test.cpp sweep_results_test.cpp run_export_test.cpp run_summary_test.cpp metrics_test.cpp run_watch_test.cpp run_recorder_test.cpp list_page_cache_test.cpp)
 target_link_libraries(server_test PRIVATE eelab_server)

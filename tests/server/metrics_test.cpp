@@ -43,6 +43,8 @@ TEST(Metrics, CountersByStatusAndClassAndTheSweepLabels) {
   m.count_response(201);
   m.count_response(404);
   m.count_response(503);
+  m.list_pages_cached = 7;
+  m.list_pages_read = 3;
   MetricsGauges g;
   g.queued = 3;
   g.workers = 2;
@@ -55,6 +57,8 @@ TEST(Metrics, CountersByStatusAndClassAndTheSweepLabels) {
   EXPECT_TRUE(has_line(out, "eelab_http_responses_total{code=\"2xx\"} 2"));
   EXPECT_TRUE(has_line(out, "eelab_http_responses_total{code=\"4xx\"} 1"));
   EXPECT_TRUE(has_line(out, "eelab_http_responses_total{code=\"5xx\"} 1"));
+  EXPECT_TRUE(has_line(out, "eelab_list_pages_total{source=\"cache\"} 7"));
+  EXPECT_TRUE(has_line(out, "eelab_list_pages_total{source=\"store\"} 3"));
   EXPECT_TRUE(has_line(out, "eelab_runs_queued 3"));
   EXPECT_TRUE(has_line(out, "eelab_workers 2"));
   EXPECT_TRUE(has_line(out, "eelab_sweeps_active 1"));

@@ -99,3 +99,18 @@ TEST(ServerConfig, HelpListsTheTlsOptions) {
   for (const char* option : {"--tls-cert FILE", "--tls-key FILE", "--insecure"})
     EXPECT_NE(help.find(option), std::string::npos) << option;
 }
+
+TEST(ServerConfig, ListCacheMegabytes) {
+  EXPECT_EQ(parse_server_config({}).list_cache_mb, 32);
+  EXPECT_EQ(parse_server_config({"--list-cache-mb", "0"}).list_cache_mb, 0);  // no pages kept
+  for (const char* bad : {"-1", "4097", "1.5", ""}) {
+    try {
+      parse_server_config({"--list-cache-mb", bad});
+      ADD_FAILURE() << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--list-cache-mb"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("0..4096"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_NE(std::string(kServeHelp).find("--list-cache-mb"), std::string::npos);
+}

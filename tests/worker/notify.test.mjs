@@ -116,4 +116,22 @@ describe('store events through LISTEN/NOTIFY: front ends hear of their workers',
     t.diagnostic(`both listen connections back ${Date.now() - t0} ms after pg_terminate_backend`);
     await runThroughWorker(t, 'after reconnecting');
   });
+
+  // Neither front end may keep a finished run's document or a list page that the other has
+  // changed since (server/run_service.cpp: no document cache on a shared store).
+  test('a finished run PATCHed, then DELETEd, on one front end reads so at once on the other', async () => {
+    const list = await (await fetch(`${b.base}/api/v1/runs?status=completed&limit=1`)).json();
+    assert.equal(list.items.length, 1, 'a completed run from the tests above');
+    const id = list.items[0].id;
+    const onB = async () => fetch(`${b.base}/api/v1/runs/${id}`);
+    assert.equal((await onB()).status, 200);
+    assert.equal((await onB()).status, 200);  // twice: a cache would hold it now
+    const patch = await fetch(`${a.base}/api/v1/runs/${id}`, { method: 'PATCH', headers: { 'content-type': 'application/json' }, body: JSON.stringify({ note: 'patched on A' }) });
+    assert.equal(patch.status, 200);
+    assert.equal((await (await onB()).json()).note, 'patched on A');
+    const page = await (await fetch(`${b.base}/api/v1/runs?status=completed&limit=1`)).json();
+    assert.equal(page.items[0].note, 'patched on A', 'the list page on B');
+    assert.equal((await fetch(`${a.base}/api/v1/runs/${id}?purge=true`, { method: 'DELETE' })).status, 204);
+    assert.equal((await onB()).status, 404);
+  });
 });

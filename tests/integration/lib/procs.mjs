@@ -328,6 +328,14 @@ export function integrityCheck(db) {
   return (r.stdout + r.stderr).trim();
 }
 
+// A write through the sqlite3 CLI: another process changing the server's database file.
+export function sqliteWrite(db, sql) {
+  if (ON_POSTGRES) throw new Error('sqliteWrite writes a SQLite file: skip this test on PostgreSQL (skipOnPostgres)');
+  const r = spawnSync('sqlite3', ['-cmd', '.timeout 5000', db, sql], { encoding: 'utf8' });
+  if (r.error) throw r.error;
+  if (r.status !== 0) throw new Error(`sqlite3 failed: ${r.stderr}`);
+}
+
 // A read-only query through the sqlite3 CLI, rows as objects (sqlite3 -json).
 export function sqliteJson(db, sql) {
   if (ON_POSTGRES) throw new Error('sqliteJson reads a SQLite file: skip this test on PostgreSQL (skipOnPostgres)');
