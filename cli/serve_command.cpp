@@ -1,4 +1,6 @@
 // `eelab serve`: the REST server on an embedded SQLite run store.
+#include <malloc.h>
+
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -65,6 +67,13 @@ int serve_command(const std::vector<std::string>& args) {
     return usage_error(e.what());
   }
   if (config.web_root.empty()) config.web_root = default_web_root();
+
+  // glibc gives a thread arena's free top back to the kernel once it is over M_TRIM_THRESHOLD
+  // (128 KiB at first). A list page's buffers (~35 KiB for 50 runs) then come back as new pages,
+  // faulted in again at the next request: a quarter of the server's CPU on an uncached list page
+  // (docs/benchmarks.md, issue 14 goal 5). 16 MiB of free memory per arena is kept instead,
+  // unless MALLOC_TRIM_THRESHOLD_ says otherwise.
+  if (!std::getenv("MALLOC_TRIM_THRESHOLD_")) mallopt(M_TRIM_THRESHOLD, 16 << 20);
 
   // Block the stop signals in every thread; the main thread waits for them with sigwait.
   sigset_t stop_signals;

@@ -20,7 +20,7 @@ std::optional<std::string> ListPageCache::find(const std::string& key, std::uint
   return it->second;
 }
 
-void ListPageCache::put(const std::string& key, std::uint64_t version, std::string body) {
+void ListPageCache::put(const std::string& key, std::uint64_t version, const std::string& body) {
   const std::size_t size = key.size() + body.size();
   if (size > max_bytes_) return;
   std::lock_guard lock(mutex_);
@@ -39,7 +39,7 @@ void ListPageCache::put(const std::string& key, std::uint64_t version, std::stri
     bytes_ = 0;
   }
   bytes_ += size;
-  pages_.emplace(key, std::move(body));
+  pages_.emplace(key, body);  // the one copy, made only when the page is kept
 }
 
 std::size_t ListPageCache::bytes() const {

@@ -25,7 +25,7 @@ class ListPageCache {
   std::optional<std::string> find(const std::string& key, std::uint64_t version) const;
   // Keeps `body` under (key, version) unless a newer version is kept already; a newer version
   // drops every older page. A body larger than the whole budget is not kept.
-  void put(const std::string& key, std::uint64_t version, std::string body);
+  void put(const std::string& key, std::uint64_t version, const std::string& body);
 
   std::size_t bytes() const;
   std::size_t entries() const;
