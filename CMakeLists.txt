@@ -19,7 +19,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(SQLite3 REQUIRED)
-# HTTPS/WSS of `eelab serve --tls-cert` (Debian's libssl-dev; shared, as libpq links it too).
+# HTTPS/WSS of `eelab serve --tls-cert` (Debian's libssl-dev; shared, as libpq links it too, in the
+# PostgreSQL module).
 find_package(OpenSSL 1.1.1 REQUIRED)
 include(cmake/static_deps.cmake)  # eelab::sundials, eelab::yaml_cpp, eelab::sqlite3, eelab::pagmo
 
@@ -126,12 +127,22 @@ target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep eelab_o
                       OpenSSL::SSL OpenSSL::Crypto)
 
 # db/: the result store (db/store.hpp) with its SQLite backend (sqlite3.h stays private to db/).
-add_library(eelab_db
+# eelab_db_common: what both backends share (position-independent: it is linked into eelab and
+# into the PostgreSQL module below as well).
+add_library(eelab_db_common STATIC
   db/errors.cpp
   db/records.cpp
   db/summary.cpp
   db/store_events.cpp
+  db/store_url.cpp
   db/run_query.cpp
+  db/internal/codec.cpp
+  db/internal/query_plan.cpp
+  db/internal/validation.cpp)
+set_target_properties(eelab_db_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(eelab_db_common PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(eelab_db_common PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
+add_library(eelab_db
   db/open_store.cpp
   db/sqlite_store.cpp
   db/sqlite_store_reads.cpp
@@ -140,20 +151,35 @@ add_library(eelab_db
   db/internal/sqlite_rows.cpp
   db/internal/sqlite_writer.cpp
   db/internal/store_lock.cpp
-  db/internal/codec.cpp
-  db/internal/query_plan.cpp
-  db/internal/schema.cpp
-  db/internal/validation.cpp)
-target_include_directories(eelab_db PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(eelab_db PUBLIC nlohmann_json::nlohmann_json Threads::Threads PRIVATE eelab::sqlite3)
-# The PostgreSQL backend (libpqxx 6.4 from Debian's libpqxx-dev has no CMake config: pkg-config).
+  db/internal/schema.cpp)
+target_link_libraries(eelab_db PUBLIC eelab_db_common PRIVATE eelab::sqlite3)
+# The PostgreSQL backend (libpqxx 6.4 from Debian's libpqxx-dev has no CMake config: pkg-config)
+# is a module, eelab-postgres.so next to eelab, that eelab_db loads only for a postgresql:// store
+# (db/internal/postgres_module.hpp): libpq's twenty-odd shared libraries are then no part of every
+# start. It carries its own copy of eelab_db_common and exports one symbol (hidden visibility,
+# --exclude-libs), so the executables export nothing. Built with eelab (a dependency).
 option(EELAB_POSTGRES "Build the PostgreSQL store backend (libpqxx)" ON)
 if(EELAB_POSTGRES)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(PQXX REQUIRED IMPORTED_TARGET libpqxx libpq)
-  target_sources(eelab_db PRIVATE db/postgres_store.cpp db/postgres_store_sweeps.cpp db/postgres_job_queue.cpp db/postgres_store_reads.cpp db/internal/postgres_pool.cpp db/internal/postgres_listener.cpp db/internal/postgres_rows.cpp
-    db/internal/postgres_schema.cpp)
-  target_link_libraries(eelab_db PRIVATE PkgConfig::PQXX)
+  set(EELAB_STORE_BUILD "${PROJECT_VERSION}+${EELAB_GIT_COMMIT}")  # module and loader must agree
+  add_library(eelab_postgres MODULE db/postgres_module.cpp db/postgres_store.cpp db/postgres_store_sweeps.cpp
+    db/postgres_job_queue.cpp db/postgres_store_reads.cpp db/internal/postgres_pool.cpp
+    db/internal/postgres_listener.cpp db/internal/postgres_rows.cpp db/internal/postgres_schema.cpp)
+  set_target_properties(eelab_postgres PROPERTIES OUTPUT_NAME eelab-postgres PREFIX ""
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR} CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_link_libraries(eelab_postgres PRIVATE eelab_db_common PkgConfig::PQXX)
+  target_compile_definitions(eelab_postgres PRIVATE EELAB_STORE_BUILD="${EELAB_STORE_BUILD}")
+  target_link_options(eelab_postgres PRIVATE "LINKER:--exclude-libs,ALL")
+  # Every symbol from its own libraries, checked at link time (not with the sanitizers, whose
+  # runtimes are linked into the executables only).
+  if(NOT EELAB_FUZZ AND NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    target_link_options(eelab_postgres PRIVATE "LINKER:--no-undefined")
+  endif()
+  target_sources(eelab_db PRIVATE db/internal/postgres_loader.cpp)
+  set_source_files_properties(db/internal/postgres_loader.cpp PROPERTIES
+    COMPILE_DEFINITIONS "EELAB_STORE_BUILD=\"${EELAB_STORE_BUILD}\"")
+  target_link_libraries(eelab_db PRIVATE ${CMAKE_DL_LIBS})
   target_compile_definitions(eelab_db PRIVATE EELAB_WITH_POSTGRES=1)
 endif()
 add_executable(eelab_db_seed db/tools/seed_runs.cpp)
@@ -169,6 +195,9 @@ target_link_libraries(eelab PRIVATE eelab_api eelab_server)
 target_compile_definitions(eelab PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_sources(eelab PRIVATE cli/sweep_command.cpp cli/cluster_sweep.cpp cli/paper_command.cpp cli/optimize_command.cpp)
 target_link_libraries(eelab PRIVATE eelab_sweep eelab_optimize)
+if(EELAB_POSTGRES)
+  add_dependencies(eelab eelab_postgres)  # scripts/build.sh and every target that runs eelab get the module
+endif()
 
 if(EELAB_BUILD_TESTS)
   enable_testing()

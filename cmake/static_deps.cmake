@@ -7,8 +7,10 @@
 # the same -dev packages as the shared libraries (libpagmo-dev, libboost-serialization-dev,
 # libsundials-dev, libyaml-cpp-dev, libsqlite3-dev), so no package is added.
 #
-# OpenSSL (CMakeLists.txt, find_package(OpenSSL)) stays shared: libpq5 loads libssl.so.3 anyway,
-# and a static copy would be a second OpenSSL in the process, patched only by relinking.
+# OpenSSL (CMakeLists.txt, find_package(OpenSSL)) stays shared: libpq5 (in the PostgreSQL module,
+# loaded for a postgresql:// store) loads libssl.so.3 too, and a static copy would be a second
+# OpenSSL in the process, patched only by relinking. libpqxx and libpq are no part of eelab's own
+# start: they are the module's (CMakeLists.txt, eelab_postgres).
 #
 # Defines eelab::sundials, eelab::yaml_cpp, eelab::sqlite3 and eelab::pagmo; with
 # -DEELAB_STATIC_DEPS=OFF they are the shared libraries.

@@ -29,6 +29,7 @@ const char* to_string(OpenError::Reason reason) {
     case OpenError::Reason::locked: return "locked";
     case OpenError::Reason::unsupported: return "unsupported";
     case OpenError::Reason::connect: return "connect";
+    case OpenError::Reason::module: return "module";
   }
   return "unknown";
 }

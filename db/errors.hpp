@@ -84,6 +84,8 @@ class OpenError : public StoreError {
     locked,            // another process has the store open (its lock file <path>.lock is held)
     unsupported,       // a PostgreSQL URL given to an eelab built without PostgreSQL
     connect,           // the PostgreSQL server cannot be reached or refuses the connection
+    module,            // the PostgreSQL module (eelab-postgres.so) is missing, cannot be loaded or
+                       // belongs to another build (db/internal/postgres_loader.hpp)
   };
   OpenError(Reason reason, std::string path, const std::string& detail);
   Reason reason() const { return reason_; }

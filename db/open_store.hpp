@@ -1,6 +1,7 @@
 #pragma once
 // `--db` (or EELAB_DB) to a store: "postgresql://…" or "postgres://…" opens the PostgreSQL
-// backend (when built with it), anything else is the path of a SQLite file.
+// backend (when built with it: the module eelab-postgres.so, loaded on the first such URL; see
+// db/internal/postgres_module.hpp), anything else is the path of a SQLite file.
 
 #include <memory>
 #include <string>

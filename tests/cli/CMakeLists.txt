@@ -2,3 +2,12 @@ eelab_test(cli_simulate_test simulate_command_test.cpp)
 target_link_libraries(cli_simulate_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_simulate_test PRIVATE EELAB_BINARY="$<TARGET_FILE:eelab>")
 add_dependencies(cli_simulate_test eelab)
+
+# The PostgreSQL module: eelab without libpq, the module loaded for a postgresql:// URL, the errors
+# of a missing or broken one (copies of the binary in a temporary directory).
+if(EELAB_POSTGRES)
+  eelab_test(cli_postgres_module_test postgres_module_test.cpp)
+  target_link_libraries(cli_postgres_module_test PRIVATE ${CMAKE_DL_LIBS})
+  target_compile_definitions(cli_postgres_module_test PRIVATE EELAB_BINARY="$<TARGET_FILE:eelab>")
+  add_dependencies(cli_postgres_module_test eelab)
+endif()

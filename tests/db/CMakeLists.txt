@@ -5,8 +5,14 @@ target_link_libraries(db_test PRIVATE eelab_db eelab::sqlite3)
 # The store contract through db::open_store and db::Store only, once per backend: SQLite always,
 # PostgreSQL when EELAB_TEST_PG_URL names a server (else those cases are skipped, saying so;
 # scripts/test-postgres.sh sets it).
+# The PostgreSQL half goes through the real module, built beside eelab (EELAB_POSTGRES_MODULE:
+# this program does not live next to it).
 eelab_test(db_store_contract_test store_contract_test.cpp)
 target_link_libraries(db_store_contract_test PRIVATE eelab_db)
+if(EELAB_POSTGRES)
+  target_compile_definitions(db_store_contract_test PRIVATE EELAB_POSTGRES_MODULE_FILE="$<TARGET_FILE:eelab_postgres>")
+  add_dependencies(db_store_contract_test eelab_postgres)
+endif()
 
 # Summary extraction against the real request/result documents of api/.
 eelab_test(db_contract_test contract_test.cpp)

@@ -93,6 +93,12 @@ std::string with_database(const std::string& url, const std::string& name) {
 
 // --- the fixture -------------------------------------------------------------------------------
 
+#ifdef EELAB_POSTGRES_MODULE_FILE
+// open_store loads the PostgreSQL module from beside the executable; this program is not eelab,
+// so it names the module of the build (build/eelab-postgres.so) unless the caller named one.
+[[maybe_unused]] const bool kModuleNamed = ::setenv("EELAB_POSTGRES_MODULE", EELAB_POSTGRES_MODULE_FILE, 0) == 0;
+#endif
+
 class StoreContract : public ::testing::TestWithParam<Backend> {
  protected:
   void SetUp() override {
