@@ -7,8 +7,9 @@
 #   - CMakeCache.txt: every file path (compiler, tools, libraries) and, for each <Pkg>_DIR, the
 #     CMake config files find_package() read there;
 #   - the compiler's dependency files (*.o.d, from -MD; or `ninja -t deps`): every header;
-#   - `ldd` of the eelab binary: its shared libraries (checked against EELAB_DEPS=runtime, the
-#     runtime image's list);
+#   - `ldd` of the eelab binary and of its PostgreSQL module (eelab-postgres.so, loaded for a
+#     postgresql:// store; required when the build has EELAB_POSTGRES=ON): their shared libraries
+#     (checked against EELAB_DEPS=runtime, the runtime image's list);
 #   - the tools the scripts run: git (CMake), sqlite3 and chromium (tests), wrk (load scripts), node, npm.
 # Each path goes through `dpkg -S` (its realpath when dpkg does not know the path itself: the
 # alternatives, /usr-merge). It fails, naming the package and the paths, when a package is not in
@@ -70,12 +71,23 @@ for t in git sqlite3 chromium wrk node npm; do
   fi
 done
 
-# The shared libraries of eelab (the runtime list).
+# The shared libraries of eelab and of its PostgreSQL module (the runtime list).
 : >"$tmp/libs"
+runtime_files=()
 if [ -x "$build/eelab" ]; then
-  ldd "$build/eelab" | awk '$2 == "=>" && $3 ~ /^\// { print $3 } $1 ~ /^\// { print $1 }' | sort -u |
-    while IFS= read -r f; do printf '%s\tldd eelab\n' "$f"; done >"$tmp/libs"
+  runtime_files+=("$build/eelab")
+  if [ -f "$build/eelab-postgres.so" ]; then
+    runtime_files+=("$build/eelab-postgres.so")
+  elif grep -q '^EELAB_POSTGRES:BOOL=ON$' "$cache"; then
+    echo "check-deps: $build/eelab-postgres.so is missing although EELAB_POSTGRES=ON (build the eelab target)" >&2
+    exit 2
+  fi
 fi
+for bin in "${runtime_files[@]}"; do
+  ldd "$bin" | awk '$2 == "=>" && $3 ~ /^\// { print $3 } $1 ~ /^\// { print $1 }' | sort -u |
+    while IFS= read -r f; do printf '%s\tldd %s\n' "$f" "${bin##*/}"; done >>"$tmp/libs"
+done
+sort -t$'\t' -u -k1,1 -o "$tmp/libs" "$tmp/libs"  # a library both need: once
 
 # --- path -> package (dpkg -S; realpath and the /usr-merge twin for paths dpkg does not list) ---
 dpkg_owner() {  # stdin: paths; stdout: path<TAB>"pkg1:arch, pkg2" for the paths dpkg knows
@@ -166,7 +178,7 @@ report() {  # report TITLE USED-FILE ALLOWED-FILE LIST-NAME; returns 1 when some
 rc=0
 report "build ($n_cache from CMakeCache.txt, $n_headers headers, tools)" "$tmp/used" "$tmp/allowed-build" "the build list" || rc=1
 if [ -s "$tmp/libs" ]; then
-  report "runtime (ldd $build/eelab)" "$tmp/libs" "$tmp/allowed-runtime" "runtime_pkgs (EELAB_DEPS=runtime)" || rc=1
+  report "runtime (ldd of ${runtime_files[*]})" "$tmp/libs" "$tmp/allowed-runtime" "runtime_pkgs (EELAB_DEPS=runtime)" || rc=1
 else
   echo "check-deps: note: no $build/eelab, the runtime list was not checked" >&2
 fi

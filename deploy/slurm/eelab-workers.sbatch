@@ -8,6 +8,8 @@
 #
 # The database URL comes from the environment (sbatch passes it on), never from this file. A task
 # killed or preempted mid-run is fine: the next worker re-queues its run once (docs/database.md).
+# $EELAB (default: eelab on PATH) needs its PostgreSQL module, eelab-postgres.so, in the binary's
+# directory on every node (a symbolic link to the binary is followed).
 #SBATCH --job-name=eelab-workers
 #SBATCH --cpus-per-task=1
 #SBATCH --output=eelab-worker-%A_%a.out
