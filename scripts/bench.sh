@@ -16,7 +16,9 @@
 #                               under callgrind), the run
 #                               benchmarks of this build and OLD_BUILD_DIR alternated (BM_SnakeRunLinks,
 #                               BENCH_AB_ROUNDS rounds, default 4), and `eelab paper` / `eelab sweep`
-#                               wall and CPU time at --jobs 1 and 2 alternated (BENCH_PAPER_ROUNDS, 2)
+#                               wall and CPU time at --jobs 1 and 2 alternated (BENCH_PAPER_ROUNDS, 2);
+#                               the start-up of `eelab --version` and of a 1 cm `eelab simulate`
+#                               (goal 2), the builds alternated (BENCH_STARTUP_PAIRS, 30)
 #
 # Environment: BENCH_REPS (default 5), BENCH_MIN_TIME (seconds per repetition, default: the
 # library's 0.5), BENCH_FILTER (regex passed as --benchmark_filter), BENCH_JOBS (default 2; the
@@ -136,6 +138,29 @@ PY
         --benchmark_report_aggregates_only=true 2>/dev/null | awk '/_median/ {print "    " $1, "wall", $2, "cpu", $4, $5}'
     done
   done
+  echo "== start-up (goal 2): eelab --version and a 1 cm snake run, the builds alternated run by run"
+  echo "   (BENCH_STARTUP_PAIRS rounds, default 30; medians, and the median of the ratios round by round)"
+  python3 - "${BENCH_STARTUP_PAIRS:-30}" "${bins[@]}" <<'PY'
+import os, resource, statistics, subprocess, sys, time
+rounds, builds = int(sys.argv[1]), sys.argv[2:]
+def once(cmd):
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN); t0 = time.perf_counter()
+    subprocess.run(cmd, stdout=subprocess.DEVNULL, check=True)
+    t1 = time.perf_counter(); r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return t1 - t0, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+for name, args in (("--version", ["--version"]),
+                   ("simulate 1 cm", ["simulate", "--preset", "snake", "--set", "stop.distance_m=0.01"])):
+    wall = {b: [] for b in builds}; cpu = {b: [] for b in builds}
+    for b in builds: once([b + "/eelab"] + args)  # warm-up
+    for _ in range(rounds):
+        for b in builds:
+            w, c = once([b + "/eelab"] + args); wall[b].append(w); cpu[b].append(c)
+    for b in builds:
+        print(f"  {name:<14} {b}: wall {statistics.median(wall[b]) * 1e3:6.1f} ms, cpu {statistics.median(cpu[b]) * 1e3:6.1f} ms")
+    if len(builds) == 2:
+        ratios = [n / o for o, n in zip(wall[builds[0]], wall[builds[1]])]
+        print(f"  {name:<14} new/old wall, median of {rounds} rounds: {statistics.median(ratios):.2f} (load {os.getloadavg()[0]:.1f})")
+PY
   echo "== eelab paper (479 runs) and eelab sweep (54 snake runs) at --jobs 1 and 2, alternated"
   tmp="$(mktemp -d)"
   for r in $(seq "${BENCH_PAPER_ROUNDS:-2}"); do
