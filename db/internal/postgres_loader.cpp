@@ -53,8 +53,9 @@ const PostgresModule& postgres_module(const std::string& shown_target) {
   void* sym = dlsym(handle, kPostgresModuleEntry);
   if (!sym) {
     const char* err = dlerror();
+    const std::string reason = err ? err : kPostgresModuleEntry;  // dlclose frees dlerror's text
     dlclose(handle);
-    throw fail(std::string("is not an eelab PostgreSQL module: ") + (err ? err : kPostgresModuleEntry));
+    throw fail("is not an eelab PostgreSQL module: " + reason);
   }
   const PostgresModule* module = reinterpret_cast<PostgresModuleEntry>(sym)();
   if (std::string_view(module->build) != EELAB_STORE_BUILD) {

@@ -3,6 +3,7 @@
 // and says which file it looked for, and why it could not load it, when the module is missing or
 // broken. Runs the real binary (EELAB_BINARY) and copies of it in a temporary directory.
 #include <dlfcn.h>
+#include <gnu/libc-version.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -106,9 +107,10 @@ TEST_F(PostgresModule, AFileThatIsNoModuleIsRefusedWithTheLoadersReason) {
 }
 
 TEST_F(PostgresModule, ASharedObjectWithoutTheEntryPointIsRefused) {
-  // The C library (found from one of its functions) loads, but is not an eelab module.
+  // The C library (found from one of its functions) loads, but is not an eelab module. The
+  // function is one the sanitizers do not intercept (with an interceptor, dladdr names the test).
   Dl_info libc{};
-  ASSERT_NE(::dladdr(reinterpret_cast<void*>(&std::fputs), &libc), 0);
+  ASSERT_NE(::dladdr(reinterpret_cast<void*>(&::gnu_get_libc_version), &libc), 0);
   ASSERT_NE(libc.dli_fname, nullptr);
   const auto o = run(EELAB_BINARY, std::string("worker --db '") + kRefusedUrl + "'",
                      "EELAB_POSTGRES_MODULE=" + std::string(libc.dli_fname));
