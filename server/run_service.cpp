@@ -241,7 +241,8 @@ HttpResponse RunService::list(HttpRequest& req) {
   HttpResponse resp;
   // A page is kept while the store has not changed (server/list_page_cache.hpp); the version is
   // taken before the page is read.
-  const std::optional<std::uint64_t> version = store_.list_version();
+  const std::optional<std::uint64_t> version =
+      config_.list_cache_mb > 0 ? store_.list_version() : std::optional<std::uint64_t>();
   const std::string key = version ? ListPageCache::key_of(req.query) : std::string();
   if (version) {
     if (auto body = pages_.find(key, *version)) {
