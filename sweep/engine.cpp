@@ -6,6 +6,9 @@
 #include <exception>
 #include <mutex>
 #include <thread>
+#include <utility>
+
+#include "sim/robot_registry.hpp"
 
 namespace eelab::sweep {
 
@@ -44,6 +47,26 @@ Row run_point(const Point& point, const Runner& runner, const std::atomic<bool>*
   return row;
 }
 
+// The one cost of a run known before it runs is its model's size (a 20-link snake's evaluations
+// cost several times a 5-link one's). With the longest runs last, one core finishes them alone
+// while the others idle (docs/benchmarks.md, issue 14 goal 4: an 81-run snake sweep at --jobs 2
+// took 4.25 s in grid order, against 3.35 s of work per core).
+void start_larger_models_first(std::vector<const Point*>& todo) {
+  auto size_of = [](const Point* p) {
+    if (!p->spec) return -1;  // invalid: no model, no time
+    try {
+      return robot_type(p->spec->robot).make_system(*p->spec)->state_size();
+    } catch (...) {
+      return 0;  // the run itself will say what is wrong
+    }
+  };
+  std::vector<std::pair<int, const Point*>> sized;
+  sized.reserve(todo.size());
+  for (const Point* p : todo) sized.emplace_back(size_of(p), p);
+  std::stable_sort(sized.begin(), sized.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = sized[i].second;
+}
+
 SweepSummary run_sweep(const std::vector<Point>& points, const SweepOptions& options) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -59,6 +82,7 @@ SweepSummary run_sweep(const std::vector<Point>& points, const SweepOptions& opt
   unsigned jobs = options.jobs ? options.jobs : std::max(1u, std::thread::hardware_concurrency());
   jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, std::max<std::size_t>(todo.size(), 1)));
   summary.jobs = jobs;
+  if (jobs > 1) start_larger_models_first(todo);
 
   std::mutex mutex;
   std::condition_variable wake;

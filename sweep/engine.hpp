@@ -77,4 +77,8 @@ SweepSummary run_sweep(const std::vector<Point>& points, const SweepOptions& opt
 // One point, on the calling thread (what a worker does).
 Row run_point(const Point& point, const Runner& runner, const std::atomic<bool>* cancel);
 
+// The order in which the workers of run_sweep take the points when there are two or more: the
+// largest models (state size) first, in grid order within a size, invalid points last.
+void start_larger_models_first(std::vector<const Point*>& todo);
+
 }  // namespace eelab::sweep

@@ -359,3 +359,42 @@ TEST(Engine, ResumeFromAPartlyWrittenFileRunsOnlyTheRest) {
   EXPECT_EQ(std::set<std::string>(ex.done.begin(), ex.done.end()), want);
   fs::remove(file);
 }
+
+// The order the workers take points in (sweep/engine.hpp): larger models first, grid order
+// within a size, invalid points last. Only the order of the state sizes is assumed here (more
+// links, more states), not their values.
+TEST(Engine, WorkersStartTheLargerModelsFirst) {
+  auto points = snake_points({"links=5,20,10", "gait.alpha_deg=10,20"});
+  points.push_back(make_point(points.size(), {}, json{{"robot", "snake"}, {"snake", {{"links", 1}}}}));  // invalid
+  ASSERT_FALSE(points.back().spec);
+  std::vector<const Point*> todo;
+  for (const Point& p : points) todo.push_back(&p);
+  start_larger_models_first(todo);
+  std::vector<std::pair<int, double>> order;  // (links, α) as taken
+  for (const Point* p : todo)
+    if (p->spec) order.emplace_back(p->spec->snake.params.links, p->spec->snake.gait.alpha_deg);
+  const std::vector<std::pair<int, double>> want = {{20, 10}, {20, 20}, {10, 10}, {10, 20}, {5, 10}, {5, 20}};
+  EXPECT_EQ(order, want);
+  EXPECT_EQ(todo.back(), &points.back()) << "the invalid point last";
+}
+
+// And run_sweep takes them in that order: with two workers and a runner that records each start,
+// every 20-link run starts before any 5-link one (the runs take 20 ms, so a worker cannot race
+// ahead by more than the point it holds).
+TEST(Engine, ParallelSweepStartsLargerModelsFirst) {
+  const auto points = snake_points({"links=5,20", "gait.alpha_deg=10,20,30"});
+  std::mutex m;
+  std::vector<int> started;
+  SweepOptions opt;
+  opt.jobs = 2;
+  opt.runner = [&](const RunSpec& s, const RunHooks&) {
+    {
+      std::lock_guard lock(m);
+      started.push_back(s.snake.params.links);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return fake(s);
+  };
+  EXPECT_EQ(run_sweep(points, opt).done, 6u);
+  EXPECT_EQ(started, (std::vector<int>{20, 20, 20, 5, 5, 5}));
+}
