@@ -51,7 +51,8 @@ class SnakeModel {
 
   const SnakeParams& params() const { return params_; }
   int links() const { return n_; }
-  int state_size() const { return 2 * n_ + 4; }
+  int state_size() const { return state_size_of(n_); }
+  static constexpr int state_size_of(int links) { return 2 * links + 4; }  // [θ (n); p (2); θ̇; ṗ]
 
   // Accelerations [θ̈ (n); p̈ (2)] for the state x and joint torques u (closed form).
   void accelerations(const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u,

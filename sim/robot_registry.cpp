@@ -8,12 +8,14 @@
 namespace eelab {
 
 const std::vector<RobotType>& robot_types() {
-  // One line per robot type: its kind, its name and its system.
+  // One entry per robot type: its kind, its name, its system and that system's state size.
   static const std::vector<RobotType> types = {
       {RobotKind::snake, "snake",
-       [](const RunSpec& s) -> std::unique_ptr<RobotSystem> { return std::make_unique<SnakeSystem>(s.snake); }},
+       [](const RunSpec& s) -> std::unique_ptr<RobotSystem> { return std::make_unique<SnakeSystem>(s.snake); },
+       [](const RunSpec& s) { return SnakeModel::state_size_of(s.snake.params.links); }},
       {RobotKind::rov, "rov",
-       [](const RunSpec& s) -> std::unique_ptr<RobotSystem> { return std::make_unique<RovSystem>(s.rov); }},
+       [](const RunSpec& s) -> std::unique_ptr<RobotSystem> { return std::make_unique<RovSystem>(s.rov); },
+       [](const RunSpec&) { return RovModel::kStateSize; }},
   };
   return types;
 }

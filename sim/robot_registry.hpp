@@ -17,6 +17,7 @@ struct RobotType {
   RobotKind kind;
   const char* name;                                                  // "snake", "rov"
   std::unique_ptr<RobotSystem> (*make_system)(const RunSpec& spec);  // from the spec's section of this robot
+  int (*state_size)(const RunSpec& spec);  // make_system(spec)->state_size() without building it
 };
 
 // Every robot type, in registration order (the first is the default robot of a request).

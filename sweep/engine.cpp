@@ -52,17 +52,9 @@ Row run_point(const Point& point, const Runner& runner, const std::atomic<bool>*
 // while the others idle (docs/benchmarks.md, issue 14 goal 4: an 81-run snake sweep at --jobs 2
 // took 4.25 s in grid order, against 3.35 s of work per core).
 void start_larger_models_first(std::vector<const Point*>& todo) {
-  auto size_of = [](const Point* p) {
-    if (!p->spec) return -1;  // invalid: no model, no time
-    try {
-      return robot_type(p->spec->robot).make_system(*p->spec)->state_size();
-    } catch (...) {
-      return 0;  // the run itself will say what is wrong
-    }
-  };
-  std::vector<std::pair<int, const Point*>> sized;
+  std::vector<std::pair<int, const Point*>> sized;  // an invalid point has no model and takes no time: -1
   sized.reserve(todo.size());
-  for (const Point* p : todo) sized.emplace_back(size_of(p), p);
+  for (const Point* p : todo) sized.emplace_back(p->spec ? robot_type(p->spec->robot).state_size(*p->spec) : -1, p);
   std::stable_sort(sized.begin(), sized.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = sized[i].second;
 }

@@ -99,6 +99,23 @@ TEST(RobotRegistry, EveryRobotKindHasOneTypeAndOneDescriptorUnderOneName) {
   EXPECT_EQ(api::find_robot("submarine"), nullptr);
 }
 
+// Each type's state_size (the sweep engine's order) is its system's, without building it: the
+// presets, and the snake at the ends of its range of links.
+TEST(RobotRegistry, StateSizeIsTheSystems) {
+  for (const api::RobotDescriptor* robot : api::robots()) {
+    SCOPED_TRACE(robot->name());
+    const RunSpec spec = api::parse_run_request(robot->preset());
+    const RobotType& type = robot_type(spec.robot);
+    EXPECT_EQ(type.state_size(spec), type.make_system(spec)->state_size());
+  }
+  for (int links : {2, 10, 200}) {
+    RunSpec spec = api::parse_run_request(api::find_robot("snake")->preset());
+    spec.snake.params.links = links;
+    const RobotType& type = robot_type(RobotKind::snake);
+    EXPECT_EQ(type.state_size(spec), type.make_system(spec)->state_size()) << links << " links";
+  }
+}
+
 // Each robot: parse → simulate (a live session) → stream → store → summary.
 TEST(RobotRegistry, EachRobotEndToEnd) {
   TempDir dir;
