@@ -1,6 +1,7 @@
 #include "sim/cvodes_integrator.hpp"
 
 #include "sim/cvodes_dense_lu.hpp"
+#include "sim/dense_lu.hpp"
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
@@ -27,48 +28,6 @@ struct DenseLuContent {
 };
 
 DenseLuContent* dense_lu(SUNLinearSolver S) { return static_cast<DenseLuContent*>(S->content); }
-
-// In place, column-major, right-looking; returns 0 or k+1 for a zero pivot in column k (denseGETRF).
-sunindextype dense_lu_factor(double* a, sunindextype n, sunindextype* piv) {
-  for (sunindextype k = 0; k < n; ++k) {
-    double* ck = a + k * n;
-    sunindextype p = k;
-    double best = std::abs(ck[k]);
-    for (sunindextype i = k + 1; i < n; ++i)
-      if (std::abs(ck[i]) > best) best = std::abs(ck[i]), p = i;
-    piv[k] = p;
-    if (ck[p] == 0.0) return k + 1;
-    if (p != k)
-      for (sunindextype j = 0; j < n; ++j) std::swap(a[j * n + k], a[j * n + p]);
-    const double inv = 1.0 / ck[k];
-    for (sunindextype i = k + 1; i < n; ++i) ck[i] *= inv;
-    for (sunindextype j = k + 1; j < n; ++j) {
-      double* cj = a + j * n;
-      const double f = cj[k];
-      if (f != 0.0)
-        for (sunindextype i = k + 1; i < n; ++i) cj[i] -= f * ck[i];
-    }
-  }
-  return 0;
-}
-
-// x ← A⁻¹ x with the factors above (denseGETRS).
-void dense_lu_solve(const double* a, sunindextype n, const sunindextype* piv, double* x) {
-  for (sunindextype k = 0; k < n; ++k)
-    if (piv[k] != k) std::swap(x[k], x[piv[k]]);
-  for (sunindextype k = 0; k + 1 < n; ++k) {  // unit lower triangle, column oriented
-    const double* ck = a + k * n;
-    const double xk = x[k];
-    for (sunindextype i = k + 1; i < n; ++i) x[i] -= ck[i] * xk;
-  }
-  for (sunindextype k = n - 1; k > 0; --k) {  // upper triangle, column oriented
-    const double* ck = a + k * n;
-    x[k] /= ck[k];
-    const double xk = x[k];
-    for (sunindextype i = 0; i < k; ++i) x[i] -= ck[i] * xk;
-  }
-  x[0] /= a[0];
-}
 
 }  // namespace
 
