@@ -60,6 +60,7 @@ add_library(eelab_sim
   sim/integrator.cpp
   sim/cvodes_integrator.cpp
   sim/odeint_integrator.cpp
+  sim/radau_integrator.cpp
   sim/snake_system.cpp
   sim/rov_system.cpp
   sim/robot_registry.cpp

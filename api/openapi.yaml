@@ -785,7 +785,7 @@ components:
       name: solver_method
       in: query
       required: false
-      schema: {type: string, enum: [bdf, adams, rk45]}
+      schema: {type: string, enum: [bdf, adams, rk45, radau]}
     sweep_id:
       name: sweep_id
       in: query
@@ -1173,7 +1173,7 @@ components:
           type: object
           additionalProperties: false
           properties:
-            method: {type: string, enum: [bdf, adams, rk45], default: bdf}
+            method: {type: string, enum: [bdf, adams, rk45, radau], default: bdf, description: "bdf: CVODES BDF (stiff); adams: CVODES Adams; rk45: Dormand-Prince (Boost.Odeint); radau: Radau IIA of order 5 (stiff; the fastest for the snake at tight tolerances)"}
             rtol: {type: number, minimum: 1.0e-14, exclusiveMaximum: 1, default: 1.0e-8}
             atol: {type: number, minimum: 1.0e-16, maximum: 1, default: 1.0e-8}
             max_step_s: {type: number, minimum: 0, maximum: 1000000, default: 0}

@@ -28,6 +28,7 @@ DistanceMetric metric_from(const std::string& s) {
 SolverMethod method_from(const std::string& s) {
   if (s == "adams") return SolverMethod::adams;
   if (s == "rk45") return SolverMethod::rk45;
+  if (s == "radau") return SolverMethod::radau;
   return SolverMethod::bdf;
 }
 
@@ -83,7 +84,7 @@ RunSpec parse_run_request(const json& request) {
   }
   {
     FieldReader r(top.object("solver"), "solver", errors);
-    spec.solver.method = method_from(r.choice("method", "bdf", {"bdf", "adams", "rk45"}));
+    spec.solver.method = method_from(r.choice("method", "bdf", {"bdf", "adams", "rk45", "radau"}));
     spec.solver.rtol = r.number("rtol", 1e-8, {1e-14, 1, false, true});
     spec.solver.atol = r.number("atol", 1e-8, {1e-16, 1});
     spec.solver.max_step_s = r.number("max_step_s", 0.0, {0, 1e6});

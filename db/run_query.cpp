@@ -66,8 +66,8 @@ RunQuery parse_run_query(const std::vector<std::pair<std::string, std::string>>&
         throw QueryError(name, value, "one of \"lateral\" \"eel\" \"custom\"");
       q.pattern = value;
     } else if (name == "solver_method") {
-      if (value != "bdf" && value != "adams" && value != "rk45")
-        throw QueryError(name, value, "one of \"bdf\" \"adams\" \"rk45\"");
+      if (value != "bdf" && value != "adams" && value != "rk45" && value != "radau")
+        throw QueryError(name, value, "one of \"bdf\" \"adams\" \"rk45\" \"radau\"");
       q.solver_method = value;
     } else if (name == "sweep_id") q.sweep_id = value;
     else if (name == "tag") q.tag = value;

@@ -28,7 +28,7 @@ struct RunQuery {
   std::optional<std::string> status;  // a RunState name
   std::optional<std::int64_t> links;
   std::optional<std::string> pattern;        // "lateral" | "eel" | "custom"
-  std::optional<std::string> solver_method;  // "bdf" | "adams" | "rk45"
+  std::optional<std::string> solver_method;  // "bdf" | "adams" | "rk45" | "radau"
   std::optional<std::string> sweep_id;
   std::optional<std::string> tag;  // runs that carry exactly this tag
   // Case-insensitive (ASCII) substring of the note or of any tag.

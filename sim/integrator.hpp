@@ -11,7 +11,7 @@
 
 namespace eelab {
 
-enum class SolverMethod { bdf, adams, rk45 };
+enum class SolverMethod { bdf, adams, rk45, radau };
 
 struct SolverSettings {
   SolverMethod method = SolverMethod::bdf;

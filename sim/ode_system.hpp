@@ -14,6 +14,10 @@ class OdeSystem {
   virtual int quadrature_size() const = 0;
   virtual bool rhs(double t, const double* x, double* xdot) = 0;
   virtual bool quadrature_rhs(double t, const double* x, double* qdot) = 0;
+  // m > 0 declares a second-order structure: x = [q; v] with q and v of size m (state_size = 2m)
+  // and the first m components of f exactly v (q̇ = v), so ∂f/∂x = [[0, I], [∂a/∂q, ∂a/∂v]].
+  // Integrators may exploit it (radau solves its Newton systems in m unknowns instead of 2m).
+  virtual int second_order_size() const { return 0; }
 };
 
 }  // namespace eelab

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 
 namespace eelab {
 
@@ -10,9 +12,8 @@ SnakeSystem::SnakeSystem(const SnakeSpec& spec)
       ws_(spec.params.links), articulated_(spec.params), aws_(spec.params.links),
       use_articulated_(spec.params.links >= SnakeArticulated::kFasterFromLinks) {
   const int j = spec.params.links - 1;
-  phi_ref_.resize(j);
-  phid_ref_.resize(j);
-  phidd_ref_.resize(j);
+  ref_.resize(j, 3 * kRefTimes);
+  forget_references();
   phi_.resize(j);
   phid_.resize(j);
   u_.resize(j);
@@ -22,10 +23,22 @@ SnakeSystem::SnakeSystem(const SnakeSpec& spec)
 
 const Eigen::VectorXd& SnakeSystem::control(double t, const double* x) {
   const Eigen::Map<const Eigen::VectorXd> xs(x, model_.state_size());
-  gait_.reference(t, phi_ref_, phid_ref_, phidd_ref_);
+  int k = 0;
+  while (k < kRefTimes && ref_t_[k] != t) ++k;
+  if (k == kRefTimes) {
+    k = ref_next_;
+    ref_next_ = (ref_next_ + 1) % kRefTimes;
+    gait_.reference(t, ref_.col(3 * k), ref_.col(3 * k + 1), ref_.col(3 * k + 2));
+    ref_t_[k] = t;
+  }
   model_.joints(xs, phi_, phid_);
-  u_ = phidd_ref_ + kp_ * (phi_ref_ - phi_) + kd_ * (phid_ref_ - phid_);
+  u_ = ref_.col(3 * k + 2) + kp_ * (ref_.col(3 * k) - phi_) + kd_ * (ref_.col(3 * k + 1) - phid_);
   return u_;
+}
+
+void SnakeSystem::forget_references() {
+  std::fill(std::begin(ref_t_), std::end(ref_t_), std::numeric_limits<double>::quiet_NaN());
+  ref_next_ = 0;
 }
 
 double SnakeSystem::accelerations_and_fluid_power(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -149,7 +162,10 @@ EnergyAudit SnakeSystem::audit(const double* x0, const double* x1, const double*
 }
 
 void SnakeSystem::apply(double t, const InputEvent& event) {
-  if (event.gait) gait_.change(t, event.gait->to_params(), event.blend_s);
+  if (event.gait) {
+    gait_.change(t, event.gait->to_params(), event.blend_s);
+    forget_references();
+  }
 }
 
 }  // namespace eelab

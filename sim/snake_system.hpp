@@ -35,6 +35,8 @@ class SnakeSystem final : public RobotSystem {
   int quadrature_size() const override { return kBreakdown + model_.links() - 1; }
   bool rhs(double t, const double* x, double* xdot) override;
   bool quadrature_rhs(double t, const double* x, double* qdot) override;
+  // x = [θ, p; θ̇, ṗ] and rhs copies the second half into the first (snake_system.cpp).
+  int second_order_size() const override { return model_.links() + 2; }
 
   void initial_state(double* x) const override;
   double mass_kg() const override { return model_.params().total_mass(); }
@@ -64,7 +66,16 @@ class SnakeSystem final : public RobotSystem {
   bool use_articulated_;
   // Accelerations for (x, u_) into acc and the fluid power, from whichever formulation is used.
   double accelerations_and_fluid_power(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> acc);
-  Eigen::VectorXd phi_ref_, phid_ref_, phidd_ref_, phi_, phid_, u_, acc_, xcache_;
+  Eigen::VectorXd phi_, phid_, u_, acc_, xcache_;
+  // The gait reference φ*, φ̇*, φ̈* (columns 3k, 3k+1, 3k+2) at the last kRefTimes times asked
+  // for: the Newton iterations and difference-quotient Jacobians of bdf and radau evaluate many
+  // states at the same few times, and the reference costs one sincos a joint. Exact (the same
+  // values); forgotten when the gait changes.
+  static constexpr int kRefTimes = 4;
+  Eigen::MatrixXd ref_;
+  double ref_t_[kRefTimes];
+  int ref_next_ = 0;
+  void forget_references();
   // The accelerations' by-product, the fluid power, of the last (t, x) they were evaluated at
   // (by rhs or by quadrature_rhs): a quadrature at the same (t, x) reuses it (always with rk45;
   // CVODES evaluates the quadratures at the corrected state, which no rhs call has seen).

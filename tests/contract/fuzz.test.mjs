@@ -343,7 +343,7 @@ describe('fuzzing the REST API with invalid input', () => {
   test(`GET ${RUNS}: a pattern or solver_method outside its set is a 422`, { timeout: 60000 }, async () => {
     const word = fc.stringMatching(/^[a-z_]{1,12}$/);
     await fc.assert(fc.asyncProperty(fc.constantFrom('pattern', 'solver_method'), word, async (k, v) => {
-      fc.pre(!['lateral', 'eel', 'custom', 'bdf', 'adams', 'rk45'].includes(v));
+      fc.pre(!['lateral', 'eel', 'custom', 'bdf', 'adams', 'rk45', 'radau'].includes(v));
       const target = `${RUNS}?${k}=${v}`;
       assert.ok(validator.requestErrors({ method: 'GET', target }).length > 0, `the spec accepts ${target}`);
       const res = await request(server.base, 'GET', target);

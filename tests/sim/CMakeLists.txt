@@ -1,6 +1,7 @@
 # Unit tests of sim/ (integrators, robot systems, run driver): one file per source concept.
 eelab_test(sim_test
   integrator_test.cpp
+  radau_integrator_test.cpp
   snake_system_test.cpp
   rov_system_test.cpp
   simulate_test.cpp
@@ -17,4 +18,6 @@ target_link_libraries(sim_test PRIVATE eelab_sim)
 if(NOT CMAKE_CXX_FLAGS MATCHES "-fsanitize=")
   eelab_test(sim_rhs_allocation_test rhs_allocation_test.cpp)
   target_link_libraries(sim_rhs_allocation_test PRIVATE eelab_sim)
+  eelab_test(sim_radau_allocation_test radau_allocation_test.cpp)
+  target_link_libraries(sim_radau_allocation_test PRIVATE eelab_sim)
 endif()

@@ -113,7 +113,8 @@ TEST_P(DenseMaximaMethod, RunEndingBeforeTheMaximumKeepsTheSpeedAtTheEnd) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, DenseMaximaMethod,
-                         ::testing::Values(SolverMethod::bdf, SolverMethod::adams, SolverMethod::rk45),
+                         ::testing::Values(SolverMethod::bdf, SolverMethod::adams, SolverMethod::rk45,
+                                           SolverMethod::radau),
                          [](const ::testing::TestParamInfo<SolverMethod>& i) { return to_string(i.param); });
 
 }  // namespace

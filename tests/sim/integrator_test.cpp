@@ -1,4 +1,4 @@
-// Tests of sim/integrator (CVODES bdf/adams, Boost.Odeint rk45) on problems with analytic solutions:
+// Tests of sim/integrator (CVODES bdf/adams, Boost.Odeint rk45, radau) on problems with analytic solutions:
 // a harmonic oscillator with two quadratures, a stiff linear relaxation, and a system whose
 // right-hand side fails. Integrators know nothing of physics, so neither do these tests.
 
@@ -167,7 +167,7 @@ TEST_P(IntegratorMethod, StopTimeIsCoveredByTheLastStep) {
   const double x0[2] = {1.0, 0.0}, q0[2] = {0.0, 0.0};
   integ->reset(0.0, x0, q0);
   const double t_stop = 2.345;
-  const bool cvodes = GetParam() != SolverMethod::rk45;
+  const bool cvodes = GetParam() != SolverMethod::rk45;  // and radau: it ends on t_stop too
   while (integ->t() < t_stop) {
     ASSERT_TRUE(integ->step(t_stop));
     if (cvodes) {
@@ -248,7 +248,8 @@ TEST_P(IntegratorMethod, FailingRightHandSideIsReported) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Sim, IntegratorMethod,
-                         ::testing::Values(SolverMethod::bdf, SolverMethod::adams, SolverMethod::rk45),
+                         ::testing::Values(SolverMethod::bdf, SolverMethod::adams, SolverMethod::rk45,
+                                           SolverMethod::radau),
                          [](const ::testing::TestParamInfo<SolverMethod>& i) {
                            return std::string(to_string(i.param));
                          });
@@ -278,6 +279,7 @@ TEST(Integrator, MethodNames) {
   EXPECT_STREQ(to_string(SolverMethod::bdf), "bdf");
   EXPECT_STREQ(to_string(SolverMethod::adams), "adams");
   EXPECT_STREQ(to_string(SolverMethod::rk45), "rk45");
+  EXPECT_STREQ(to_string(SolverMethod::radau), "radau");
 }
 
 TEST(DenseLuSolver, GivesExactlyTheResultsOfSundialsDense) {

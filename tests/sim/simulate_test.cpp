@@ -242,7 +242,8 @@ TEST_P(DriverMethod, CancellationGivesStatusCancelled) {
   EXPECT_EQ(r0.energy_j, 0.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Sim, DriverMethod, ::testing::Values(SolverMethod::bdf, SolverMethod::rk45), method_name);
+INSTANTIATE_TEST_SUITE_P(Sim, DriverMethod,
+                         ::testing::Values(SolverMethod::bdf, SolverMethod::rk45, SolverMethod::radau), method_name);
 
 class StopMetric : public ::testing::TestWithParam<DistanceMetric> {};
 
