@@ -84,7 +84,7 @@ TEST_F(PaperQuick, WritesTheReportAndCsvsFromThisRun) {
   EXPECT_EQ(rows("snake_eel.csv").size(), 36u);
 
   // The report's structure.
-  for (const char* s : {"> **Quick mode**", "## Run", "| eelab version | 0.", "| solver | bdf", "| wall time |",
+  for (const char* s : {"> **Quick mode**", "## Run", "| eelab version | 0.", "| solver | radau", "| wall time |",
                         "## ROV (Fig. 2, sect. 5.3)", "### Against the paper's printed values", "paper/physical factor",
                         "### Fine grid", "## Snake robot (Figs. 3-6, Tables 2-3)", "**The grids are inferred",
                         "### Table 2 — lateral undulation", "### Table 3 — eel-like motion",
