@@ -18,7 +18,9 @@
 #                               BENCH_AB_ROUNDS rounds, default 4), and `eelab paper` / `eelab sweep`
 #                               wall and CPU time at --jobs 1 and 2 alternated (BENCH_PAPER_ROUNDS, 2);
 #                               the start-up of `eelab --version` and of a 1 cm `eelab simulate`
-#                               (goal 2), the builds alternated (BENCH_STARTUP_PAIRS, 30)
+#                               (goal 2), the builds alternated (BENCH_STARTUP_PAIRS, 30); and
+#                               scripts/bench-radau.sh: the run with solver radau against OLD's
+#                               bdf, and eelab paper (goals 1 and 4 since radau)
 #
 # Environment: BENCH_REPS (default 5), BENCH_MIN_TIME (seconds per repetition, default: the
 # library's 0.5), BENCH_FILTER (regex passed as --benchmark_filter), BENCH_JOBS (default 2; the
@@ -42,7 +44,7 @@ for arg in "$@"; do
     --no-build) do_build=0 ;;
     --report) report_only=1; do_build=0 ;;
     --issue14) issue14=1 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,/^set -euo/p' "$0" | sed '$d'; exit 0 ;;
     *) if [[ $issue14 == 1 && -z "$old_build" && -d "$arg" ]]; then old_build="$arg"; else
          echo "unknown argument: $arg" >&2; exit 2; fi ;;
   esac
@@ -174,6 +176,12 @@ PY
     done
   done
   rm -rf "$tmp"
+  echo "== goal 1 with radau, and eelab paper with radau (scripts/bench-radau.sh; needs farm-bench)"
+  if command -v farm-bench >/dev/null; then
+    "$root/scripts/bench-radau.sh" "$build/eelab" "${old_build:+$old_build/eelab}"
+  else
+    echo "  skipped: farm-bench is not on PATH"
+  fi
   exit 0
 fi
 flags=(--benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true)
