@@ -1173,7 +1173,7 @@ components:
           type: object
           additionalProperties: false
           properties:
-            method: {type: string, enum: [bdf, adams, rk45, radau], default: bdf, description: "bdf: CVODES BDF (stiff); adams: CVODES Adams; rk45: Dormand-Prince (Boost.Odeint); radau: Radau IIA of order 5 (stiff; the fastest for the snake at tight tolerances)"}
+            method: {type: string, enum: [bdf, adams, rk45, radau], default: radau, description: "radau: Radau IIA of order 5 (stiff; the default: the fastest and most accurate for the snake at tight tolerances); bdf: CVODES BDF (stiff; the default before 2026-12-23); adams: CVODES Adams; rk45: Dormand-Prince (Boost.Odeint)"}
             rtol: {type: number, minimum: 1.0e-14, exclusiveMaximum: 1, default: 1.0e-8}
             atol: {type: number, minimum: 1.0e-16, maximum: 1, default: 1.0e-8}
             max_step_s: {type: number, minimum: 0, maximum: 1000000, default: 0}

@@ -84,7 +84,7 @@ RunSpec parse_run_request(const json& request) {
   }
   {
     FieldReader r(top.object("solver"), "solver", errors);
-    spec.solver.method = method_from(r.choice("method", "bdf", {"bdf", "adams", "rk45", "radau"}));
+    spec.solver.method = method_from(r.choice("method", "radau", {"bdf", "adams", "rk45", "radau"}));
     spec.solver.rtol = r.number("rtol", 1e-8, {1e-14, 1, false, true});
     spec.solver.atol = r.number("atol", 1e-8, {1e-16, 1});
     spec.solver.max_step_s = r.number("max_step_s", 0.0, {0, 1e6});

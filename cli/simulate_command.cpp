@@ -57,8 +57,8 @@ Request fields (units in the names; angles in degrees):
   stop.metric            "euclidean" | "x" | "horizontal" | "path" | "rise" (ROV only)
                          (default: euclidean for the snake, rise for the ROV)
   stop.max_time_s        time limit, > 0 (1000 snake, 600 ROV)
-  solver.method          "bdf" (CVODES, stiff) | "adams" (CVODES) | "rk45" (Dormand-Prince, Boost.Odeint)
-                         | "radau" (Radau IIA order 5, stiff)
+  solver.method          "radau" (Radau IIA order 5, stiff; the default) | "bdf" (CVODES, stiff)
+                         | "adams" (CVODES) | "rk45" (Dormand-Prince, Boost.Odeint)
   solver.rtol, solver.atol   tolerances (1e-8, 1e-8); 1e-14 <= rtol < 1
   solver.max_step_s      0 = no limit            solver.max_steps  (20000000)
   output.rate_hz         sample rate of the time series, 0..1000 (50; 0 = none)

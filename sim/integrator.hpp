@@ -14,7 +14,7 @@ namespace eelab {
 enum class SolverMethod { bdf, adams, rk45, radau };
 
 struct SolverSettings {
-  SolverMethod method = SolverMethod::bdf;
+  SolverMethod method = SolverMethod::radau;  // the fastest and most accurate for the snake (docs/benchmarks.md)
   double rtol = 1e-8;
   double atol = 1e-8;
   double max_step_s = 0.0;  // 0: no limit

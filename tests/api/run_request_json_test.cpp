@@ -41,7 +41,7 @@ TEST(RunRequest, EmptyRequestIsThePapersSnake) {
   EXPECT_DOUBLE_EQ(s.snake.kd, 5);
   EXPECT_DOUBLE_EQ(s.stop.distance_m, 4);
   EXPECT_EQ(s.stop.metric, DistanceMetric::euclidean);
-  EXPECT_EQ(s.solver.method, SolverMethod::bdf);
+  EXPECT_EQ(s.solver.method, SolverMethod::radau);  // eelab's default (the paper used MATLAB ode23tb)
 }
 
 TEST(RunRequest, RovDefaultsAreThePapersSetUp) {

@@ -65,7 +65,7 @@ TEST(SummaryContract, RovRequestAndResultWithoutCot) {
   EXPECT_EQ(s.tau_x_n, spec.rov.tau[0]);
   EXPECT_FALSE(s.links);
   EXPECT_FALSE(s.pattern);
-  EXPECT_EQ(s.solver_method, "bdf");
+  EXPECT_EQ(s.solver_method, "radau");  // the default method
 
   RunResult r = sample_result();
   r.cot.reset();  // zero distance: no COT
