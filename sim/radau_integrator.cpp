@@ -369,7 +369,8 @@ class RadauIntegrator final : public Integrator {
   }
 
   bool factorize(double h) {
-    const bool ok = lur_.factor(tab_.gamma / h, J_) && luc_.factor(std::complex<double>(tab_.alpha, -tab_.beta) / h, J_);
+    const bool ok =
+        lur_.factor(tab_.gamma / h, J_) && luc_.factor(std::complex<double>(tab_.alpha, -tab_.beta) / h, J_);
     h_lu_ = h;
     lu_valid_ = ok;
     return ok;
@@ -452,7 +453,7 @@ class RadauIntegrator final : public Integrator {
   const RadauTableau& tab_;
   int n_, nq_;
   Eigen::VectorXd y_, ynew_, f0_, fnew_, ytmp_, ftmp_, sc_, err_, r1_, d1_, yold_;
-  int m_ = 0;  // second-order size, 0: none
+  int m_ = 0;                                // second-order size, 0: none
   Eigen::MatrixXd Z_, W_, F_, FW_, Qy_, J_;  // J_: the unknown rows of ∂f/∂x (ShiftedLu)
   Eigen::VectorXcd rc_, dc_;
   ShiftedLu<double> lur_;

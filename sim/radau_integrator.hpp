@@ -29,13 +29,13 @@ std::unique_ptr<Integrator> make_radau_integrator(OdeSystem& system, const Solve
 // The method's constants, derived at first use from its collocation conditions (not typed in);
 // exposed so the tests can check them against the published values.
 struct RadauTableau {
-  Eigen::Vector3d c;     // nodes (4 − √6)/10, (4 + √6)/10, 1
-  Eigen::Matrix3d A;     // a_ij with Σ_j a_ij c_j^(k−1) = c_i^k / k, k = 1..3
-  Eigen::Vector3d b;     // last row of A (stiffly accurate)
-  Eigen::Matrix3d T;     // columns: real eigenvector, real and imaginary part of a complex one, of A⁻¹
-  Eigen::Matrix3d TI;    // T⁻¹
-  double gamma = 0.0;    // real eigenvalue of A⁻¹
-  double alpha = 0.0;    // complex pair α ± iβ of A⁻¹ (β > 0); T⁻¹A⁻¹T = [γ 0 0; 0 α β; 0 −β α]
+  Eigen::Vector3d c;   // nodes (4 − √6)/10, (4 + √6)/10, 1
+  Eigen::Matrix3d A;   // a_ij with Σ_j a_ij c_j^(k−1) = c_i^k / k, k = 1..3
+  Eigen::Vector3d b;   // last row of A (stiffly accurate)
+  Eigen::Matrix3d T;   // columns: real eigenvector, real and imaginary part of a complex one, of A⁻¹
+  Eigen::Matrix3d TI;  // T⁻¹
+  double gamma = 0.0;  // real eigenvalue of A⁻¹
+  double alpha = 0.0;  // complex pair α ± iβ of A⁻¹ (β > 0); T⁻¹A⁻¹T = [γ 0 0; 0 α β; 0 −β α]
   double beta = 0.0;
   Eigen::Vector3d bhat;  // the embedded order-3 weights at c, with b̂₀ = 1/γ at the step's start
   Eigen::Vector3d E;     // error = (γ/h − J)⁻¹ (f(t_n, y_n) + Σ E_i Z_i / h)
