@@ -184,7 +184,7 @@ describe('eelab serve, through Prism', () => {
     assert.equal(again.status, 200, again.text);
     assert.equal(again.json.id, first.id);
     // The same normalized request, written differently (a default spelled out): the same run.
-    const same = await api.post(RUNS, { ...body, solver: { method: 'bdf' } }, { headers: { 'Idempotency-Key': key } });
+    const same = await api.post(RUNS, { ...body, solver: { method: 'radau' } }, { headers: { 'Idempotency-Key': key } });
     assert.equal(same.status, 200, same.text);
     assert.equal(same.json.id, first.id);
     const other = await api.post(RUNS, { ...body, stop: { distance_m: 0.06 } }, { headers: { 'Idempotency-Key': key } });
