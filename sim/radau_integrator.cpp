@@ -72,14 +72,13 @@ template <class S>
 class ShiftedLu {
  public:
   void resize(int n, int m) {
-    n_ = n, m_ = m, k_ = m > 0 ? m : n;
+    m_ = m, k_ = m > 0 ? m : n;
     a_.resize(k_, k_);
     piv_.resize(k_);
     t_.resize(k_);
   }
   bool factor(S mu, const Eigen::MatrixXd& Jr) {
     jr_ = &Jr;
-    mu_ = mu;
     inv_mu_ = S(1) / mu;
     if (m_ == 0) a_ = -Jr.cast<S>();
     else a_ = -Jr.rightCols(m_).cast<S>() - Jr.leftCols(m_).cast<S>() * inv_mu_;
@@ -107,8 +106,8 @@ class ShiftedLu {
   }
 
  private:
-  int n_ = 0, m_ = 0, k_ = 0;
-  S mu_{}, inv_mu_{};
+  int m_ = 0, k_ = 0;
+  S inv_mu_{};
   const Eigen::MatrixXd* jr_ = nullptr;
   Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> a_;
   Eigen::VectorXi piv_;
@@ -123,7 +122,7 @@ class RadauIntegrator final : public Integrator {
     sc_.resize(n_), err_.resize(n_), r1_.resize(n_), d1_.resize(n_), yold_.resize(n_);
     Z_.resize(n_, 3), W_.resize(n_, 3), F_.resize(n_, 3), FW_.resize(n_, 3), Qy_.resize(n_, 3);
     m_ = sys_.second_order_size();
-    if (m_ < 0 || 2 * m_ > n_ || (m_ > 0 && 2 * m_ != n_)) m_ = 0;
+    if (m_ <= 0 || 2 * m_ != n_) m_ = 0;  // a structure that does not fit the state is ignored
     J_.resize(m_ > 0 ? m_ : n_, n_);
     rc_.resize(n_), dc_.resize(n_);
     lur_.resize(n_, m_);
