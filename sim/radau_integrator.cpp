@@ -1,6 +1,6 @@
 #include "sim/radau_integrator.hpp"
 
-#include "sim/dense_lu.hpp"
+#include "sim/shifted_lu.hpp"
 
 #include <Eigen/Eigenvalues>
 
@@ -63,57 +63,6 @@ constexpr double kMinFactor = 0.2, kMaxFactor = 10.0;
 // rate above this, the Jacobian is recomputed (docs/benchmarks.md, issue 14 goal 1).
 constexpr double kJacobianRate = 0.1;
 
-// (μI − J) x = r for one shift μ (γ/h, real, or (α − iβ)/h, complex), factorised once per (J, μ).
-// Jr holds the rows of J that are not known: all n (m = 0), or with a second-order structure
-// (OdeSystem::second_order_size m, J = [[0, I], [Jq, Jv]]) the bottom m, as [Jq Jv]. Then the top
-// block is eliminated: x_v = (μI − Jv − Jq/μ)⁻¹ (r_v + Jq r_q / μ), x_q = (r_q + x_v) / μ, an m×m
-// LU instead of 2m×2m (8× fewer flops to factorise, 4× fewer to solve).
-template <class S>
-class ShiftedLu {
- public:
-  void resize(int n, int m) {
-    m_ = m, k_ = m > 0 ? m : n;
-    a_.resize(k_, k_);
-    piv_.resize(k_);
-    t_.resize(k_);
-  }
-  bool factor(S mu, const Eigen::MatrixXd& Jr) {
-    jr_ = &Jr;
-    inv_mu_ = S(1) / mu;
-    if (m_ == 0) a_ = -Jr.cast<S>();
-    else a_ = -Jr.rightCols(m_).cast<S>() - Jr.leftCols(m_).cast<S>() * inv_mu_;
-    a_.diagonal().array() += mu;
-    return dense_lu_factor(a_.data(), k_, piv_.data()) == 0;
-  }
-  void solve(S* x) {
-    if (m_ == 0) {
-      dense_lu_solve(a_.data(), k_, piv_.data(), x);
-      return;
-    }
-    const Eigen::MatrixXd& J = *jr_;
-    S* xq = x;
-    S* xv = x + m_;
-    for (int i = 0; i < m_; ++i) t_(i) = xv[i];
-    for (int k = 0; k < m_; ++k) {
-      const S c = xq[k] * inv_mu_;
-      for (int i = 0; i < m_; ++i) t_(i) += J(i, k) * c;
-    }
-    dense_lu_solve(a_.data(), k_, piv_.data(), t_.data());
-    for (int i = 0; i < m_; ++i) {
-      xv[i] = t_(i);
-      xq[i] = (xq[i] + t_(i)) * inv_mu_;
-    }
-  }
-
- private:
-  int m_ = 0, k_ = 0;
-  S inv_mu_{};
-  const Eigen::MatrixXd* jr_ = nullptr;
-  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> a_;
-  Eigen::VectorXi piv_;
-  Eigen::Matrix<S, Eigen::Dynamic, 1> t_;
-};
-
 class RadauIntegrator final : public Integrator {
  public:
   RadauIntegrator(OdeSystem& system, const SolverSettings& settings)
@@ -130,6 +79,7 @@ class RadauIntegrator final : public Integrator {
     // Radau's error estimate is of order 3 while the solution is of order 5, so the tolerance
     // asked for is met with a looser internal one: Hairer & Wanner's RADAU5 takes
     // rtol' = 0.1 rtol^(2/3) and atol' = rtol' · atol / rtol.
+    set_.rtol = std::max(set_.rtol, 10.0 * kEps);  // (the request's limit is 1e-14)
     const double rtol = 0.1 * std::pow(set_.rtol, 2.0 / 3.0);
     set_.atol *= rtol / set_.rtol;
     set_.rtol = rtol;
@@ -167,9 +117,11 @@ class RadauIntegrator final : public Integrator {
     for (;;) {
       double h = h_abs_;
       if (set_.max_step_s > 0) h = std::min(h, set_.max_step_s);
-      const bool to_stop = t_ + h >= t_stop;
+      // A step that would end just short of t_stop is stretched to it (as RADAU5 does), so no
+      // remainder of a few ulps is left; a remainder that small asked for explicitly is taken.
+      const bool to_stop = t_ + 1.0001 * h >= t_stop;
       if (to_stop) h = t_stop - t_;
-      if (!(h > 10.0 * kEps * std::abs(t_)) || !(t_ + h > t_)) {
+      if (!to_stop && !(h > 10.0 * kEps * std::abs(t_))) {
         error_ = "radau: no progress at t = " + std::to_string(t_) +
                  " s (step size below the resolution of t; the right-hand side keeps failing?)";
         return false;
@@ -275,7 +227,8 @@ class RadauIntegrator final : public Integrator {
 
       // Accepted.
       const bool recompute_jac = iters > 2 && rate > kJacobianRate;
-      double factor = std::min(kMaxFactor, safety * predicted_factor(h, err_norm));
+      double factor = std::clamp(safety * predicted_factor(h, err_norm), kMinFactor, kMaxFactor);
+      if (rejected) factor = std::min(1.0, factor);                       // no growth right after a rejection
       if (!recompute_jac && factor >= 1.0 && factor < 1.2) factor = 1.0;  // keep the LU factors
       Qy_.noalias() = Z_ * tab_.P.transpose();
       yold_ = y_;
@@ -292,9 +245,8 @@ class RadauIntegrator final : public Integrator {
       t_prev_ = t_;
       t_ = to_stop ? t_stop : t_ + h;
       h_old_ = h;
-      err_old_ = err_norm;
+      err_old_ = std::max(1e-2, err_norm);  // RADAU5's floor: a tiny error must not damp the next factor
       if (!to_stop || factor < 1.0) h_abs_ = h * factor;
-      if (h_abs_ != h) lu_valid_ = false;
       if (recompute_jac) jacobian(t_, y_, f0_);
       else jac_current_ = false;
       first_ = false;
@@ -408,15 +360,19 @@ class RadauIntegrator final : public Integrator {
       // one whose predicted error after the remaining iterations is too large, but here the new
       // Jacobian that follows costs 2m right-hand sides, more than the iterations it would save
       // (n = 20 snake: 6193 → 4755 evaluations a run; docs/benchmarks.md, issue 14 goal 1).
+      // A correction below 1e-3 of the Newton tolerance is converged even for a contraction as
+      // slow as 0.999; its ratio to the last one then measures rounding, not divergence (a
+      // starting guess that is already exact, e.g. a state moving linearly).
+      const bool negligible = dw <= 1e-3 * newton_tol_;
       if (dw_old >= 0.0) {
         rate = dw / dw_old;
-        if (rate >= 1.0) return false;
+        if (rate >= 1.0 && !negligible) return false;
       }
       W_.col(0) += d1_;
       W_.col(1) += dc_.real();
       W_.col(2) += dc_.imag();
       Z_.noalias() = W_ * tab_.T.transpose();
-      if (dw == 0.0 || (rate > 0.0 && rate / (1.0 - rate) * dw < newton_tol_)) return true;
+      if (negligible || (rate > 0.0 && rate < 1.0 && rate / (1.0 - rate) * dw < newton_tol_)) return true;
       dw_old = dw;
     }
     return false;

@@ -7,12 +7,16 @@
 //   Newton   simplified, with one Jacobian J; A⁻¹ = T Λ T⁻¹ (one real eigenvalue γ, one complex
 //            pair α ± iβ) splits the 3n×3n system into one real n×n matrix γ/h − J and one
 //            complex n×n matrix (α − iβ)/h − J, each LU-factorised once per (J, h)
+//            (sim/shifted_lu.hpp: m×m with a second-order structure)
 //   error    the embedded order-3 formula with b̂₀ = 1/γ, filtered by (γ/h − J)⁻¹ (stiff
 //            components are not overestimated); the step size follows err^(−1/4) with
-//            Gustafsson's predictive controller
+//            Gustafsson's predictive controller, by a factor within [0.2, 10] a step and none
+//            above 1 right after a rejection; a step ending within 1e-4 h of t_stop is
+//            stretched to it (RADAU5's rules)
 //   dense    the collocation polynomial through y_n and the three stages (cubic in s = (t − t_n)/h)
 //   quadratures  integrated by the same collocation rule from the converged stages, outside the
-//            Newton system; their error (the order-5 rule against the embedded order-3 one) is
+//            Newton system; their error (the order-5 rule against the embedded order-3 one,
+//            unfiltered: the quadratures are not stiff, and their coupling ∂g/∂x is left out) is
 //            part of the error test.
 // The Jacobian is a forward difference quotient, recomputed only when the Newton iteration
 // converges slowly or fails; the LU factors are reused while h stays within [1, 1.2] of its value.

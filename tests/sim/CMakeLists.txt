@@ -2,6 +2,7 @@
 eelab_test(sim_test
   integrator_test.cpp
   radau_integrator_test.cpp
+  shifted_lu_test.cpp
   snake_system_test.cpp
   rov_system_test.cpp
   simulate_test.cpp

@@ -47,14 +47,15 @@ TEST(RadauAllocation, ASnakeRunAllocatesNothing) {
       bool ok = true;
       const Counts c = counted([&] {
         integ->reset(0.0, x0.data(), q0.data());
-        while (ok && integ->t() < 3.0) {
-          ok = integ->step(3.0);
+        while (ok && integ->t() < 8.0) {
+          ok = integ->step(8.0);
           integ->interpolate(0.5 * (integ->t_prev() + integ->t()), x.data(), q.data());
         }
       });
       ASSERT_TRUE(ok) << integ->error();
       const SolverStats st = integ->stats();
       EXPECT_GT(st.jacobian_evals, 1);  // the counted code includes Jacobians and factorisations
+      EXPECT_GT(st.failed_steps, 0);    // and rejected steps (the retry with its second filter pass)
       EXPECT_EQ(c.allocations(), 0) << "n = " << n << ", structured " << structured << " (operator new " << c.news
                                     << ", malloc " << c.mallocs << ")";
     }

@@ -126,6 +126,31 @@ TEST(Radau, StiffLinearSystemFollowsTheExactSolutionInFewSteps) {
   EXPECT_LT(integ->stats().steps, 200);
 }
 
+TEST(Radau, ARemainderOfAFewUlpsBeforeTheStopTimeIsStepped) {
+  // A step must never fail for lack of room: t_stop a few ulps beyond t (asked for explicitly, or
+  // left by a step that ended just short of it) is reached by one more step ending on it.
+  StiffLinear sys;
+  auto integ = make_radau_integrator(sys, radau(1e-8));
+  const double x0[2] = {2.0, 0.0}, q0[1] = {0.0};
+  integ->reset(0.0, x0, q0);
+  while (integ->t() < 1.0) ASSERT_TRUE(integ->step(1.0)) << integ->error();
+  const double t_stop = std::nextafter(std::nextafter(1.0, 2.0), 2.0);
+  ASSERT_TRUE(integ->step(t_stop)) << integ->error();
+  EXPECT_EQ(integ->t(), t_stop);
+  double x[2], q[1];
+  integ->interpolate(t_stop, x, q);
+  EXPECT_NEAR(x[0], std::exp(-1.0), 1e-8);
+  // Steps that would end within 1e-4 h of t_stop are stretched to it: every step ends on the
+  // stop time or at least 1e-4 of a step before it.
+  integ->reset(0.0, x0, q0);
+  const double t_end = 2.345;
+  while (integ->t() < t_end) {
+    ASSERT_TRUE(integ->step(t_end)) << integ->error();
+    const double h = integ->t() - integ->t_prev();
+    EXPECT_TRUE(integ->t() == t_end || t_end - integ->t() > 1e-4 * h);
+  }
+}
+
 // Two masses, x'' = −K x − C x' (K, C symmetric positive definite, C stiff), as a first-order
 // system [x; v]. `structured` declares the second-order structure (OdeSystem::second_order_size),
 // so radau eliminates the position block; the solution must not change beyond the tolerance.
