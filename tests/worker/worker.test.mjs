@@ -10,7 +10,12 @@ import { after, before, describe, test } from 'node:test';
 
 import { EELAB_BIN, ON_POSTGRES, makeTemp, rmTemp, simulateCli, sleep, startServer } from '../integration/lib/procs.mjs';
 
-const SLOW = { snake: { links: 200 }, solver: { rtol: 1e-10, atol: 1e-10 }, stop: { max_time_s: 3 }, output: { rate_hz: 0 } };
+// Long enough to be running when the DELETE or the SIGKILL comes: 20 s of a 200-link snake at
+// 1e-10 take about 1.7 s with the default radau (3 s took 0.38 s; with bdf, the default before,
+// 1.04 s); the distance is out of reach, so the time limit ends it.
+const SLOW = {
+  snake: { links: 200 }, solver: { rtol: 1e-10, atol: 1e-10 }, stop: { distance_m: 100, max_time_s: 20 }, output: { rate_hz: 0 },
+};
 let dir;
 before(() => { dir = makeTemp('eelab-worker-'); });
 after(() => rmTemp(dir));
