@@ -1,6 +1,6 @@
 #pragma once
 // The dense direct SUNLinearSolver that make_cvodes_integrator gives CVODES for the Newton matrix
-// of bdf (implemented in cvodes_integrator.cpp): LU with partial pivoting, the algorithm, pivot
+// of bdf (the wrapper in cvodes_integrator.cpp, the LU in sim/dense_lu.hpp): the algorithm, pivot
 // choice and operation order of SUNDIALS' own SUNLinSol_Dense (denseGETRF / denseGETRS: column
 // oriented, the first largest |a_ik| as pivot, rows swapped across the whole matrix, in place in
 // the SUNDenseMatrix), so the results and CVODES' step sequence are the same; but its inner loops

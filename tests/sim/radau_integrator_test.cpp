@@ -11,21 +11,17 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <cstdio>
 #include <complex>
 #include <string>
 
 #include "sim/radau_integrator.hpp"
 #include "sim/simulate.hpp"
+#include "tests/support/test_numbers.hpp"
 
 namespace eelab {
 namespace {
 
-std::string sci(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3e", v);
-  return b;
-}
+using test::sci;
 
 TEST(RadauTableau, MatchesThePublishedCoefficients) {
   // Hairer & Wanner, Solving ODEs II, Table IV.5.6 (Radau IIA, order 5), in closed form.
