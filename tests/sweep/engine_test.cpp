@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -384,15 +385,20 @@ TEST(Engine, WorkersStartTheLargerModelsFirst) {
 TEST(Engine, ParallelSweepStartsLargerModelsFirst) {
   const auto points = snake_points({"links=5,20", "gait.alpha_deg=10,20,30"});
   std::mutex m;
+  std::condition_variable next_started;
   std::vector<int> started;
   SweepOptions opt;
   opt.jobs = 2;
+  // A run ends only once the run after it has started (or 10 s passed: a broken engine fails
+  // instead of hanging). A thread then takes its next point only after the other thread has
+  // recorded the point it took, so the record is the order in which the points were taken, however
+  // the threads are scheduled (a 20 ms sleep here failed once on a loaded machine).
   opt.runner = [&](const RunSpec& s, const RunHooks&) {
-    {
-      std::lock_guard lock(m);
-      started.push_back(s.snake.params.links);
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    std::unique_lock lock(m);
+    started.push_back(s.snake.params.links);
+    next_started.notify_all();
+    const std::size_t until = std::min<std::size_t>(started.size() + 1, points.size());
+    next_started.wait_for(lock, std::chrono::seconds(10), [&] { return started.size() >= until; });
     return fake(s);
   };
   EXPECT_EQ(run_sweep(points, opt).done, 6u);
