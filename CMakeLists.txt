@@ -111,7 +111,6 @@ add_library(eelab_server
   server/meta_handlers.cpp
   server/metrics.cpp
   server/run_export.cpp
-  server/run_recorder.cpp
   server/list_page_cache.cpp
   server/run_service.cpp
   server/run_summary.cpp
@@ -125,8 +124,8 @@ add_library(eelab_server
   server/sweep_scheduler.cpp
   server/sweep_service.cpp
   server/optimization_service.cpp)
-target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_sweep eelab_optimize Boost::headers Threads::Threads
-                      OpenSSL::SSL OpenSSL::Crypto)
+target_link_libraries(eelab_server PUBLIC eelab_api eelab_db eelab_run_recorder eelab_sweep eelab_optimize
+                      Boost::headers Threads::Threads OpenSSL::SSL OpenSSL::Crypto)
 
 # db/: the result store (db/store.hpp) with its SQLite backend (sqlite3.h stays private to db/).
 # eelab_db_common: what both backends share (position-independent: it is linked into eelab and
@@ -184,6 +183,10 @@ if(EELAB_POSTGRES)
   target_link_libraries(eelab_db PRIVATE ${CMAKE_DL_LIBS})
   target_compile_definitions(eelab_db PRIVATE EELAB_WITH_POSTGRES=1)
 endif()
+# server/run_recorder: a finished run as the store's row, shared by the server and `eelab worker`
+# (which links no other part of server/).
+add_library(eelab_run_recorder server/run_recorder.cpp)
+target_link_libraries(eelab_run_recorder PUBLIC eelab_api eelab_db)
 add_executable(eelab_db_seed db/tools/seed_runs.cpp)
 target_link_libraries(eelab_db_seed PRIVATE eelab_db eelab::sqlite3)
 
@@ -192,13 +195,25 @@ add_subdirectory(sweep)
 # optimize/: `eelab optimize` (NLopt, pagmo2) on the sweep engine.
 add_subdirectory(optimize)
 
-add_executable(eelab cli/main.cpp cli/usage.cpp cli/options.cpp cli/simulate_command.cpp cli/serve_command.cpp cli/worker_command.cpp)
-target_link_libraries(eelab PRIVATE eelab_api eelab_server)
-target_compile_definitions(eelab PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_sources(eelab PRIVATE cli/sweep_command.cpp cli/cluster_sweep.cpp cli/paper_command.cpp cli/optimize_command.cpp)
-target_link_libraries(eelab PRIVATE eelab_sweep eelab_optimize)
+# cli/: the eelab program, and the subcommands built as programs of their own beside it
+# (cli/sibling_program.hpp): eelab-serve (the server: Boost.Beast, OpenSSL) and eelab-optimize
+# (pagmo, NLopt, TBB), so that no other command loads their libraries at its start.
+add_library(eelab_cli_common cli/usage.cpp cli/options.cpp)
+target_link_libraries(eelab_cli_common PUBLIC eelab_api)
+add_executable(eelab cli/main.cpp cli/sibling_program.cpp cli/simulate_command.cpp cli/worker_command.cpp
+  cli/sweep_command.cpp cli/cluster_sweep.cpp cli/paper_command.cpp)
+target_link_libraries(eelab PRIVATE eelab_cli_common eelab_api eelab_run_recorder eelab_sweep)
+add_executable(eelab_serve_program cli/serve_main.cpp cli/serve_command.cpp)
+target_link_libraries(eelab_serve_program PRIVATE eelab_cli_common eelab_server)
+target_compile_definitions(eelab_serve_program PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_executable(eelab_optimize_program cli/optimize_main.cpp cli/optimize_command.cpp)
+target_link_libraries(eelab_optimize_program PRIVATE eelab_cli_common eelab_optimize)
+set_target_properties(eelab_serve_program PROPERTIES OUTPUT_NAME eelab-serve)
+set_target_properties(eelab_optimize_program PROPERTIES OUTPUT_NAME eelab-optimize)
+# Whatever builds or runs eelab (scripts/build.sh, the tests) gets the programs and the module.
+add_dependencies(eelab eelab_serve_program eelab_optimize_program)
 if(EELAB_POSTGRES)
-  add_dependencies(eelab eelab_postgres)  # scripts/build.sh and every target that runs eelab get the module
+  add_dependencies(eelab eelab_postgres)
 endif()
 
 if(EELAB_BUILD_TESTS)

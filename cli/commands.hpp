@@ -1,6 +1,8 @@
 #pragma once
 // The eelab subcommands. Each takes its arguments (after the subcommand name) and returns the
 // process exit code: 0 success, 2 bad input (a problem document on stderr), 3 a run diverged.
+// serve and optimize are programs of their own, eelab-serve and eelab-optimize
+// (cli/serve_main.cpp, cli/optimize_main.cpp), which eelab runs (cli/sibling_program.hpp).
 #include <string>
 #include <vector>
 

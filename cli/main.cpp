@@ -5,6 +5,7 @@
 
 #include "api/version.hpp"
 #include "cli/commands.hpp"
+#include "cli/sibling_program.hpp"
 
 namespace {
 const char* kHelp = R"(eelab — energy efficiency of underwater robots (snake robot and ROV)
@@ -35,13 +36,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::string cmd = args[0];
+  if (const char* program = eelab::cli::sibling_program(cmd))
+    return eelab::cli::exec_sibling(program, argv[0], cmd, argv + 2);
   args.erase(args.begin());
   if (cmd == "simulate") return eelab::cli::simulate_command(args);
-  if (cmd == "serve") return eelab::cli::serve_command(args);
   if (cmd == "worker") return eelab::cli::worker_command(args);
   if (cmd == "sweep") return eelab::cli::sweep_command(args);
   if (cmd == "paper") return eelab::cli::paper_command(args);
-  if (cmd == "optimize") return eelab::cli::optimize_command(args);
   std::cerr << "eelab: unknown command \"" << cmd << "\"\n" << kHelp;
   return 2;
 }

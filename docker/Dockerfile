@@ -18,9 +18,10 @@ RUN scripts/build.sh && ctest --test-dir build -L unit --output-on-failure -j2
 FROM debian:bookworm-slim AS runtime
 COPY scripts/install-deps.sh /tmp/install-deps.sh
 RUN EELAB_DEPS=runtime /tmp/install-deps.sh && rm -rf /var/lib/apt/lists/* /tmp/install-deps.sh
-# The binary with its PostgreSQL module (loaded from the binary's own directory for a postgresql://
-# store; /proc/self/exe is the link's target, so the link in bin/ finds it).
-COPY --from=build /src/build/eelab /src/build/eelab-postgres.so /usr/local/lib/eelab/
+# The binary with the programs of `eelab serve` and `eelab optimize` and its PostgreSQL module, all
+# found in the binary's own directory (/proc/self/exe is the link's target, so the link in bin/
+# finds them).
+COPY --from=build /src/build/eelab /src/build/eelab-serve /src/build/eelab-optimize /src/build/eelab-postgres.so /usr/local/lib/eelab/
 RUN ln -s /usr/local/lib/eelab/eelab /usr/local/bin/eelab
 RUN useradd --system --create-home eelab
 USER eelab

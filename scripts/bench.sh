@@ -17,8 +17,8 @@
 #                               benchmarks of this build and OLD_BUILD_DIR alternated (BM_SnakeRunLinks,
 #                               BENCH_AB_ROUNDS rounds, default 4), and `eelab paper` / `eelab sweep`
 #                               wall and CPU time at --jobs 1 and 2 alternated (BENCH_PAPER_ROUNDS, 2);
-#                               the start-up of `eelab --version` and of a 1 cm `eelab simulate`
-#                               (goal 2), the builds alternated (BENCH_STARTUP_PAIRS, 30); and
+#                               the start-up of `eelab --version`, of a 1 cm `eelab simulate` and
+#                               of `eelab serve|optimize --help` (goal 2), the builds alternated (BENCH_STARTUP_PAIRS, 30); and
 #                               scripts/bench-radau.sh: the run with solver radau against OLD's
 #                               bdf, and eelab paper (goals 1 and 4 since radau)
 #
@@ -150,18 +150,21 @@ def once(cmd):
     subprocess.run(cmd, stdout=subprocess.DEVNULL, check=True)
     t1 = time.perf_counter(); r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     return t1 - t0, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+# serve and optimize run the programs eelab-serve and eelab-optimize (cli/sibling_program.hpp):
+# their rows are the cost moved there, eelab's start added to the program's.
 for name, args in (("--version", ["--version"]),
-                   ("simulate 1 cm", ["simulate", "--preset", "snake", "--set", "stop.distance_m=0.01"])):
+                   ("simulate 1 cm", ["simulate", "--preset", "snake", "--set", "stop.distance_m=0.01"]),
+                   ("serve --help", ["serve", "--help"]), ("optimize --help", ["optimize", "--help"])):
     wall = {b: [] for b in builds}; cpu = {b: [] for b in builds}
     for b in builds: once([b + "/eelab"] + args)  # warm-up
     for _ in range(rounds):
         for b in builds:
             w, c = once([b + "/eelab"] + args); wall[b].append(w); cpu[b].append(c)
     for b in builds:
-        print(f"  {name:<14} {b}: wall {statistics.median(wall[b]) * 1e3:6.1f} ms, cpu {statistics.median(cpu[b]) * 1e3:6.1f} ms")
+        print(f"  {name:<15} {b}: wall {statistics.median(wall[b]) * 1e3:6.1f} ms, cpu {statistics.median(cpu[b]) * 1e3:6.1f} ms")
     if len(builds) == 2:
         ratios = [n / o for o, n in zip(wall[builds[0]], wall[builds[1]])]
-        print(f"  {name:<14} new/old wall, median of {rounds} rounds: {statistics.median(ratios):.2f} (load {os.getloadavg()[0]:.1f})")
+        print(f"  {name:<15} new/old wall, median of {rounds} rounds: {statistics.median(ratios):.2f} (load {os.getloadavg()[0]:.1f})")
 PY
   echo "== eelab paper (479 runs) and eelab sweep (54 snake runs) at --jobs 1 and 2, alternated"
   tmp="$(mktemp -d)"

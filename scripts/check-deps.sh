@@ -71,11 +71,19 @@ for t in git sqlite3 chromium wrk node npm; do
   fi
 done
 
-# The shared libraries of eelab and of its PostgreSQL module (the runtime list).
+# The shared libraries of eelab, of its programs eelab-serve and eelab-optimize and of its
+# PostgreSQL module (the runtime list).
 : >"$tmp/libs"
 runtime_files=()
 if [ -x "$build/eelab" ]; then
   runtime_files+=("$build/eelab")
+  for program in eelab-serve eelab-optimize; do
+    if [ ! -x "$build/$program" ]; then
+      echo "check-deps: $build/$program is missing (build the eelab target)" >&2
+      exit 2
+    fi
+    runtime_files+=("$build/$program")
+  done
   if [ -f "$build/eelab-postgres.so" ]; then
     runtime_files+=("$build/eelab-postgres.so")
   elif grep -q '^EELAB_POSTGRES:BOOL=ON$' "$cache"; then

@@ -41,7 +41,8 @@ test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-
   slurmctld slurmd slurm-client munge nginx openssl valgrind
   python3 python3-venv python3-matplotlib python3-websocket
   octave curl gnuplot-nox fonts-freefont-otf)
-# The shared libraries of build/eelab and of its PostgreSQL module build/eelab-postgres.so
+# The shared libraries of build/eelab, of its programs build/eelab-serve (libssl3) and
+# build/eelab-optimize (libnlopt-cxx0, TBB), and of its PostgreSQL module build/eelab-postgres.so
 # (libpqxx-6.4, libpq5: the module's alone, loaded for a postgresql:// store only). Their NEEDED
 # entries; CVODES carries the serial N_Vector, the dense matrix and solvers in Debian's
 # libsundials_cvodes.so.6. scripts/check-deps.sh checks this list against `ldd` of both.

@@ -52,10 +52,12 @@ class PostgresModule : public ::testing::Test {
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir_ / "err")};
   }
-  // A copy of eelab alone in the temporary directory (no module next to it).
+  // A copy of eelab and of eelab-serve (cli/sibling_program.hpp) in the temporary directory, with
+  // no module next to them.
   std::string lone_copy() {
     const fs::path copy = dir_ / "eelab";
     fs::copy_file(EELAB_BINARY, copy);
+    fs::copy_file(EELAB_SERVE_BINARY, dir_ / "eelab-serve");
     return copy.string();
   }
   fs::path dir_;
