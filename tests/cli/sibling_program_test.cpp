@@ -40,6 +40,15 @@ std::string needed_libraries(const std::string& binary) {
   return ::pclose(p) == 0 ? text : "";
 }
 
+// Not yet exited. The server is no child of the test (the shell that started it is gone), so once
+// it exits it may stay a zombie ("Z" in /proc/<pid>/stat) until a reaper collects it: in the fresh
+// root's namespace nobody does.
+bool running(pid_t pid) {
+  const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+  const auto paren = stat.rfind(')');
+  return paren != std::string::npos && paren + 2 < stat.size() && stat[paren + 2] != 'Z';
+}
+
 class SiblingProgram : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -113,8 +122,8 @@ TEST_F(SiblingProgram, TheServerRunsInTheSameProcessUnderTheCommandsName) {
   EXPECT_EQ(cmdline.substr(0, cmdline.find('\0')), std::string(EELAB_BINARY) + " serve") << cmdline;
   EXPECT_NE(cmdline.find("--port"), std::string::npos) << cmdline;
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
-  for (int i = 0; i < 200 && ::kill(pid, 0) == 0; ++i) ::usleep(50 * 1000);
-  EXPECT_NE(::kill(pid, 0), 0) << "the server did not stop on SIGTERM: " << slurp(dir_ / "serve.out");
+  for (int i = 0; i < 200 && running(pid); ++i) ::usleep(50 * 1000);
+  EXPECT_FALSE(running(pid)) << "the server did not stop on SIGTERM: " << slurp(dir_ / "serve.out");
 }
 
 TEST_F(SiblingProgram, ACopyOfEelabAloneNamesTheProgramItLookedFor) {
