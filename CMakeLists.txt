@@ -80,6 +80,7 @@ configure_file(cmake/openapi_yaml.cpp.in ${CMAKE_BINARY_DIR}/generated/openapi_y
 add_library(eelab_api
   api/problem.cpp
   api/json_text.cpp
+  api/input_file.cpp
   api/json_writer.cpp
   api/csv.cpp
   api/field_reader.cpp

@@ -6,6 +6,7 @@
 #include "api/version.hpp"
 #include "cli/commands.hpp"
 #include "cli/sibling_program.hpp"
+#include "cli/usage.hpp"
 
 namespace {
 const char* kHelp = R"(eelab — energy efficiency of underwater robots (snake robot and ROV)
@@ -23,13 +24,15 @@ Usage:
 Run `eelab simulate --help` for the request fields, their units and limits.
 Exit codes: 0 ok, 2 invalid input (RFC 9457 problem document on stderr), 3 the run diverged.
 )";
-}
+const char* kNoCommand = "the command is one of simulate, serve, worker, sweep, paper, optimize";
+}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     std::cout << kHelp;
-    return args.empty() ? 2 : 0;
+    if (args.empty()) return eelab::cli::print_problem(eelab::cli::usage_problem(kNoCommand, ""));
+    return 0;
   }
   if (args[0] == "--version" || args[0] == "version") {
     std::cout << "eelab " << eelab::api::version_string() << "\n";
@@ -43,6 +46,5 @@ int main(int argc, char** argv) {
   if (cmd == "worker") return eelab::cli::worker_command(args);
   if (cmd == "sweep") return eelab::cli::sweep_command(args);
   if (cmd == "paper") return eelab::cli::paper_command(args);
-  std::cerr << "eelab: unknown command \"" << cmd << "\"\n" << kHelp;
-  return 2;
+  return eelab::cli::print_problem(eelab::cli::usage_problem("unknown command \"" + cmd + "\": " + kNoCommand, ""));
 }

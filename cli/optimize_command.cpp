@@ -6,10 +6,9 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <iterator>
 
+#include "api/input_file.hpp"
 #include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
@@ -106,15 +105,9 @@ int optimize_command(const std::vector<std::string>& args) {
   }
   if (file.empty()) return print_problem(usage("a problem file is needed (or - for stdin)"));
   try {
-    std::string text;
-    if (file == "-") {
-      text.assign(std::istreambuf_iterator<char>(std::cin), {});
-    } else {
-      std::ifstream in(file, std::ios::binary);
-      if (!in) return print_problem(usage("cannot read \"" + file + "\""));
-      text.assign(std::istreambuf_iterator<char>(in), {});
-    }
-    const optimize::Problem problem = optimize::parse_problem_text(text);
+    const api::InputFile in = api::read_input_file(file);
+    if (!in.ok()) return print_problem(usage("cannot read \"" + file + "\": " + in.error));
+    const optimize::Problem problem = optimize::parse_problem_text(in.text);
     if (print) {
       std::cout << api::dump_json_text(optimize::problem_json(problem), pretty ? 2 : -1) << "\n";
       return 0;

@@ -3,10 +3,10 @@
 
 #include <atomic>
 #include <csignal>
-#include <fstream>
+#include <filesystem>
 #include <iostream>
-#include <iterator>
 
+#include "api/input_file.hpp"
 #include "api/json_text.hpp"
 #include "api/problem.hpp"
 #include "cli/commands.hpp"
@@ -98,15 +98,19 @@ int paper_command(const std::vector<std::string>& args) {
     if (grids_path.empty()) {
       grids = sweep::paper::builtin_grids();
     } else {
-      std::ifstream in(grids_path, std::ios::binary);
-      if (!in) return fail(usage("cannot read \"" + grids_path + "\""));
-      const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      const api::InputFile in = api::read_input_file(grids_path);
+      if (!in.ok()) return fail(usage("cannot read \"" + grids_path + "\": " + in.error));
       nlohmann::json doc;
-      api::JsonText parsed = api::parse_json_text(text);
+      api::JsonText parsed = api::parse_json_text(in.text);
       if (!parsed.ok()) return fail(api::malformed_json(parsed.error));
       doc = std::move(parsed.value);
       grids = sweep::paper::parse_grids(doc, grids_path);
     }
+
+    // The directory before the runs: minutes of work must not end in "cannot create".
+    std::error_code ec;
+    std::filesystem::create_directories(out_dir, ec);
+    if (ec) return fail(usage("--out \"" + out_dir + "\": cannot create the directory (" + ec.message() + ")"));
 
     if (tol > 0) {
       for (auto* solver : {&grids.solver, &grids.quick_solver}) {

@@ -1,10 +1,10 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <sstream>
 
 #include "api/field_path.hpp"
+#include "api/input_file.hpp"
 #include "api/json_text.hpp"
 #include "api/presets.hpp"
 #include "api/problem.hpp"
@@ -118,15 +118,9 @@ int simulate_command(const std::vector<std::string>& args) {
       if (!named) return fail(usage("unknown preset \"" + preset + "\" (" + api::preset_list() + ")"));
       request = *named;
     } else {
-      std::string text;
-      if (file == "-") {
-        text.assign(std::istreambuf_iterator<char>(std::cin), {});
-      } else {
-        std::ifstream in(file, std::ios::binary);
-        if (!in) return fail(usage("cannot read \"" + file + "\""));
-        text.assign(std::istreambuf_iterator<char>(in), {});
-      }
-      api::JsonText parsed = api::parse_json_text(text);
+      const api::InputFile in = api::read_input_file(file);
+      if (!in.ok()) return fail(usage("cannot read \"" + file + "\": " + in.error));
+      api::JsonText parsed = api::parse_json_text(in.text);
       if (!parsed.ok()) return fail(api::malformed_json(parsed.error));
       request = std::move(parsed.value);
     }

@@ -8,11 +8,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <memory>
 #include <thread>
 
 #include "api/field_path.hpp"
+#include "api/input_file.hpp"
 #include "api/json_text.hpp"
 #include "api/presets.hpp"
 #include "api/problem.hpp"
@@ -167,16 +167,10 @@ int sweep_command(const std::vector<std::string>& args) {
       if (!named) return fail(usage("unknown preset \"" + preset + "\" (" + api::preset_list() + ")"));
       spec.base = *named;
     } else {
-      std::string text;
-      if (file == "-") {
-        text.assign(std::istreambuf_iterator<char>(std::cin), {});
-      } else {
-        std::ifstream in(file, std::ios::binary);
-        if (!in) return fail(usage("cannot read \"" + file + "\""));
-        text.assign(std::istreambuf_iterator<char>(in), {});
-      }
+      const api::InputFile in = api::read_input_file(file);
+      if (!in.ok()) return fail(usage("cannot read \"" + file + "\": " + in.error));
       nlohmann::json j;
-      api::JsonText parsed = api::parse_json_text(text);
+      api::JsonText parsed = api::parse_json_text(in.text);
       if (!parsed.ok()) return fail(api::malformed_json(parsed.error));
       j = std::move(parsed.value);
       if (looks_like_sweep_file(j)) spec = sweep::parse_sweep_spec(j);

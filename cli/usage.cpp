@@ -17,7 +17,7 @@ api::Problem usage_problem(const std::string& detail, const std::string& command
   p.type = "/problems/usage";
   p.title = "Invalid command line";
   p.status = 400;
-  p.detail = detail + " (see eelab " + command + " --help)";
+  p.detail = detail + " (see eelab " + (command.empty() ? "" : command + " ") + "--help)";
   return p;
 }
 

@@ -16,6 +16,8 @@
 
 #include "api/run_request_json.hpp"
 #include "cli/commands.hpp"
+#include "cli/options.hpp"
+#include "cli/usage.hpp"
 #include "db/open_store.hpp"
 #include "server/run_recorder.hpp"
 #include "sim/simulate.hpp"
@@ -37,18 +39,9 @@ Options:
   --exit-when-idle S       exit once the queue has been empty for S seconds (batch jobs);
                            without it the worker waits for work until SIGTERM/SIGINT
   --poll-ms N              how often an idle worker looks at the queue (200), 10..60000
-Exit codes: 0 ok, 1 the store cannot be used, 2 invalid options.
+Exit codes: 0 ok, 1 the store cannot be used, 2 invalid options (a problem document on stderr).
 SIGTERM/SIGINT: no new claims; the runs in progress finish and are stored, then it exits.
 )";
-
-long number_option(const std::string& flag, const std::string& v, long lo, long hi) {
-  char* end = nullptr;
-  const long n = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end || n < lo || n > hi)
-    throw std::invalid_argument(flag + " = \"" + v + "\": an integer from " + std::to_string(lo) + " to " +
-                                std::to_string(hi));
-  return n;
-}
 
 struct WorkerOptions {
   std::string db;
@@ -58,23 +51,20 @@ struct WorkerOptions {
   long poll_ms = 200;
 };
 
+// Throws api::ProblemError (the usage problem, exit 2) for a bad argument (cli/options.hpp).
 WorkerOptions parse(const std::vector<std::string>& args) {
   WorkerOptions o;
   if (const char* e = std::getenv("EELAB_DB")) o.db = e;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    auto value = [&]() -> const std::string& {
-      if (i + 1 >= args.size()) throw std::invalid_argument(a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--db") o.db = value();
-    else if (a == "--jobs") o.jobs = static_cast<int>(number_option(a, value(), 1, 256));
-    else if (a == "--max-jobs") o.max_jobs = number_option(a, value(), 0, 1L << 40);
-    else if (a == "--exit-when-idle") o.exit_when_idle_s = number_option(a, value(), 0, 86400 * 7);
-    else if (a == "--poll-ms") o.poll_ms = number_option(a, value(), 10, 60000);
-    else throw std::invalid_argument("unknown option \"" + a + "\" (see eelab worker --help)");
+  OptionReader r(args, "worker");
+  while (r.next()) {
+    if (r.is({"--db"})) o.db = r.value();
+    else if (r.is({"--jobs"})) o.jobs = static_cast<int>(r.integer(1, 256));
+    else if (r.is({"--max-jobs"})) o.max_jobs = r.integer(0, 1L << 40);
+    else if (r.is({"--exit-when-idle"})) o.exit_when_idle_s = r.integer(0, 86400 * 7);
+    else if (r.is({"--poll-ms"})) o.poll_ms = r.integer(10, 60000);
+    else r.fail("unknown option \"" + r.arg() + "\"");
   }
-  if (o.db.empty()) throw std::invalid_argument("--db postgresql://… is required (or EELAB_DB)");
+  if (o.db.empty()) r.fail("--db postgresql://… is required (or EELAB_DB)");
   return o;
 }
 
@@ -150,9 +140,8 @@ int worker_command(const std::vector<std::string>& args) {
   WorkerOptions o;
   try {
     o = parse(args);
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "eelab worker: " << e.what() << "\n";
-    return 2;
+  } catch (const api::ProblemError& e) {
+    return print_problem(e.problem());
   }
   sigset_t stop_signals;
   sigemptyset(&stop_signals);

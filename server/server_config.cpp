@@ -1,10 +1,11 @@
 #include "server/server_config.hpp"
 
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+
+#include "api/input_file.hpp"
 
 namespace eelab::server {
 
@@ -51,6 +52,9 @@ environment variable (EELAB_HOST, EELAB_PORT, ...); the command line wins.
 )";
 
 namespace {
+
+// A bearer token is some tens of bytes; a longer file (or a device such as /dev/zero) is not one.
+constexpr std::size_t kMaxTokenFileBytes = 64 * 1024;
 
 long to_long(const std::string& opt, const std::string& v, long lo, long hi) {
   char* end = nullptr;
@@ -173,11 +177,11 @@ ServerConfig parse_server_config(const std::vector<std::string>& args) {
 
 void finalize_server_config(ServerConfig& c) {
   if (!c.auth_token_file.empty()) {
-    std::ifstream in(c.auth_token_file);
-    if (!in) throw std::invalid_argument("--auth-token-file = \"" + c.auth_token_file + "\": cannot read it");
-    std::stringstream s;
-    s << in.rdbuf();
-    std::string t = s.str();
+    api::InputFile in = api::read_input_file(c.auth_token_file, kMaxTokenFileBytes);
+    if (!in.ok())
+      throw std::invalid_argument("--auth-token-file = \"" + c.auth_token_file + "\": cannot read it (" + in.error +
+                                  ")");
+    std::string t = std::move(in.text);
     while (!t.empty() && (t.back() == '\n' || t.back() == '\r' || t.back() == ' ')) t.pop_back();
     if (t.size() < 16) throw std::invalid_argument("--auth-token-file: the token must have at least 16 characters");
     c.auth_token = t;

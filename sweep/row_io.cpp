@@ -2,9 +2,11 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
-#include <iterator>
+#include <limits>
 
+#include "api/input_file.hpp"
 #include "api/json_text.hpp"
 
 namespace eelab::sweep {
@@ -207,10 +209,16 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text, std::si
 
 ExistingRows read_existing_rows(const std::string& path, OutputFormat format) {
   ExistingRows ex;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return ex;
+  // Only a regular file holds rows to resume from: none is a new output, a device (/dev/null) or
+  // a pipe is written without looking, a directory cannot be written at all.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(status)) sweep_error("out", path, "a file to write the rows to, not a directory");
+  if (!std::filesystem::is_regular_file(status)) return ex;
+  const api::InputFile in = api::read_input_file(path, std::numeric_limits<std::size_t>::max());
+  if (!in.ok()) sweep_error("out", path, "a file that can be read to resume from it (" + in.error + ")");
   ex.exists = true;
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string& text = in.text;
   if (format == OutputFormat::csv) {
     std::size_t complete = 0;
     auto records = parse_csv(text, &complete);

@@ -108,6 +108,40 @@ TEST(CliSimulate, HostileInputIsAProblemNotAnAbort) {
   expect_problem(run("simulate --preset rov --set 'thrust.tau[200000000]=1'"), 400);              // index bound
 }
 
+// Files named on the command line that are no request file (api/input_file.hpp): a directory
+// aborted the process (libstdc++'s filebuf threw through istreambuf_iterator), /dev/zero was read
+// until memory ran out. Each is now the usage problem with the reason, for every command that
+// reads one; the problem names the file and the reason (or the limit, 16777216 bytes).
+TEST(CliSimulate, AFileThatIsNoRequestFileIsAProblemWithItsReason) {
+  const std::string dir = fs::temp_directory_path().string();
+  struct Case {
+    std::string args, reason;
+  };
+  for (const Case& c :
+       {Case{"simulate " + dir, "Is a directory"}, Case{"simulate /dev/zero", "longer than 16777216 bytes"},
+        Case{"sweep " + dir + " links=2", "Is a directory"},
+        Case{"sweep /dev/zero links=2", "longer than 16777216 bytes"},
+        Case{"paper --out " + dir + "/eelab-never --grids " + dir, "Is a directory"},
+        Case{"optimize /dev/zero", "longer than 16777216 bytes"}}) {
+    SCOPED_TRACE(c.args);
+    const Outcome o = run(c.args);
+    expect_problem(o, 400);
+    EXPECT_NE(o.err.find(c.reason), std::string::npos) << o.err;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/eelab-never"));  // refused before the output directory was made
+}
+
+// Outputs that cannot be written are refused before any run: a sweep's --out that is a directory
+// (it aborted the process when the file was read to resume from), a paper's --out that is a file.
+TEST(CliSimulate, AnOutputThatCannotBeWrittenIsRefusedFirst) {
+  Outcome o = run("sweep --preset snake links=2 --out " + fs::temp_directory_path().string());
+  expect_problem(o, 422, "out");
+  o = run("paper --out /dev/null");
+  expect_problem(o, 400);
+  EXPECT_NE(o.err.find("cannot create the directory (Not a directory)"), std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find("paper: full grids"), std::string::npos) << "the runs started: " << o.err;
+}
+
 TEST(CliSimulate, VersionAndHelp) {
   auto o = run("--version");
   EXPECT_EQ(o.code, 0);

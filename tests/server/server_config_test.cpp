@@ -114,3 +114,12 @@ TEST(ServerConfig, ListCacheMegabytes) {
   }
   EXPECT_NE(std::string(kServeHelp).find("--list-cache-mb"), std::string::npos);
 }
+
+TEST(ServerConfig, ATokenFileThatIsNoTokenFileIsRefusedWithItsReason) {
+  // A directory read as empty ("at least 16 characters"); /dev/zero was read until memory ran out.
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  EXPECT_EQ(refusal({"--auth-token-file", dir}),
+            "--auth-token-file = \"" + dir + "\": cannot read it (Is a directory)");
+  EXPECT_EQ(refusal({"--auth-token-file", "/dev/zero"}),
+            "--auth-token-file = \"/dev/zero\": cannot read it (longer than 65536 bytes)");
+}
