@@ -15,7 +15,10 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/process_outcome.hpp"
+
 namespace fs = std::filesystem;
+using eelab::test::slurp;
 
 namespace {
 
@@ -23,13 +26,6 @@ struct Outcome {
   int code;
   std::string err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A URL whose server refuses at once (port 1 on loopback): the module must load before libpq
 // can say so.

@@ -15,21 +15,13 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/process_outcome.hpp"
+
 namespace fs = std::filesystem;
+using eelab::test::Outcome;
+using eelab::test::slurp;
 
 namespace {
-
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string needed_libraries(const std::string& binary) {
   FILE* p = ::popen(("readelf -d " + binary).c_str(), "r");

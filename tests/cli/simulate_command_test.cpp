@@ -8,22 +8,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/support/process_outcome.hpp"
+
 namespace fs = std::filesystem;
+using eelab::test::Outcome;
+using eelab::test::slurp;
 using nlohmann::json;
 
 namespace {
-
-struct Outcome {
-  int code;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Runs eelab with `args`, feeding `input` on stdin.
 Outcome run(const std::string& args, const std::string& input = "") {

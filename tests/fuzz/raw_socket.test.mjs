@@ -26,6 +26,7 @@ import tls from 'node:tls';
 import { after, before, test } from 'node:test';
 
 import { LOOPBACK, makeTemp, rmTemp, sleep, startServer } from '../integration/lib/procs.mjs';
+import { drawing, rng } from './lib/rng.mjs';
 
 const TLS = process.env.RAW_FUZZ_TLS === '1';
 const SEED = Number(process.env.RAW_FUZZ_SEED ?? (Date.now() % 2 ** 31));
@@ -36,20 +37,8 @@ const BATCH = 20;
 const NO_BAD_UTF8 = process.env.RAW_FUZZ_NO_INVALID_UTF8 === '1';
 const noBad = (xs) => (NO_BAD_UTF8 ? xs.filter((x) => !/%(FF|C3%28|FE)|\xff|\xc0|\xfe/i.test(x)) : xs);
 
-// mulberry32: small, seedable, good enough to pick mutations.
-function rng(seed) {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 const rand = rng(SEED);
-const int = (n) => Math.floor(rand() * n);
-const pick = (xs) => xs[int(xs.length)];
+const { int, pick } = drawing(rand);
 const randomBytes = (n) => Buffer.from(Array.from({ length: n }, () => int(256)));
 
 let server, dir;

@@ -13,7 +13,10 @@
 
 #include "sweep/row_io.hpp"
 
+#include "tests/support/process_outcome.hpp"
+
 namespace fs = std::filesystem;
+using eelab::test::slurp;
 using nlohmann::json;
 
 namespace {
@@ -22,13 +25,6 @@ struct Result {
   int code = -1;
   std::string out, err;
 };
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("eelab_cli_sweep_" + std::to_string(::getpid()));

@@ -14,16 +14,12 @@
 
 #include "sweep/row_io.hpp"
 
+#include "tests/support/process_outcome.hpp"
+
 namespace fs = std::filesystem;
+using eelab::test::slurp;
 
 namespace {
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class PaperQuick : public ::testing::Test {
  protected:
