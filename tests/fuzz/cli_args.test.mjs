@@ -23,7 +23,9 @@
 //
 // Bounded: CLI_FUZZ_CASES cases (default 300) and CLI_FUZZ_SECONDS (default 90) of wall time,
 // whichever comes first. CLI_FUZZ_SEED repeats a run (the seed is printed). EELAB_BIN: the
-// binary (default build/eelab).
+// binary (default build/eelab). CLI_FUZZ_AS_LIMIT_GIB=0 lifts the address-space limit, for a
+// binary built with AddressSanitizer (build-fuzz/eelab): its abort on an error is then the
+// finding.
 import assert from 'node:assert/strict';
 import { spawn, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
