@@ -16,7 +16,7 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_PER_TARGET=${FUZZ_SECONDS:-60}
 BUILD=${FUZZ_BUILD_DIR:-build-fuzz}
-TARGETS=${FUZZ_TARGETS:-run_request_fuzz sweep_fuzz http_fuzz ws_message_fuzz codec_fuzz}
+TARGETS=${FUZZ_TARGETS:-run_request_fuzz sweep_fuzz http_fuzz ws_message_fuzz codec_fuzz documents_fuzz}
 export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$PWD}
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
@@ -46,6 +46,7 @@ max_len_of() {
     http_fuzz) echo 16384 ;;
     codec_fuzz) echo 2048 ;;
     ws_message_fuzz) echo 4096 ;;
+    documents_fuzz) echo 16384 ;;  # the paper's grids (data/paper_grids.json) are 5 kB
     *) echo 8192 ;;
   esac
 }

@@ -208,17 +208,20 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text, std::si
 }
 
 ExistingRows read_existing_rows(const std::string& path, OutputFormat format) {
-  ExistingRows ex;
   // Only a regular file holds rows to resume from: none is a new output, a device (/dev/null) or
   // a pipe is written without looking, a directory cannot be written at all.
   std::error_code ec;
   const auto status = std::filesystem::status(path, ec);
   if (std::filesystem::is_directory(status)) sweep_error("out", path, "a file to write the rows to, not a directory");
-  if (!std::filesystem::is_regular_file(status)) return ex;
+  if (!std::filesystem::is_regular_file(status)) return {};
   const api::InputFile in = api::read_input_file(path, std::numeric_limits<std::size_t>::max());
   if (!in.ok()) sweep_error("out", path, "a file that can be read to resume from it (" + in.error + ")");
+  return parse_existing_rows(in.text, format, path);
+}
+
+ExistingRows parse_existing_rows(const std::string& text, OutputFormat format, const std::string& path) {
+  ExistingRows ex;
   ex.exists = true;
-  const std::string& text = in.text;
   if (format == OutputFormat::csv) {
     std::size_t complete = 0;
     auto records = parse_csv(text, &complete);
@@ -258,14 +261,15 @@ ExistingRows read_existing_rows(const std::string& path, OutputFormat format) {
     pos = nl + 1;
     ex.complete_bytes = pos;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    json j;
-    try {
-      j = json::parse(line);
-    } catch (const json::parse_error&) {
+    api::JsonText parsed = api::parse_json_text(line);  // the depth limit; no exception
+    if (!parsed.ok())
       sweep_error("out", path, "line " + std::to_string(line_no) + " is not JSON (use another --out, or --overwrite)");
-    }
+    const json& j = parsed.value;
     if (!j.is_object() || !j.contains("request_hash") || !j["request_hash"].is_string())
       sweep_error("out", path, "line " + std::to_string(line_no) + " has no request_hash: not a sweep output");
+    if (j.contains("status") && !j["status"].is_string())
+      sweep_error("out", path,
+                  "line " + std::to_string(line_no) + " has a status that is not text: not a sweep output");
     ++ex.rows;
     if (j.value("status", "") != "cancelled") ex.done.insert(j["request_hash"].get<std::string>());
   }

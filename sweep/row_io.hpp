@@ -61,6 +61,8 @@ struct ExistingRows {
 // Throws ProblemError when the file cannot be read as a sweep output of this format
 // (no request_hash column, a malformed line that is not the last one, ...).
 ExistingRows read_existing_rows(const std::string& path, OutputFormat format);
+// The same for the file's text (`path` only names it in the problem; tests/fuzz/documents_fuzz).
+ExistingRows parse_existing_rows(const std::string& text, OutputFormat format, const std::string& path);
 // Parse CSV text into records (RFC 4180 quoting; a record may span lines inside quotes).
 // `complete_bytes` receives the length up to the end of the last complete record.
 std::vector<std::vector<std::string>> parse_csv(const std::string& text, std::size_t* complete_bytes = nullptr);

@@ -21,3 +21,6 @@ target_compile_definitions(http_fuzz PRIVATE EELAB_SOURCE_DIR="${CMAKE_SOURCE_DI
 
 eelab_fuzzer(ws_message_fuzz ws_message_fuzz.cpp)
 target_link_libraries(ws_message_fuzz PRIVATE eelab_server)
+
+eelab_fuzzer(documents_fuzz documents_fuzz.cpp)
+target_link_libraries(documents_fuzz PRIVATE eelab_optimize eelab_sweep)

@@ -73,7 +73,7 @@ const PG_REFUSED = 'postgresql://eelab@127.0.0.1:1/eelab?connect_timeout=2';
 function paths() {
   return [path.join(dir, 'request.json'), path.join(dir, 'sweep.json'), path.join(dir, 'broken.json'),
     path.join(dir, 'deep.json'), path.join(dir, 'problem.json'), path.join(dir, 'empty.json'), dir, '/dev/zero',
-    '/dev/null', path.join(dir, 'missing.json'), path.join(dir, 'rows.csv'), path.join(dir, 'out'), '/proc/self/mem',
+    '/dev/null', path.join(dir, 'missing.json'), path.join(dir, 'rows.csv'), path.join(dir, 'rows.jsonl'), path.join(dir, 'out'), '/proc/self/mem',
     'relative.json', '-', PG_REFUSED, 'postgresql://', 'sqlite:x.db', path.join(dir, 'runs.db')];
 }
 
@@ -200,6 +200,7 @@ before(() => {
   fs.writeFileSync(path.join(dir, 'problem.json'), JSON.stringify({ base: { robot: 'snake' }, variables: [] }));
   fs.writeFileSync(path.join(dir, 'empty.json'), '');
   fs.writeFileSync(path.join(dir, 'rows.csv'), 'index,status\n1,completed\n"unterminated');
+  fs.writeFileSync(path.join(dir, 'rows.jsonl'), '{"request_hash": "x", "status": 5}\n{"request_hash": "y"');
   for (const cmd of COMMANDS) {
     const h = spawnSync(BIN, [cmd, '--help'], { encoding: 'utf8', timeout: 20000 });
     assert.equal(h.status, 0, `${cmd} --help: ${h.stderr}`);

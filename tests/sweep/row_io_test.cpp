@@ -149,3 +149,17 @@ TEST(RowIo, ReadExistingJsonl) {
   EXPECT_THROW(read_existing_rows(path, OutputFormat::jsonl), eelab::api::ProblemError);
   std::filesystem::remove(path);
 }
+
+// Lines a sweep never writes are refused as problems, not exceptions of another kind (a status
+// that is not text threw json::type_error through `eelab sweep` and aborted it; documents_fuzz's
+// reproducer jsonl_status_not_text), and nesting past the JSON depth limit is "not JSON".
+TEST(RowIo, ExistingJsonlLinesOfTheWrongShapeAreProblems) {
+  for (const std::string text : {std::string("{\"request_hash\": \"x\", \"status\": 5}\n"),
+                                 std::string("{\"request_hash\": 7}\n"), std::string(200, '[') + "\n"}) {
+    SCOPED_TRACE(text.substr(0, 60));
+    EXPECT_THROW(parse_existing_rows(text, OutputFormat::jsonl, "rows.jsonl"), eelab::api::ProblemError);
+  }
+  const auto ex = parse_existing_rows("{\"request_hash\": \"x\"}\n", OutputFormat::jsonl, "rows.jsonl");
+  EXPECT_EQ(ex.rows, 1u);  // no status: finished (an older output), as before
+  EXPECT_EQ(ex.done.count("x"), 1u);
+}
