@@ -45,7 +45,7 @@ test_pkgs=(chromium wrk ca-certificates e2fsprogs mount clang-14 libclang-rt-14-
 # build/eelab-optimize (libnlopt-cxx0, TBB), and of its PostgreSQL module build/eelab-postgres.so
 # (libpqxx-6.4, libpq5: the module's alone, loaded for a postgresql:// store only). Their NEEDED
 # entries; CVODES carries the serial N_Vector, the dense matrix and solvers in Debian's
-# libsundials_cvodes.so.6. scripts/check-deps.sh checks this list against `ldd` of both.
+# libsundials_cvodes.so.6. scripts/check-deps.sh checks this list against `ldd` of all four.
 runtime_pkgs=(libsundials-cvodes6 libsqlite3-0 libyaml-cpp0.7 libpqxx-6.4 libpq5 libssl3 libstdc++6 libnlopt-cxx0 libpagmo8)
 
 # Node.js: the tests need >= 20 (Playwright 1.66, the lockfile's tooling); Debian 12 ships 18.
