@@ -155,7 +155,7 @@ TEST(RowIo, ReadExistingJsonl) {
 // reproducer jsonl_status_not_text), and nesting past the JSON depth limit is "not JSON".
 TEST(RowIo, ExistingJsonlLinesOfTheWrongShapeAreProblems) {
   for (const std::string& text : {std::string("{\"request_hash\": \"x\", \"status\": 5}\n"),
-                                 std::string("{\"request_hash\": 7}\n"), std::string(200, '[') + "\n"}) {
+                                  std::string("{\"request_hash\": 7}\n"), std::string(200, '[') + "\n"}) {
     SCOPED_TRACE(text.substr(0, 60));
     EXPECT_THROW(parse_existing_rows(text, OutputFormat::jsonl, "rows.jsonl"), eelab::api::ProblemError);
   }
